@@ -1,0 +1,23 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test executable per area; every .cpp in tests/<area>/ belongs to it.
+function(ugv_test_area area)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(test_${area} ${sources})
+  target_link_libraries(test_${area} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(test_${area} PRIVATE
+    UGV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" UGV_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+ugv_test_area(common ugv_common)
+ugv_test_area(sensor ugv_sensor)
+ugv_test_area(channel ugv_channel)
+ugv_test_area(controller ugv_controller)
+ugv_test_area(actuator ugv_actuator)
+ugv_test_area(config ugv_config)
+ugv_test_area(sim ugv_simcore)
