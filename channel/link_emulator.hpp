@@ -1,0 +1,102 @@
+// One-way wireless link: decides, packet by packet, whether a packet is lost
+// and, if not, how many slots it is delayed.
+//
+// The link follows the paper's "Wireless Communication Channel" model:
+// quasi-static Rayleigh fading with one fading block per packet, and an
+// independent delay uniform on {0, ..., tau_max} slots. The emulator only
+// decides fates; queueing a delivered packet until its due slot is the job of
+// DelayLine (channel/delay_line.hpp).
+//
+// Randomness comes from two RandomStreams per link, named after the link:
+//   "channel.<link_name>.fading"  fading gain, phase and the loss draw
+//   "channel.<link_name>.delay"   the delay
+// Each transmit() takes exactly three fading draws and one delay draw whatever
+// the loss model, the SNR and the outcome. Hence, for a given seed and link
+// name, the fading sequence is the same under both loss models and all SNRs,
+// and the delay of the k-th packet does not depend on the SNR or on which
+// earlier packets were lost: sweeping SNR changes which packets survive, not
+// the delays they see.
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+
+#include "channel/packet_error_model.hpp"
+#include "common/random_streams.hpp"
+
+namespace ugv {
+
+/// Link parameters. The defaults are the paper's nominal sensor-to-controller
+/// link: 15 dB and 50 ms maximum latency at Ts = 10 ms. Its
+/// controller-to-actuator link is 20 dB and 10 ms (snr_db = 20,
+/// max_delay_slots = 1).
+struct LinkOptions {
+  /// Mean SNR, dB. The paper sweeps 5, 10, 15, 20 and 100 dB.
+  double snr_db = 15.0;
+  /// tau_max in slots (>= 0): the delay is uniform on {0, ..., tau_max}.
+  int max_delay_slots = 5;
+  /// Block length L in channel uses (>= 1); the paper's table uses 100.
+  int block_length = 100;
+  /// Code rate R in nats per channel use (> 0); the paper's table uses 1.
+  double code_rate = 1.0;
+  /// Rule that decides a loss; kPaper reproduces the paper's PER table.
+  LossModel loss_model = LossModel::kPaper;
+};
+
+/// The fate of one packet.
+struct PacketFate {
+  bool dropped = false;
+  /// Slots between sending and delivery; 0 when dropped.
+  int delay_slots = 0;
+  /// Rayleigh amplitude beta of this packet's block, E[beta^2] = 1. Under
+  /// kPaper it is reported but does not decide the loss (the paper's PER is
+  /// evaluated at the mean SNR).
+  double fading_gain = 0.0;
+  /// Phase phi of this packet's block, uniform on [0, 2 pi) radians.
+  double fading_phase = 0.0;
+};
+
+/// Counters of what a link has done so far; a plain value.
+struct LinkStats {
+  long packets = 0;
+  long dropped = 0;
+  /// Sum of delay_slots over delivered packets.
+  long delivered_delay_sum_slots = 0;
+
+  /// dropped / packets; 0 before the first packet.
+  double packetErrorRate() const;
+  /// Mean delay of delivered packets in slots; 0 if none was delivered.
+  double meanDelaySlots() const;
+};
+
+/// Decides packet fates for one link.
+///
+/// Copyable: a copy continues the same fate sequence and statistics
+/// independently of the original.
+class LinkEmulator {
+ public:
+  /// Throws std::invalid_argument if `options` is outside its documented
+  /// domain (non-finite SNR, negative tau_max, L < 1, R <= 0).
+  /// `link_name` (e.g. "s2c", "c2a") names the link's random streams.
+  LinkEmulator(const LinkOptions& options, std::uint64_t run_seed,
+               std::string_view link_name);
+
+  /// Decides the fate of the next packet sent on this link.
+  PacketFate transmit();
+
+  /// Analytical loss probability per packet under the configured model at
+  /// the mean SNR; the empirical stats().packetErrorRate() tends to it.
+  double packetErrorProbability() const { return error_probability_; }
+
+  const LinkStats& stats() const { return stats_; }
+
+ private:
+  LinkOptions options_;
+  double snr_linear_;
+  double error_probability_;
+  RandomStream fading_;
+  RandomStream delay_;
+  LinkStats stats_;
+};
+
+}  // namespace ugv
