@@ -1,0 +1,103 @@
+// The paper's MPC as a per-slot planner: builds the multiple-shooting problem
+// from the current estimate, the reference and the obstacles, seeds it,
+// solves it with SLSQP and returns the whole optimal input sequence U*_k.
+//
+// Speed comes from shaping the problem, not weakening it:
+//   - move blocking: K = N/M shooting intervals of M slots (default 10 x 10),
+//     so SLSQP's dense O(n^3) work is on 50 variables, not 500;
+//   - obstacle constraints that cannot become active within the horizon (the
+//     obstacle's predicted disc is farther than V_max * t from the robot) are
+//     dropped per node;
+//   - warm starts from the shifted previous plan (see warm_start.hpp), and an
+//     evaluation cap; a solve that fails or ends infeasible is replaced by the
+//     shifted previous plan (counted as a fallback).
+// Between nodes the robot and an obstacle close in by at most
+// M Ts (V_max + v_obs); the config requires half of that to be less than
+// safety_radius - robot_radius, so a plan whose nodes keep the safety radius
+// cannot put the robot's body into an obstacle between them.
+//
+// Owns its previous plan (for warm starts and fallbacks); copyable, and a copy
+// continues independently.
+#pragma once
+
+#include <vector>
+
+#include "common/reference.hpp"
+#include "common/types.hpp"
+#include "controller/mpc_problem.hpp"
+#include "controller/slsqp_solver.hpp"
+#include "controller/warm_start.hpp"
+
+namespace ugv {
+
+struct MpcOptions {
+  double ts_s = 0.01;
+  /// N: look-ahead in slots. Paper: 100 (1 s).
+  int horizon_slots = 100;
+  /// M: slots per shooting interval (input held). Must divide horizon_slots.
+  int interval_slots = 10;
+  MpcWeights weights;
+  /// V_max (m/s) and Omega_max (rad/s). Paper: 1 m/s, 140 deg/s.
+  double max_speed = 1.0;
+  double max_yaw_rate = 2.443460952792061;
+  /// Distance kept from an obstacle's edge, robot radius included. Paper: 0.54 m.
+  double safety_radius = 0.54;
+  /// Deterministic cap on SLSQP objective evaluations per solve.
+  int max_evaluations = 100;
+  /// Wall-clock cap per solve in ms, 0 = none. Real-time mode only.
+  double max_solve_time_ms = 0.0;
+  /// A solution is accepted when every constraint holds within this (m, rad).
+  double acceptance_tolerance = 1e-3;
+  /// Extra distance before an unreachable obstacle constraint is dropped (m).
+  double obstacle_prune_margin = 0.25;
+  /// Try motion primitives as warm starts (see warm_start.hpp).
+  bool motion_primitives = true;
+};
+
+enum class MpcStatus {
+  kOptimal,          ///< SLSQP converged to a feasible point
+  kAcceptedAtCap,    ///< stopped by a cap or round-off, but feasible: used as is
+  kFallbackShifted,  ///< solve failed or infeasible: previous plan shifted by one
+  kFallbackStop      ///< failed with no previous plan: stop
+};
+
+const char* toString(MpcStatus status);
+
+struct MpcPlan {
+  MpcStatus status = MpcStatus::kFallbackStop;
+  SlsqpStatus solver_status = SlsqpStatus::kFailed;
+  std::vector<Input> slot_inputs;  ///< U*_k: N inputs, slot k .. k+N-1
+  std::vector<Pose> node_states;   ///< predicted s at the K+1 nodes
+  int evaluations = 0;
+  int obstacle_constraints = 0;    ///< kept after pruning
+  double cost = 0.0;
+  double max_violation = 0.0;
+};
+
+class MpcPlanner {
+ public:
+  MpcPlanner(const MpcOptions& options, const ReferenceTrajectory& reference);
+
+  /// Plans from `estimate` at slot k. `obstacles_now` are the obstacles'
+  /// states extrapolated to slot k; they are predicted at constant velocity
+  /// over the horizon.
+  MpcPlan plan(Slot k, const Pose& estimate, const std::vector<Obstacle>& obstacles_now);
+
+  /// Builds the problem plan() would solve (exposed for tests and benchmarks).
+  MpcProblemData buildProblem(Slot k, const Pose& estimate,
+                              const std::vector<Obstacle>& obstacles_now) const;
+
+  long fallbacks() const { return fallbacks_; }
+  const MpcOptions& options() const { return options_; }
+
+ private:
+  std::vector<Input> shiftedIntervalInputs() const;
+  std::vector<Input> shiftedSlotInputs() const;
+
+  MpcOptions options_;
+  ReferenceTrajectory reference_;
+  std::vector<Input> last_slot_inputs_;  ///< U*_{k-1}, empty before the first plan
+  long fallbacks_ = 0;
+};
+
+}  // namespace ugv

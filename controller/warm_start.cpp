@@ -1,0 +1,57 @@
+#include "controller/warm_start.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace ugv {
+
+std::vector<std::vector<Input>> warmStartCandidates(const MpcProblemData& data,
+                                                    const std::vector<Input>& shifted_plan,
+                                                    const WarmStartOptions& options) {
+  std::vector<std::vector<Input>> candidates;
+  if (!shifted_plan.empty()) candidates.push_back(shifted_plan);
+  candidates.push_back(data.reference_inputs);
+  if (!options.motion_primitives) return candidates;
+
+  const int k = data.intervals;
+  const double speeds[] = {options.max_speed, 0.5 * options.max_speed, -0.5 * options.max_speed};
+  const double turn_fractions[] = {-1.0, -0.5, 0.0, 0.5, 1.0};
+  for (double v : speeds) {
+    for (double fraction : turn_fractions) {
+      std::vector<Input> primitive(k, Input{v, 0.0});
+      for (int i = 0; i < (k + 1) / 2; ++i) primitive[i].omega = fraction * options.max_yaw_rate;
+      candidates.push_back(std::move(primitive));
+    }
+  }
+  return candidates;
+}
+
+double scoreRollout(const MpcProblem& problem, const std::vector<double>& z,
+                    const WarmStartOptions& options) {
+  double penetration_sq = 0.0;
+  for (const NodeObstacleConstraint& o : problem.data().obstacles) {
+    const double* s = z.data() + MpcProblem::stateOffset(o.node);
+    const double depth = o.min_distance - std::hypot(s[0] - o.x, s[1] - o.y);
+    if (depth > 0.0) penetration_sq += depth * depth;
+  }
+  return problem.cost(z.data(), nullptr) + options.penetration_penalty * penetration_sq;
+}
+
+std::vector<double> bestWarmStart(const MpcProblem& problem,
+                                  const std::vector<Input>& shifted_plan,
+                                  const WarmStartOptions& options) {
+  const auto candidates = warmStartCandidates(problem.data(), shifted_plan, options);
+  std::vector<double> best = problem.rollout(candidates.front());  // kept if every score is NaN
+  double best_score = std::numeric_limits<double>::infinity();
+  for (const auto& inputs : candidates) {
+    std::vector<double> z = problem.rollout(inputs);
+    const double score = scoreRollout(problem, z, options);
+    if (score < best_score) {
+      best_score = score;
+      best = std::move(z);
+    }
+  }
+  return best;
+}
+
+}  // namespace ugv

@@ -1,0 +1,47 @@
+// Initial guesses for the MPC's SQP.
+//
+// SQP only finds a local optimum near its starting point, and a unicycle that
+// faces an obstacle sitting on the straight line to its goal has a symmetric
+// local optimum: stand still (the point-stabilisation deadlock). So each slot
+// several candidate input sequences are rolled out through the exact dynamics
+// and scored by the MPC cost plus a steep penalty on obstacle penetration; the
+// best one seeds SQP:
+//   - the previous optimal plan, shifted by one slot (the usual warm start);
+//   - the reference feed-forward inputs;
+//   - motion primitives: a turn at a few yaw rates and speeds for the first
+//     half of the horizon, then straight on. These break the symmetry, since
+//     a feasible detour to either side scores better than standing still.
+// All of this is deterministic and costs a few dozen rollouts per slot.
+#pragma once
+
+#include <vector>
+
+#include "controller/mpc_problem.hpp"
+
+namespace ugv {
+
+struct WarmStartOptions {
+  /// Try motion primitives besides the shifted plan and the feed-forward.
+  bool motion_primitives = true;
+  /// Penalty per squared metre of obstacle penetration when scoring.
+  double penetration_penalty = 1e5;
+  double max_speed = 1.0;
+  double max_yaw_rate = 2.443460952792061;
+};
+
+/// The candidate input sequences (K inputs each), in a fixed order.
+/// `shifted_plan` may be empty (first slot, or after a reset).
+std::vector<std::vector<Input>> warmStartCandidates(const MpcProblemData& data,
+                                                    const std::vector<Input>& shifted_plan,
+                                                    const WarmStartOptions& options);
+
+/// Cost of the rolled-out candidate plus the penetration penalty.
+double scoreRollout(const MpcProblem& problem, const std::vector<double>& z,
+                    const WarmStartOptions& options);
+
+/// The rollout of the best-scoring candidate (first one wins ties).
+std::vector<double> bestWarmStart(const MpcProblem& problem,
+                                  const std::vector<Input>& shifted_plan,
+                                  const WarmStartOptions& options);
+
+}  // namespace ugv
