@@ -20,10 +20,13 @@ namespace ugv {
 
 /// What happened to an offered packet.
 enum class ReceiveStatus {
-  kAccepted,   ///< fresher than anything held; now the freshest
-  kDuplicate,  ///< same generation slot as the freshest; ignored
-  kStale,      ///< older than the freshest; ignored
-  kFromFuture  ///< generated after the current slot; rejected as invalid
+  kAccepted,    ///< fresher than anything held; now the freshest
+  kDuplicate,   ///< same generation slot as the freshest; ignored
+  kStale,       ///< older than the freshest; ignored
+  kFromFuture,  ///< generated after the current slot; rejected as invalid
+  kInvalid      ///< malformed content (e.g. empty or non-finite); rejected.
+                ///< Never returned by SmartReceiver itself: wrappers that
+                ///< validate packet content first (ActuatorLogic) return it.
 };
 
 template <typename Packet>

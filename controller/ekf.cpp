@@ -1,0 +1,112 @@
+#include "controller/ekf.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <Eigen/LU>
+
+#include "actuator/sequence_check.hpp"
+#include "common/angles.hpp"
+#include "common/unicycle.hpp"
+#include "sensor/beacon_model.hpp"
+
+namespace ugv {
+namespace {
+
+void validate(const EkfOptions& o) {
+  // clang-format off
+  const double values[] = {o.ts_s, o.initial_pose.x, o.initial_pose.y, o.initial_pose.theta,
+                           o.initial_std[0], o.initial_std[1], o.initial_std[2],
+                           o.process_speed_std, o.process_yaw_rate_std, o.range_std, o.bearing_std,
+                           o.min_bearing_range_m, o.min_range_m};
+  // clang-format on
+  for (double v : values) {
+    if (!std::isfinite(v)) throw std::invalid_argument("EkfOptions: all options must be finite");
+  }
+  if (o.ts_s <= 0.0) throw std::invalid_argument("EkfOptions: ts_s must be > 0");
+  for (double s : o.initial_std) {
+    if (s < 0.0) throw std::invalid_argument("EkfOptions: initial_std must be >= 0");
+  }
+  if (o.process_speed_std < 0.0 || o.process_yaw_rate_std < 0.0) {
+    throw std::invalid_argument("EkfOptions: process noise std must be >= 0");
+  }
+  if (o.range_std <= 0.0 || o.bearing_std <= 0.0) {
+    throw std::invalid_argument("EkfOptions: range_std and bearing_std must be > 0");
+  }
+  if (o.min_range_m <= 0.0 || o.min_bearing_range_m < o.min_range_m) {
+    throw std::invalid_argument("EkfOptions: need 0 < min_range_m <= min_bearing_range_m");
+  }
+}
+
+bool isFinite(const Pose& s) {
+  return std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(s.theta);
+}
+
+// One Joseph-form update with an M-dimensional linearised measurement:
+// innovation nu, Jacobian c (M x 3), noise covariance r (M x M). Returns false
+// and leaves the outputs untouched if the result is not finite.
+template <int M>
+bool josephUpdate(const Eigen::Matrix<double, M, 1>& nu, const Eigen::Matrix<double, M, 3>& c,
+                  const Eigen::Matrix<double, M, M>& r, Pose* estimate, Eigen::Matrix3d* p) {
+  const Eigen::Matrix<double, M, M> s = c * (*p) * c.transpose() + r;
+  const Eigen::Matrix<double, 3, M> k = (*p) * c.transpose() * s.inverse();
+  const Eigen::Vector3d dx = k * nu;
+  const Eigen::Matrix3d i_kc = Eigen::Matrix3d::Identity() - k * c;
+  Eigen::Matrix3d p_new = i_kc * (*p) * i_kc.transpose() + k * r * k.transpose();
+  p_new = 0.5 * (p_new + p_new.transpose());
+  if (!dx.allFinite() || !p_new.allFinite()) return false;
+  estimate->x += dx(0);
+  estimate->y += dx(1);
+  estimate->theta = wrapAngle(estimate->theta + dx(2));
+  *p = p_new;
+  return true;
+}
+
+}  // namespace
+
+Ekf::Ekf(const EkfOptions& options) : options_(options), estimate_(options.initial_pose) {
+  validate(options_);
+  estimate_.theta = wrapAngle(estimate_.theta);
+  covariance_.setZero();
+  for (int i = 0; i < 3; ++i) covariance_(i, i) = options_.initial_std[i] * options_.initial_std[i];
+  process_noise_.setZero();
+  process_noise_(0, 0) = options_.process_speed_std * options_.process_speed_std;
+  process_noise_(1, 1) = options_.process_yaw_rate_std * options_.process_yaw_rate_std;
+}
+
+PredictStatus Ekf::predict(const Input& u) {
+  if (!isFiniteInput(u)) return PredictStatus::kRejectedNonFinite;
+  const double ts = options_.ts_s;
+  const Eigen::Matrix3d a = unicycleStateJacobian(estimate_, u, ts);
+  const Eigen::Matrix<double, 3, 2> b = unicycleInputJacobian(estimate_, ts);
+  covariance_ = a * covariance_ * a.transpose() + b * process_noise_ * b.transpose();
+  estimate_ = stepUnicycle(estimate_, u, ts);
+  estimate_.theta = wrapAngle(estimate_.theta);
+  return PredictStatus::kPredicted;
+}
+
+UpdateStatus Ekf::update(const RangeBearing& z) {
+  if (!std::isfinite(z.range) || !std::isfinite(z.bearing) || !isFinite(estimate_)) {
+    return UpdateStatus::kRejectedNonFinite;
+  }
+  const RangeBearing predicted = beaconRangeBearing(estimate_);
+  if (predicted.range < options_.min_range_m) return UpdateStatus::kSkippedNearBeacon;
+
+  const Eigen::Matrix<double, 2, 3> c = beaconJacobian(estimate_);
+  const double var_r = options_.range_std * options_.range_std;
+  if (predicted.range < options_.min_bearing_range_m) {
+    const Eigen::Matrix<double, 1, 1> nu(z.range - predicted.range);
+    const Eigen::Matrix<double, 1, 1> r(var_r);
+    const Eigen::Matrix<double, 1, 3> c_range = c.topRows<1>();
+    return josephUpdate<1>(nu, c_range, r, &estimate_, &covariance_)
+               ? UpdateStatus::kRangeOnly
+               : UpdateStatus::kRejectedNonFinite;
+  }
+  const Eigen::Vector2d nu(z.range - predicted.range, wrapAngle(z.bearing - predicted.bearing));
+  const Eigen::Matrix2d r =
+      Eigen::Vector2d(var_r, options_.bearing_std * options_.bearing_std).asDiagonal();
+  return josephUpdate<2>(nu, c, r, &estimate_, &covariance_) ? UpdateStatus::kFused
+                                                             : UpdateStatus::kRejectedNonFinite;
+}
+
+}  // namespace ugv
