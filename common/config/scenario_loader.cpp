@@ -1,0 +1,241 @@
+// Reads a scenario YAML into ScenarioConfig. Defaults are the paper's nominal
+// parameters; see README.md "Scenario keys" for every key.
+#include <cmath>
+#include <filesystem>
+
+#include "common/angles.hpp"
+#include "common/config/scenario_config.hpp"
+#include "common/config/yaml_section.hpp"
+
+namespace ugv {
+
+namespace {
+
+Pose readPose(const YamlSection& s, const Pose& fallback) {
+  const Pose pose{s.number("x", fallback.x), s.number("y", fallback.y),
+                  degToRad(s.number("theta_deg", radToDeg(fallback.theta)))};
+  s.finish();
+  return pose;
+}
+
+ReferenceOptions readReference(const YamlSection& s, double duration_s) {
+  ReferenceOptions r;
+  const std::string kind = s.choice("type", "circle", {"circle", "eight", "point"});
+  r.kind = *parseReferenceKind(kind);
+  r.radius_m = s.number("radius_m", r.radius_m, Range::positive());
+  r.period_s = s.number("period_s", duration_s, Range::positive());
+  r.goal = readPose(s.section("goal"), r.goal);
+  s.finish();
+  return r;
+}
+
+std::vector<Obstacle> readObstacles(const YamlSection& s) {
+  std::vector<Obstacle> obstacles;
+  std::int32_t id = 0;
+  for (const YamlSection& o : s.list("static")) {
+    obstacles.push_back(Obstacle{id++, o.requiredNumber("x"), o.requiredNumber("y"), 0.0, 0.0,
+                                 o.requiredNumber("radius_m", Range::positive())});
+    o.finish();
+  }
+  for (const YamlSection& o : s.list("moving")) {
+    obstacles.push_back(Obstacle{id++, o.requiredNumber("x"), o.requiredNumber("y"),
+                                 degToRad(o.requiredNumber("heading_deg")),
+                                 o.requiredNumber("speed_mps", Range::nonNegative()),
+                                 o.requiredNumber("radius_m", Range::positive())});
+    o.finish();
+  }
+  s.finish();
+  return obstacles;
+}
+
+LinkOptions readLink(const YamlSection& s, LinkOptions link, double ts_s) {
+  link.snr_db = s.number("snr_db", link.snr_db, Range::between(-50.0, 300.0));
+  const double delay_ms = s.number("max_delay_ms", link.max_delay_slots * ts_s * 1e3,
+                                   Range::between(0.0, 10000.0));
+  const double slots = delay_ms / (ts_s * 1e3);
+  if (std::abs(slots - std::round(slots)) > 1e-9) {
+    throw s.error("max_delay_ms", "expected a whole number of slots (a multiple of ts_ms = " +
+                                      std::to_string(ts_s * 1e3) + "), got " + std::to_string(delay_ms));
+  }
+  link.max_delay_slots = static_cast<int>(std::lround(slots));
+  link.block_length = static_cast<int>(s.integer("block_length", link.block_length, 1, 1000000));
+  link.code_rate = s.number("code_rate", link.code_rate, Range::positive());
+  link.loss_model = *parseLossModel(s.choice("loss_model", "paper", {"paper", "outage"}));
+  s.finish();
+  return link;
+}
+
+void readEkf(const YamlSection& s, EkfOptions& ekf) {
+  const auto initial = s.numbers("initial_std", {ekf.initial_std[0], ekf.initial_std[1], ekf.initial_std[2]},
+                                 Range::positive());
+  ekf.initial_std = {initial[0], initial[1], initial[2]};
+  const auto process = s.numbers("process_noise_std", {ekf.process_speed_std, ekf.process_yaw_rate_std},
+                                 Range::nonNegative());
+  ekf.process_speed_std = process[0];
+  ekf.process_yaw_rate_std = process[1];
+  const auto measurement = s.numbers("measurement_noise_std", {ekf.range_std, ekf.bearing_std},
+                                     Range::positive());
+  ekf.range_std = measurement[0];
+  ekf.bearing_std = measurement[1];
+  ekf.min_bearing_range_m = s.number("min_bearing_range_m", ekf.min_bearing_range_m, Range::nonNegative());
+  ekf.min_range_m = s.number("min_range_m", ekf.min_range_m, Range::nonNegative());
+  s.finish();
+}
+
+template <std::size_t N>
+std::array<double, N> readWeights(const YamlSection& s, const std::string& key,
+                                  const std::array<double, N>& fallback) {
+  const auto values = s.numbers(key, std::vector<double>(fallback.begin(), fallback.end()),
+                                Range::nonNegative());
+  std::array<double, N> out{};
+  for (std::size_t i = 0; i < N; ++i) out[i] = values[i];
+  return out;
+}
+
+void readMpc(const YamlSection& s, MpcOptions& mpc) {
+  mpc.horizon_slots = static_cast<int>(s.integer("horizon_slots", mpc.horizon_slots, 1, 2000));
+  mpc.interval_slots = static_cast<int>(s.integer("interval_slots", mpc.interval_slots, 1, 2000));
+  if (mpc.horizon_slots % mpc.interval_slots != 0) {
+    throw s.error("interval_slots", "expected a divisor of horizon_slots (" +
+                                        std::to_string(mpc.horizon_slots) + "), got " +
+                                        std::to_string(mpc.interval_slots));
+  }
+  mpc.weights.state = readWeights(s, "state_weights", mpc.weights.state);
+  mpc.weights.input = readWeights(s, "input_weights", mpc.weights.input);
+  mpc.weights.input_rate = readWeights(s, "input_rate_weights", mpc.weights.input_rate);
+  mpc.weights.terminal = readWeights(s, "terminal_weights", mpc.weights.terminal);
+  mpc.max_evaluations = static_cast<int>(s.integer("max_evaluations", mpc.max_evaluations, 1, 100000));
+  mpc.max_solve_time_ms = s.number("max_solve_time_ms", mpc.max_solve_time_ms, Range::nonNegative());
+  mpc.acceptance_tolerance = s.number("acceptance_tolerance", mpc.acceptance_tolerance, Range::positive());
+  mpc.obstacle_prune_margin = s.number("obstacle_prune_margin_m", mpc.obstacle_prune_margin,
+                                       Range::nonNegative());
+  mpc.motion_primitives = s.boolean("motion_primitives", mpc.motion_primitives);
+  s.finish();
+}
+
+}  // namespace
+
+const char* toString(ControllerAlgorithm algorithm) {
+  switch (algorithm) {
+    case ControllerAlgorithm::kMpc: return "mpc";
+  }
+  return "?";
+}
+
+const char* toString(RunMode mode) {
+  return mode == RunMode::kLockstep ? "lockstep" : "realtime";
+}
+
+Slot ScenarioConfig::totalSlots() const { return std::llround(duration_s / ts_s); }
+
+namespace {
+
+ScenarioConfig readScenario(const std::string& file, const std::vector<std::string>& overrides,
+                            std::optional<std::uint64_t> seed) {
+  YAML::Node root = loadYamlFile(file);
+  if (!root.IsMap()) throw ConfigError(file, "", "expected a mapping of scenario keys at the top level");
+  for (const std::string& assignment : overrides) applyOverride(root, assignment, file);
+  const YamlSection top(root, file, "");
+
+  ScenarioConfig c;
+  c.file = file;
+  c.name = top.text("name", std::filesystem::path(file).stem().string());
+  c.seed = static_cast<std::uint64_t>(top.integer("seed", 1, 0, INT64_MAX));
+  if (seed) c.seed = *seed;
+  c.duration_s = top.number("duration_s", c.duration_s, Range::positive());
+  c.ts_s = top.number("ts_ms", 10.0, Range::between(0.1, 1000.0)) * 1e-3;
+  c.reference = readReference(top.section("reference"), c.duration_s);
+
+  c.plant.ts_s = c.ts_s;
+  c.plant.initial_pose = readPose(top.section("initial_pose"), Pose{});
+
+  const YamlSection robot = top.section("robot");
+  c.robot.radius_m = robot.number("radius_m", c.robot.radius_m, Range::positive());
+  c.robot.safety_radius_m = robot.number("safety_radius_m", c.robot.safety_radius_m, Range::positive());
+  MpcOptions& mpc = c.controller.mpc;
+  mpc.max_speed = robot.number("max_speed_mps", mpc.max_speed, Range::positive());
+  mpc.max_yaw_rate = degToRad(robot.number("max_yaw_rate_dps", radToDeg(mpc.max_yaw_rate), Range::positive()));
+  robot.finish();
+  if (c.robot.safety_radius_m < c.robot.radius_m) {
+    throw robot.error("safety_radius_m", "expected >= robot.radius_m (" + std::to_string(c.robot.radius_m) + ")");
+  }
+
+  const YamlSection noise = top.section("noise");
+  c.plant.input_speed_noise_std = noise.number("input_speed_std_mps", c.plant.input_speed_noise_std, Range::nonNegative());
+  c.plant.input_yaw_rate_noise_std =
+      noise.number("input_yaw_rate_std_radps", c.plant.input_yaw_rate_noise_std, Range::nonNegative());
+  c.sensor.range_noise_std = noise.number("range_std_m", c.sensor.range_noise_std, Range::nonNegative());
+  c.sensor.bearing_noise_std = noise.number("bearing_std_rad", c.sensor.bearing_noise_std, Range::nonNegative());
+  noise.finish();
+
+  c.obstacles = readObstacles(top.section("obstacles"));
+
+  const YamlSection channel = top.section("channel");
+  LinkOptions c2a_defaults;
+  c2a_defaults.snr_db = 20.0;
+  c2a_defaults.max_delay_slots = static_cast<int>(std::lround(0.010 / c.ts_s));
+  LinkOptions s2c_defaults;
+  s2c_defaults.max_delay_slots = static_cast<int>(std::lround(0.050 / c.ts_s));
+  c.sensor_to_controller = readLink(channel.section("sensor_to_controller"), s2c_defaults, c.ts_s);
+  c.controller_to_actuator = readLink(channel.section("controller_to_actuator"), c2a_defaults, c.ts_s);
+  channel.finish();
+
+  const YamlSection controller = top.section("controller");
+  controller.choice("algorithm", "mpc", {"mpc"});
+  StateEstimatorOptions& est = c.controller.estimator;
+  est.compensation = *parseCompensationMode(controller.choice("compensation", "paper", {"paper", "none", "replay"}));
+  est.ekf.ts_s = c.ts_s;
+  est.ekf.initial_pose = c.plant.initial_pose;
+  est.ekf.process_speed_std = c.plant.input_speed_noise_std;
+  est.ekf.process_yaw_rate_std = c.plant.input_yaw_rate_noise_std;
+  est.ekf.range_std = std::max(c.sensor.range_noise_std, 1e-6);
+  est.ekf.bearing_std = std::max(c.sensor.bearing_noise_std, 1e-6);
+  readEkf(controller.section("ekf"), est.ekf);
+  mpc.ts_s = c.ts_s;
+  mpc.safety_radius = c.robot.safety_radius_m;
+  readMpc(controller.section("mpc"), mpc);
+  controller.finish();
+
+  // Between shooting nodes robot and obstacle close in by at most
+  // M Ts (V_max + v_obs); half of that must fit in the margin between the
+  // safety radius and the body, or a plan could clip an obstacle between nodes.
+  double fastest_obstacle = 0.0;
+  for (const Obstacle& o : c.obstacles) fastest_obstacle = std::max(fastest_obstacle, o.speed);
+  const double between_nodes = 0.5 * mpc.interval_slots * c.ts_s * (mpc.max_speed + fastest_obstacle);
+  if (between_nodes >= c.robot.safety_radius_m - c.robot.radius_m) {
+    throw ConfigError(file, "controller.mpc.interval_slots",
+                      "expected interval_slots * ts * (max speed + fastest obstacle) / 2 < "
+                      "safety_radius_m - radius_m; got " + std::to_string(between_nodes) + " m >= " +
+                          std::to_string(c.robot.safety_radius_m - c.robot.radius_m) + " m");
+  }
+
+  const YamlSection actuator = top.section("actuator");
+  c.actuator.on_exhausted = actuator.choice("on_buffer_exhausted", "safe_stop", {"safe_stop", "hold_last"}) ==
+                                    "safe_stop"
+                                ? BufferExhaustedPolicy::kSafeStop
+                                : BufferExhaustedPolicy::kHoldLast;
+  actuator.finish();
+
+  const YamlSection run = top.section("run");
+  c.run.mode = run.choice("mode", "lockstep", {"lockstep", "realtime"}) == "lockstep" ? RunMode::kLockstep
+                                                                                       : RunMode::kRealtime;
+  c.run.startup_timeout_s = run.number("startup_timeout_s", c.run.startup_timeout_s, Range::positive());
+  run.finish();
+
+  top.finish();
+  return c;
+}
+
+}  // namespace
+
+ScenarioConfig loadScenario(const std::string& file, const std::vector<std::string>& overrides,
+                            std::optional<std::uint64_t> seed) {
+  try {
+    return readScenario(file, overrides, seed);
+  } catch (const YAML::Exception& e) {
+    // yaml-cpp's own errors (e.g. a key whose name is not a scalar) still name the file.
+    throw ConfigError(file, "", std::string("malformed YAML structure (") + e.what() + ")");
+  }
+}
+
+}  // namespace ugv

@@ -1,0 +1,37 @@
+// The interface every control algorithm implements (the paper's MPC now; PID,
+// LQR and an MPC without compensation as baselines). A controller sees, once
+// per slot, the sensor reading the smart receiver has just accepted (if any)
+// and returns the whole input sequence it wants applied from this slot on.
+//
+// Implementations own their state (estimator, previous plan); they are used
+// from one thread and need not be copyable.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/types.hpp"
+
+namespace ugv {
+
+struct ControlDecision {
+  ControlSequence sequence;          ///< U*_k, first element for slot k
+  Pose estimate;                     ///< the state estimate the decision used
+  std::vector<Pose> predicted_path;  ///< predicted states, if the method has any
+  int status_code = 0;               ///< method-specific; 0 = nominal
+  std::string status;                ///< readable form of status_code
+  int iterations = 0;                ///< solver work (evaluations), 0 if none
+  bool fallback = false;             ///< the method could not compute and fell back
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+
+  /// Decides at slot k. `fresh` is the reading accepted at k by the smart
+  /// receiver (fresher than every earlier one), or nullptr if none arrived.
+  /// Slots are consecutive, starting at 0.
+  virtual ControlDecision step(Slot k, const SensorReading* fresh) = 0;
+};
+
+}  // namespace ugv

@@ -1,0 +1,48 @@
+// The controller end of the loop as both ugv_sim and the ugv_controller
+// process run it: the S->C smart receiver in front of a Controller, and the
+// processing-time measurement around the controller's compute (the same for
+// every method, so their times compare).
+//
+// Wall-clock time is measured but never fed back into a decision, so runs stay
+// deterministic. Owns the controller; movable, not copyable.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "common/smart_receiver.hpp"
+#include "controller/controller.hpp"
+
+namespace ugv {
+
+struct StationDecision {
+  ControlDecision decision;
+  double compute_ms = 0.0;           ///< wall time of Controller::step
+  const SensorReading* accepted = nullptr;  ///< reading accepted this slot, if any
+  std::optional<Slot> sensor_age;    ///< AoI of the freshest reading at this slot
+};
+
+class ControllerStation {
+ public:
+  explicit ControllerStation(std::unique_ptr<Controller> controller);
+
+  /// Slot k: offers every valid reading delivered at k to the smart receiver,
+  /// then runs the controller with the freshest one if it is new. Invalid
+  /// readings are counted and never applied.
+  StationDecision onSlot(Slot k, std::vector<SensorReading> delivered);
+
+  const SmartReceiver<SensorReading>& receiver() const { return receiver_; }
+  /// Readings rejected for non-finite or out-of-range content.
+  long invalidReadings() const { return invalid_readings_; }
+
+ private:
+  std::unique_ptr<Controller> controller_;
+  SmartReceiver<SensorReading> receiver_;
+  long invalid_readings_ = 0;
+};
+
+/// True when every value is finite and every obstacle has radius > 0 and speed >= 0.
+bool isValidReading(const SensorReading& reading);
+
+}  // namespace ugv

@@ -1,0 +1,35 @@
+#include "controller/mpc_controller.hpp"
+
+#include "common/obstacle_motion.hpp"
+
+namespace ugv {
+
+MpcController::MpcController(const StateEstimatorOptions& estimator, const MpcOptions& mpc,
+                             const ReferenceTrajectory& reference)
+    : estimator_(estimator), planner_(mpc, reference) {}
+
+ControlDecision MpcController::step(Slot k, const SensorReading* fresh) {
+  if (fresh) {
+    estimator_.fuseMeasurement(fresh->measurement, fresh->generation_slot, k);
+    observed_obstacles_ = fresh->obstacles;
+    obstacles_observed_at_ = fresh->generation_slot;
+  }
+  const double age_s = static_cast<double>(k - obstacles_observed_at_) * planner_.options().ts_s;
+  std::vector<Obstacle> obstacles_now;
+  obstacles_now.reserve(observed_obstacles_.size());
+  for (const Obstacle& o : observed_obstacles_) obstacles_now.push_back(predictObstacle(o, age_s));
+
+  ControlDecision decision;
+  decision.estimate = estimator_.estimate();
+  MpcPlan plan = planner_.plan(k, decision.estimate, obstacles_now);
+  decision.sequence = ControlSequence{k, std::move(plan.slot_inputs)};
+  decision.predicted_path = std::move(plan.node_states);
+  decision.status_code = static_cast<int>(plan.status);
+  decision.status = toString(plan.status);
+  decision.iterations = plan.evaluations;
+  decision.fallback = plan.status == MpcStatus::kFallbackShifted || plan.status == MpcStatus::kFallbackStop;
+  estimator_.commitPlan(k, decision.sequence);
+  return decision;
+}
+
+}  // namespace ugv

@@ -1,0 +1,40 @@
+# Experiment 3 of the paper: point stabilisation from the origin to (1.5, 1.5, 0)
+# past an obstacle on the straight line, under the nominal channel. Every key is documented in
+# README.md, "Scenario keys".
+name: point_stabilization
+seed: 1
+duration_s: 20
+ts_ms: 10
+
+reference:
+  type: point
+  goal: {x: 1.5, y: 1.5, theta_deg: 0}
+
+initial_pose: {x: 0, y: 0, theta_deg: 0}
+
+robot:
+  radius_m: 0.34
+  safety_radius_m: 0.54
+  max_speed_mps: 1.0
+  max_yaw_rate_dps: 140
+
+noise:
+  input_speed_std_mps: 0.005
+  input_yaw_rate_std_radps: 0.0349
+  range_std_m: 0.1
+  bearing_std_rad: 0.0349
+
+obstacles:
+  static:
+    - {x: 0.5, y: 0.5, radius_m: 0.15}   # diameter 0.3 m, on the start-goal line
+
+channel:
+  sensor_to_controller:   {snr_db: 15, max_delay_ms: 50, block_length: 100, code_rate: 1, loss_model: paper}
+  controller_to_actuator: {snr_db: 20, max_delay_ms: 10, block_length: 100, code_rate: 1, loss_model: paper}
+
+controller:
+  algorithm: mpc
+  compensation: paper
+  mpc:
+    horizon_slots: 100
+    interval_slots: 10

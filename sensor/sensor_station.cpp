@@ -1,0 +1,14 @@
+#include "sensor/sensor_station.hpp"
+
+namespace ugv {
+
+SensorStation::SensorStation(const PlantOptions& plant, const BeaconSensorOptions& sensor,
+                             std::vector<Obstacle> obstacles, std::uint64_t run_seed)
+    : plant_(plant, run_seed), sensor_(sensor, run_seed), obstacles_(std::move(obstacles), plant.ts_s) {}
+
+SensorReading SensorStation::sense() {
+  const Slot k = plant_.slot();
+  return SensorReading{k, sensor_.measure(plant_.pose()), obstacles_.at(k)};
+}
+
+}  // namespace ugv

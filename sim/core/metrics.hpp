@@ -1,0 +1,66 @@
+// Run metrics (metrics.yaml), computed from trajectory rows and per-slot
+// compute times alone, so that ugv_sim and a merged distributed run report
+// the same figures from the same code.
+//
+// Definitions:
+//   position error   |p_true - p_ref| per slot (Euclidean, m)
+//   heading error    |wrap(theta_true - theta_ref)| per slot (deg)
+//   heading increment error  |wrap(dtheta_true - dtheta_ref)| per step (deg)
+//   steady state     mean over the last `steady_state_window_s` seconds
+//   clearance        min over obstacles of |p_true - p_obs| - r_robot - r_obs
+//   collision        a slot with negative clearance
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/config/scenario_config.hpp"
+#include "sim/core/trajectory_row.hpp"
+
+namespace ugv {
+
+struct Percentiles {
+  double median = 0.0, mean = 0.0, p95 = 0.0, p99 = 0.0, max = 0.0;
+};
+
+/// Nearest-rank percentiles of `values`; all zero for an empty input.
+Percentiles percentiles(std::vector<double> values);
+
+struct LinkMetrics {
+  long packets = 0;
+  long dropped = 0;
+  double packet_error_rate = 0.0;
+  double analytical_packet_error_rate = 0.0;
+  double mean_delay_slots = 0.0;  ///< over delivered packets
+};
+
+struct RunMetrics {
+  double mean_position_error_m = 0.0;
+  double mean_heading_error_deg = 0.0;
+  double mean_heading_increment_error_deg = 0.0;
+  double steady_state_position_error_m = 0.0;
+  double steady_state_heading_error_deg = 0.0;
+  double min_clearance_m = 0.0;
+  long collisions = 0;
+  double position_rmse_m = 0.0;
+  double heading_rmse_deg = 0.0;
+  Percentiles solve_ms;
+  Percentiles iterations;
+  long solver_fallbacks = 0;
+  LinkMetrics sensor_to_controller;
+  LinkMetrics controller_to_actuator;
+  long safe_stop_slots = 0;
+  long slots = 0;
+};
+
+struct MetricsOptions {
+  double steady_state_window_s = 2.0;
+};
+
+RunMetrics computeMetrics(const std::vector<TrajectoryRow>& rows, const std::vector<double>& compute_ms,
+                          const ScenarioConfig& config, const MetricsOptions& options = {});
+
+/// metrics.yaml text (keys as documented in README.md, "Outputs").
+std::string metricsYaml(const RunMetrics& metrics, const ScenarioConfig& config);
+
+}  // namespace ugv

@@ -1,0 +1,54 @@
+#include "sim/core/run_outputs.hpp"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <stdexcept>
+
+namespace ugv {
+
+void writeFileAtomically(const std::string& path, const std::string& text) {
+  const std::string temporary = path + ".tmp";
+  std::FILE* f = std::fopen(temporary.c_str(), "w");
+  if (!f) throw std::runtime_error("cannot write " + temporary);
+  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  if (std::fclose(f) != 0 || !ok) throw std::runtime_error("cannot write " + temporary);
+  std::filesystem::rename(temporary, path);
+}
+
+RunOutputs::File RunOutputs::open(const std::string& name) const {
+  const std::string path = (std::filesystem::path(directory_) / name).string();
+  File file(std::fopen(path.c_str(), "w"));
+  if (!file) throw std::runtime_error("cannot open " + path + " for writing");
+  return file;
+}
+
+RunOutputs::RunOutputs(const std::string& directory, const ScenarioConfig& config) : directory_(directory) {
+  std::error_code error;
+  std::filesystem::create_directories(directory_, error);
+  if (error) throw std::runtime_error("cannot create output folder " + directory_ + ": " + error.message());
+  trajectory_ = open("trajectory.csv");
+  timing_ = open("timing.csv");
+  std::fprintf(trajectory_.get(), "%s\n", trajectoryCsvHeader().c_str());
+  std::fprintf(timing_.get(), "slot,compute_ms\n");
+
+  std::string obstacles = "id,x,y,heading,speed,radius\n";
+  for (const Obstacle& o : config.obstacles) {
+    obstacles += fmt::format("{},{},{},{},{},{}\n", o.id, o.x, o.y, o.heading, o.speed, o.radius);
+  }
+  writeFileAtomically((std::filesystem::path(directory_) / "obstacles.csv").string(), obstacles);
+}
+
+void RunOutputs::append(const TrajectoryRow& row, double compute_ms) {
+  std::fprintf(trajectory_.get(), "%s\n", toCsvLine(row).c_str());
+  std::fprintf(timing_.get(), "%lld,%s\n", static_cast<long long>(row.slot),
+               fmt::format("{:.4f}", compute_ms).c_str());
+  std::fflush(trajectory_.get());
+  std::fflush(timing_.get());
+}
+
+void RunOutputs::writeMetrics(const std::string& yaml) const {
+  writeFileAtomically((std::filesystem::path(directory_) / "metrics.yaml").string(), yaml);
+}
+
+}  // namespace ugv

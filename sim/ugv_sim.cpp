@@ -1,0 +1,80 @@
+// ugv_sim: runs a whole scenario in one process, slot by slot, and writes
+// trajectory.csv, timing.csv, obstacles.csv and metrics.yaml to --out.
+// Exit status: 0 done, 1 runtime failure, 2 configuration error.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <csignal>
+#include <vector>
+
+#include "common/config/config_error.hpp"
+#include "common/config/scenario_config.hpp"
+#include "sim/core/metrics.hpp"
+#include "sim/core/run_outputs.hpp"
+#include "sim/core/simulation.hpp"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop_requested = 0;
+void requestStop(int) { g_stop_requested = 1; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Single-process reference run of a UGV remote-control scenario"};
+  std::string config_file, out_dir, log_level = "info";
+  std::vector<std::string> overrides;
+  std::optional<std::uint64_t> seed;
+  app.add_option("--config", config_file, "Scenario YAML")->required();
+  app.add_option("--set", overrides, "Override a key: --set key.path=value (repeatable)");
+  app.add_option("--seed", seed, "Replace the scenario's seed");
+  app.add_option("--out", out_dir, "Output folder")->required();
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_level(spdlog::level::from_str(log_level));
+
+  ugv::ScenarioConfig config;
+  try {
+    config = ugv::loadScenario(config_file, overrides, seed);
+  } catch (const ugv::ConfigError& e) {
+    spdlog::error("config error: {}", e.what());
+    return ugv::kConfigErrorExitCode;
+  }
+
+  std::signal(SIGINT, requestStop);
+  std::signal(SIGTERM, requestStop);
+  try {
+    ugv::RunOutputs outputs(out_dir, config);
+    ugv::Simulation simulation(config);
+    std::vector<ugv::TrajectoryRow> rows;
+    std::vector<double> compute_ms;
+    const ugv::Slot total = config.totalSlots();
+    rows.reserve(total);
+    spdlog::info("{}: {} slots, seed {}, controller {} ({} compensation)", config.name, total, config.seed,
+                 ugv::toString(config.controller.algorithm),
+                 std::string(ugv::toString(config.controller.estimator.compensation)));
+    int last_decile = 0;
+    while (!simulation.done() && !g_stop_requested) {
+      rows.push_back(simulation.step());
+      compute_ms.push_back(simulation.lastComputeMs());
+      outputs.append(rows.back(), compute_ms.back());
+      const int decile = static_cast<int>(10 * rows.size() / total);
+      if (decile > last_decile) {
+        last_decile = decile;
+        spdlog::info("progress {:3d}% ({}/{} slots)", 10 * decile, rows.size(), total);
+      }
+    }
+    if (g_stop_requested) spdlog::warn("stopped by signal after {} slots", rows.size());
+    const ugv::RunMetrics metrics = ugv::computeMetrics(rows, compute_ms, config);
+    outputs.writeMetrics(ugv::metricsYaml(metrics, config));
+    spdlog::info("mean position error {:.4f} m, collisions {}, solve median {:.3f} ms p99 {:.3f} ms",
+                 metrics.mean_position_error_m, metrics.collisions, metrics.solve_ms.median,
+                 metrics.solve_ms.p99);
+    spdlog::info("results in {}", out_dir);
+  } catch (const std::exception& e) {
+    spdlog::error("run failed: {}", e.what());
+    return 1;
+  }
+  return 0;
+}
