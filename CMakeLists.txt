@@ -56,6 +56,7 @@ endif()
 
 if(UGV_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/idl/CMakeLists.txt)
   add_subdirectory(idl)
+  ugv_library(ugv_dds common/dds ugv_idl fastrtps)
 endif()
 
 if(UGV_BUILD_TESTS)

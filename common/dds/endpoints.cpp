@@ -1,0 +1,168 @@
+#include "common/dds/endpoints.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <thread>
+
+#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
+#include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+
+namespace ugv {
+namespace {
+
+using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
+using Clock = std::chrono::steady_clock;
+
+eprosima::fastrtps::Duration_t toDuration(std::chrono::milliseconds ms) {
+  const auto count = ms.count();
+  return eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(count / 1000),
+                                        static_cast<std::uint32_t>(count % 1000) * 1000000U);
+}
+
+// Policies shared by writers and readers; see the header for why.
+template <typename Qos>
+void applyCommonQos(Qos& qos, std::int32_t max_samples) {
+  if (max_samples <= 0) throw std::invalid_argument("DDS max_samples must be > 0");
+  qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  // Our topics are keyless: one instance, which gets the whole history.
+  qos.resource_limits().max_samples = max_samples;
+  qos.resource_limits().max_instances = 1;
+  qos.resource_limits().max_samples_per_instance = max_samples;
+  qos.resource_limits().allocated_samples = std::min(max_samples, 16);
+  qos.data_sharing().off();
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+}
+
+// Polls `count` (cheap: reads a cached status) until it reaches `wanted`.
+template <typename CountFn>
+MatchStatus waitForCount(CountFn count, int wanted, std::chrono::milliseconds timeout,
+                         const std::string& what, const std::string& peers) {
+  const auto deadline = Clock::now() + timeout;
+  MatchStatus status;
+  status.wanted = wanted;
+  for (;;) {
+    status.matched = count();
+    if (status.matched >= wanted) {
+      status.ok = true;
+      return status;
+    }
+    if (Clock::now() >= deadline) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  status.missing = what + ": " + std::to_string(wanted - status.matched) + " of " +
+                   std::to_string(wanted) + " " + peers + " missing after " +
+                   std::to_string(timeout.count()) + " ms";
+  return status;
+}
+
+std::string describe(const char* kind, const std::string& topic, const std::string& type,
+                     int domain) {
+  return std::string(kind) + " on '" + topic + "' [" + type + "] in domain " +
+         std::to_string(domain);
+}
+
+}  // namespace
+
+namespace detail {
+
+WriterBase::WriterBase(const DdsParticipant& participant, std::string topic_name,
+                       fdds::TopicDataType* (*new_type)(), const WriterOptions& options)
+    : participant_(participant.handle()), topic_name_(std::move(topic_name)) {
+  fdds::Topic* topic = participant_->topic(topic_name_, new_type);
+  fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
+  applyCommonQos(qos, options.max_samples);
+  qos.reliability().max_blocking_time = toDuration(options.max_blocking_time);
+  qos.reliable_writer_qos().times.heartbeatPeriod = toDuration(options.heartbeat_period);
+  publisher_ = participant_->get()->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  if (publisher_ != nullptr) writer_ = publisher_->create_datawriter(topic, qos);
+  if (writer_ == nullptr) {
+    if (publisher_ != nullptr) participant_->get()->delete_publisher(publisher_);
+    throw std::runtime_error("cannot create DDS writer on '" + topic_name_ + "'");
+  }
+}
+
+WriterBase::~WriterBase() {
+  publisher_->delete_datawriter(writer_);
+  participant_->get()->delete_publisher(publisher_);
+}
+
+bool WriterBase::writeSample(const void* sample) {
+  // Fast DDS takes a non-const pointer but only reads (serializes) the sample.
+  return writer_->write(const_cast<void*>(sample));
+}
+
+int WriterBase::matchedReaders() const {
+  fdds::PublicationMatchedStatus status;
+  writer_->get_publication_matched_status(status);
+  return status.current_count;
+}
+
+MatchStatus WriterBase::waitForMatched(int readers, std::chrono::milliseconds timeout) const {
+  return waitForCount([this] { return matchedReaders(); }, readers, timeout,
+                      describe("writer", topic_name_, writer_->get_topic()->get_type_name(),
+                               participant_->domainId()),
+                      "readers");
+}
+
+bool WriterBase::waitForAcknowledgments(std::chrono::milliseconds timeout) const {
+  return writer_->wait_for_acknowledgments(toDuration(timeout)) == ReturnCode::RETCODE_OK;
+}
+
+ReaderBase::ReaderBase(const DdsParticipant& participant, std::string topic_name,
+                       fdds::TopicDataType* (*new_type)(), const ReaderOptions& options)
+    : participant_(participant.handle()), topic_name_(std::move(topic_name)) {
+  fdds::Topic* topic = participant_->topic(topic_name_, new_type);
+  fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
+  applyCommonQos(qos, options.max_samples);
+  subscriber_ = participant_->get()->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (subscriber_ != nullptr) reader_ = subscriber_->create_datareader(topic, qos);
+  if (reader_ == nullptr) {
+    if (subscriber_ != nullptr) participant_->get()->delete_subscriber(subscriber_);
+    throw std::runtime_error("cannot create DDS reader on '" + topic_name_ + "'");
+  }
+}
+
+ReaderBase::~ReaderBase() {
+  subscriber_->delete_datareader(reader_);
+  participant_->get()->delete_subscriber(subscriber_);
+}
+
+bool ReaderBase::takeSample(void* sample) {
+  fdds::SampleInfo info;
+  while (reader_->take_next_sample(sample, &info) == ReturnCode::RETCODE_OK) {
+    if (info.valid_data) return true;  // otherwise a lifecycle notice: skip it
+  }
+  return false;
+}
+
+int ReaderBase::matchedWriters() const {
+  fdds::SubscriptionMatchedStatus status;
+  reader_->get_subscription_matched_status(status);
+  return status.current_count;
+}
+
+MatchStatus ReaderBase::waitForMatched(int writers, std::chrono::milliseconds timeout) const {
+  return waitForCount([this] { return matchedWriters(); }, writers, timeout,
+                      describe("reader", topic_name_,
+                               reader_->get_topicdescription()->get_type_name(),
+                               participant_->domainId()),
+                      "writers");
+}
+
+bool ReaderBase::waitForData(std::chrono::milliseconds timeout) const {
+  return reader_->wait_for_unread_message(toDuration(timeout));
+}
+
+}  // namespace detail
+}  // namespace ugv

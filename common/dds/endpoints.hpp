@@ -1,0 +1,164 @@
+// Typed DDS endpoints: Writer<T> and Reader<T> for the packets of
+// idl/ugv_packets.idl (any T with a TopicTraits<T>, see topics.hpp).
+//
+// QoS, fixed here rather than in XML: RELIABLE, KEEP_ALL, VOLATILE, no data
+// sharing (so every byte goes through the profile's transports, and nothing
+// is put in /dev/shm), dynamically sized sample memory (the bounded IDL
+// sequences would otherwise preallocate their maximum size per sample).
+// KEEP_ALL + RELIABLE means nothing is dropped between matched endpoints:
+// a writer whose reader does not keep up blocks in write() for at most
+// `max_blocking_time`, then write() fails. VOLATILE means a reader only gets
+// samples written after it matched: wait for matching before the run starts.
+//
+// Endpoints are neither copyable nor movable (hold them by value or in a
+// unique_ptr). Calls on one endpoint from several threads are safe.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "common/dds/participant.hpp"
+
+namespace eprosima::fastdds::dds {
+class Publisher;
+class DataWriter;
+class Subscriber;
+class DataReader;
+}  // namespace eprosima::fastdds::dds
+
+namespace ugv {
+
+struct WriterOptions {
+  /// Longest a write() blocks while the history is full of samples not yet
+  /// acknowledged by every matched reader. Default: 1 s.
+  std::chrono::milliseconds max_blocking_time{1000};
+  /// History capacity: unacknowledged samples kept for retransmission.
+  /// Default: 1000.
+  std::int32_t max_samples = 1000;
+  /// Heartbeat period; bounds the time to repair a lost last sample (the
+  /// Fast DDS default is 3 s). Default: 100 ms.
+  std::chrono::milliseconds heartbeat_period{100};
+};
+
+struct ReaderOptions {
+  /// History capacity: received samples not yet taken. When it is full the
+  /// reader stops acknowledging and the writer blocks. Default: 1000.
+  std::int32_t max_samples = 1000;
+};
+
+/// Outcome of waiting for matches. `missing` is empty when ok, otherwise a
+/// sentence naming the endpoint, topic, domain and how many peers are absent.
+struct MatchStatus {
+  bool ok = false;
+  int matched = 0;
+  int wanted = 0;
+  std::string missing;
+  explicit operator bool() const { return ok; }
+};
+
+namespace detail {
+
+/// Untyped part of Writer<T>; see Writer for the public API.
+class WriterBase {
+ public:
+  WriterBase(const WriterBase&) = delete;
+  WriterBase& operator=(const WriterBase&) = delete;
+
+  const std::string& topicName() const { return topic_name_; }
+  /// Number of readers currently matched.
+  int matchedReaders() const;
+  /// Waits until at least `readers` readers are matched, or `timeout`.
+  MatchStatus waitForMatched(int readers, std::chrono::milliseconds timeout) const;
+  /// Waits until every matched reader acknowledged every sample written so
+  /// far; false on timeout. Use before tearing down so nothing is lost.
+  bool waitForAcknowledgments(std::chrono::milliseconds timeout) const;
+
+ protected:
+  WriterBase(const DdsParticipant& participant, std::string topic_name,
+             fdds::TopicDataType* (*new_type)(), const WriterOptions& options);
+  ~WriterBase();
+  bool writeSample(const void* sample);
+
+ private:
+  std::shared_ptr<detail::ParticipantHandle> participant_;
+  std::string topic_name_;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::DataWriter* writer_ = nullptr;
+};
+
+/// Untyped part of Reader<T>; see Reader for the public API.
+class ReaderBase {
+ public:
+  ReaderBase(const ReaderBase&) = delete;
+  ReaderBase& operator=(const ReaderBase&) = delete;
+
+  const std::string& topicName() const { return topic_name_; }
+  /// Number of writers currently matched.
+  int matchedWriters() const;
+  /// Waits until at least `writers` writers are matched, or `timeout`.
+  MatchStatus waitForMatched(int writers, std::chrono::milliseconds timeout) const;
+  /// Waits until a sample not yet taken is available; false on timeout.
+  bool waitForData(std::chrono::milliseconds timeout) const;
+
+ protected:
+  ReaderBase(const DdsParticipant& participant, std::string topic_name,
+             fdds::TopicDataType* (*new_type)(), const ReaderOptions& options);
+  ~ReaderBase();
+  /// Takes the next sample with valid data into `sample`; false if none.
+  bool takeSample(void* sample);
+
+ private:
+  std::shared_ptr<detail::ParticipantHandle> participant_;
+  std::string topic_name_;
+  fdds::Subscriber* subscriber_ = nullptr;
+  fdds::DataReader* reader_ = nullptr;
+};
+
+}  // namespace detail
+
+/// Publishes packets of type T on one topic.
+template <typename T>
+class Writer : public detail::WriterBase {
+ public:
+  /// Writer on TopicTraits<T>::kDefaultTopic.
+  explicit Writer(const DdsParticipant& participant, const WriterOptions& options = {})
+      : Writer(participant, TopicTraits<T>::kDefaultTopic, options) {}
+
+  Writer(const DdsParticipant& participant, std::string topic_name,
+         const WriterOptions& options = {})
+      : WriterBase(participant, std::move(topic_name), &TopicTraits<T>::newType, options) {}
+
+  /// Sends one sample. False if it could not be queued: the history stayed
+  /// full for max_blocking_time. Fast DDS 2.9 does not enforce the IDL
+  /// sequence bounds (with dynamic sample memory a longer sequence is sent
+  /// as is); build samples with the converters, which do.
+  bool write(const T& sample) { return writeSample(&sample); }
+};
+
+/// Receives packets of type T from one topic, in the order each writer sent
+/// them.
+template <typename T>
+class Reader : public detail::ReaderBase {
+ public:
+  /// Reader on TopicTraits<T>::kDefaultTopic.
+  explicit Reader(const DdsParticipant& participant, const ReaderOptions& options = {})
+      : Reader(participant, TopicTraits<T>::kDefaultTopic, options) {}
+
+  Reader(const DdsParticipant& participant, std::string topic_name,
+         const ReaderOptions& options = {})
+      : ReaderBase(participant, std::move(topic_name), &TopicTraits<T>::newType, options) {}
+
+  /// Removes and returns every sample received so far; empty if none.
+  /// Never blocks.
+  std::vector<T> takeAll() {
+    std::vector<T> samples;
+    for (T sample; takeSample(&sample); sample = T()) samples.push_back(std::move(sample));
+    return samples;
+  }
+};
+
+}  // namespace ugv

@@ -1,0 +1,95 @@
+// DdsParticipant: one Fast DDS DomainParticipant configured by an XML profile.
+//
+// The transport and discovery set-up (loopback only, several hosts, discovery
+// server) lives entirely in the XML profiles of deploy/profiles/; code never
+// edits participant QoS. This matters: Fast DDS ignores the XML profile when
+// a participant is created from a modified copy of PARTICIPANT_QOS_DEFAULT,
+// so the participant is always created with create_participant_with_profile.
+//
+// Endpoint QoS (reliable, keep-all) is fixed in code by Writer/Reader
+// (common/dds/endpoints.hpp); data_writer/data_reader XML profiles are not
+// consulted.
+//
+// Lifetime: Writers and Readers share ownership of the underlying
+// participant, so they may outlive the DdsParticipant object they were made
+// from; the Fast DDS participant is deleted with the last of them.
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <string>
+#include <unordered_map>
+
+#include "common/dds/topics.hpp"
+
+namespace eprosima::fastdds::dds {
+class DomainParticipant;
+class Topic;
+}  // namespace eprosima::fastdds::dds
+
+namespace ugv {
+
+/// How to create a DdsParticipant.
+struct ParticipantOptions {
+  /// XML profiles file; relative paths are relative to the working
+  /// directory. Default: the loopback-only project default, for processes
+  /// started from the repository root.
+  std::string profile_file = "deploy/profiles/loopback.xml";
+  /// `profile_name` of the <participant> profile in that file.
+  /// Default: "ugv_loopback".
+  std::string profile_name = "ugv_loopback";
+  /// DDS domain, 0..232 (higher ids overflow the UDP port range). Processes
+  /// see each other only within one domain. Default: 0.
+  int domain_id = 0;
+};
+
+namespace detail {
+
+/// Owns one fdds::DomainParticipant and the topics created on it; deletes
+/// them all when destroyed. Shared by DdsParticipant, Writer and Reader.
+/// Thread-safe.
+class ParticipantHandle {
+ public:
+  ParticipantHandle(fdds::DomainParticipant* participant, int domain_id);
+  ~ParticipantHandle();
+  ParticipantHandle(const ParticipantHandle&) = delete;
+  ParticipantHandle& operator=(const ParticipantHandle&) = delete;
+
+  fdds::DomainParticipant* get() const { return participant_; }
+  int domainId() const { return domain_id_; }
+
+  /// The topic `name`, created on first use with the type made by
+  /// `new_type` (registered once per participant). Throws
+  /// std::runtime_error if `name` already exists with another type.
+  fdds::Topic* topic(const std::string& name, fdds::TopicDataType* (*new_type)());
+
+ private:
+  fdds::DomainParticipant* participant_;
+  int domain_id_;
+  std::mutex mutex_;
+  std::unordered_map<std::string, fdds::Topic*> topics_;
+};
+
+}  // namespace detail
+
+/// A DDS participant created from an XML profile. Movable (a moved-from
+/// object may only be destroyed or assigned to), not copyable.
+class DdsParticipant {
+ public:
+  /// Loads `options.profile_file` and creates the participant of profile
+  /// `options.profile_name` in `options.domain_id`. Throws
+  /// std::runtime_error naming the file, profile or domain that failed.
+  explicit DdsParticipant(const ParticipantOptions& options = {});
+
+  int domainId() const { return handle_->domainId(); }
+  const ParticipantOptions& options() const { return options_; }
+
+  /// For Writer/Reader: shared ownership of the Fast DDS participant.
+  const std::shared_ptr<detail::ParticipantHandle>& handle() const { return handle_; }
+
+ private:
+  ParticipantOptions options_;
+  std::shared_ptr<detail::ParticipantHandle> handle_;
+};
+
+}  // namespace ugv
