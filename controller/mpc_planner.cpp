@@ -20,10 +20,10 @@ const char* toString(MpcStatus status) {
 }
 
 MpcPlanner::MpcPlanner(const MpcOptions& options, const ReferenceTrajectory& reference)
-    : options_(options), reference_(reference) {}
+    : options_(options), reference_(reference), guide_(options.detour) {}
 
 MpcProblemData MpcPlanner::buildProblem(Slot k, const Pose& estimate,
-                                        const std::vector<Obstacle>& obstacles_now) const {
+                                        const std::vector<Obstacle>& obstacles_now) {
   const int m = options_.interval_slots;
   const int intervals = options_.horizon_slots / m;
   const double ts = options_.ts_s;
@@ -50,6 +50,19 @@ MpcProblemData MpcPlanner::buildProblem(Slot k, const Pose& estimate,
     data.reference_states.push_back(r);
     if (i < intervals) data.reference_inputs.push_back(reference_.inputAt(t));
   }
+
+  for (int i = 0; i <= intervals; ++i) {
+    std::vector<GuideDisc> discs;
+    for (const Obstacle& o : obstacles_now) {
+      const Obstacle predicted = predictObstacle(o, i * m * ts);
+      discs.push_back(GuideDisc{o.id, predicted.x, predicted.y, options_.safety_radius + o.radius});
+    }
+    Pose& r = data.reference_states[i];
+    const Pose aim = guide_.guide(data.initial, r, discs);
+    r.x = aim.x;
+    r.y = aim.y;
+  }
+  guide_.endSlot();
 
   for (const Obstacle& o : obstacles_now) {
     const double min_distance = options_.safety_radius + o.radius;
@@ -90,18 +103,39 @@ std::vector<Input> MpcPlanner::shiftedSlotInputs() const {
   return inputs;
 }
 
+namespace {
+
+void relieveHeadingWeights(MpcProblemData& data, const std::vector<double>& z, double relief_distance) {
+  if (relief_distance <= 0.0) return;
+  data.heading_weight_scale.assign(data.intervals + 1, 1.0);
+  for (int i = 1; i <= data.intervals; ++i) {
+    // Only a resting goal decouples heading from position; along a moving
+    // reference the heading is what keeps the robot driving forwards.
+    const Input& feed_forward = data.reference_inputs[std::min(i, data.intervals - 1)];
+    if (std::abs(feed_forward.v) > 1e-9 || std::abs(feed_forward.omega) > 1e-9) continue;
+    const double* s = z.data() + MpcProblem::stateOffset(i);
+    const Pose& r = data.reference_states[i];
+    const double e = std::hypot(s[0] - r.x, s[1] - r.y) / relief_distance;
+    data.heading_weight_scale[i] = 1.0 / (1.0 + e * e);
+  }
+}
+
+}  // namespace
+
 MpcPlan MpcPlanner::plan(Slot k, const Pose& estimate, const std::vector<Obstacle>& obstacles_now) {
-  const MpcProblem problem(buildProblem(k, estimate, obstacles_now));
+  MpcProblemData data = buildProblem(k, estimate, obstacles_now);
   const WarmStartOptions warm{options_.motion_primitives, 1e5, options_.max_speed,
                               options_.max_yaw_rate};
+  std::vector<double> z0 = bestWarmStart(MpcProblem(data), shiftedIntervalInputs(), warm);
+  relieveHeadingWeights(data, z0, options_.heading_relief_distance_m);
+  const MpcProblem problem(std::move(data));
   SlsqpOptions slsqp;
   slsqp.max_evaluations = options_.max_evaluations;
   slsqp.max_time_ms = options_.max_solve_time_ms;
   slsqp.max_speed = options_.max_speed;
   slsqp.max_yaw_rate = options_.max_yaw_rate;
 
-  const SlsqpResult solved =
-      solveSlsqp(problem, bestWarmStart(problem, shiftedIntervalInputs(), warm), slsqp);
+  const SlsqpResult solved = solveSlsqp(problem, std::move(z0), slsqp);
 
   MpcPlan result;
   result.solver_status = solved.status;

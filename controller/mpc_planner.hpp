@@ -11,6 +11,8 @@
 //   - warm starts from the shifted previous plan (see warm_start.hpp), and an
 //     evaluation cap; a solve that fails or ends infeasible is replaced by the
 //     shifted previous plan (counted as a fallback).
+// When an obstacle stands between the robot and a node's reference, that
+// node's reference is replaced by a detour waypoint (detour_guide.hpp).
 // Between nodes the robot and an obstacle close in by at most
 // M Ts (V_max + v_obs); the config requires half of that to be less than
 // safety_radius - robot_radius, so a plan whose nodes keep the safety radius
@@ -24,6 +26,7 @@
 
 #include "common/reference.hpp"
 #include "common/types.hpp"
+#include "controller/detour_guide.hpp"
 #include "controller/mpc_problem.hpp"
 #include "controller/slsqp_solver.hpp"
 #include "controller/warm_start.hpp"
@@ -52,6 +55,15 @@ struct MpcOptions {
   double obstacle_prune_margin = 0.25;
   /// Try motion primitives as warm starts (see warm_start.hpp).
   bool motion_primitives = true;
+  /// Position error (m) at which a node's heading weight is halved: the
+  /// weight is divided by 1 + (e / this)^2, e taken from the warm start.
+  /// Far from its reference the robot should close the distance first; a
+  /// full heading weight there makes it align early and park beside the
+  /// goal (a unicycle cannot move sideways). Applies only where the
+  /// reference is at rest (zero feed-forward); 0 keeps the weights fixed.
+  double heading_relief_distance_m = 0.02;
+  /// Waypoints around obstacles that block the way to the reference (see detour_guide.hpp).
+  DetourGuideOptions detour;
 };
 
 enum class MpcStatus {
@@ -84,8 +96,8 @@ class MpcPlanner {
   MpcPlan plan(Slot k, const Pose& estimate, const std::vector<Obstacle>& obstacles_now);
 
   /// Builds the problem plan() would solve (exposed for tests and benchmarks).
-  MpcProblemData buildProblem(Slot k, const Pose& estimate,
-                              const std::vector<Obstacle>& obstacles_now) const;
+  /// Updates the detour guide's remembered sides.
+  MpcProblemData buildProblem(Slot k, const Pose& estimate, const std::vector<Obstacle>& obstacles_now);
 
   long fallbacks() const { return fallbacks_; }
   const MpcOptions& options() const { return options_; }
@@ -96,6 +108,7 @@ class MpcPlanner {
 
   MpcOptions options_;
   ReferenceTrajectory reference_;
+  DetourGuide guide_;
   std::vector<Input> last_slot_inputs_;  ///< U*_{k-1}, empty before the first plan
   long fallbacks_ = 0;
 };

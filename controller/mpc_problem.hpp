@@ -10,6 +10,7 @@
 //         d_ij^2 - |p_i - o_j(t_i)|^2 <= 0            (one per kept node/obstacle pair)
 //         |v| <= V_max, |omega| <= W_max              (bounds)
 // where F is `integrateInterval` and u_{-1} is the input applied last slot.
+// The heading weights may be scaled per node (heading_weight_scale).
 // Reference headings must be given unwrapped (continuous, near s_0's heading),
 // which makes the squared heading error a smooth stand-in for the wrapped one.
 //
@@ -25,10 +26,10 @@
 namespace ugv {
 
 struct MpcWeights {
-  std::array<double, 3> state{10.0, 10.0, 0.5};       ///< Q, per slot
+  std::array<double, 3> state{10.0, 10.0, 0.05};      ///< Q, per slot
   std::array<double, 2> input{0.5, 0.05};             ///< R, per slot
   std::array<double, 2> input_rate{0.5, 0.05};        ///< Rd, per slot, on interval-to-interval change
-  std::array<double, 3> terminal{50.0, 50.0, 2.0};    ///< Q_N, once
+  std::array<double, 3> terminal{50.0, 50.0, 5.0};    ///< Q_N, once
 };
 
 /// One kept obstacle constraint: node `node` (1..K) must stay `min_distance`
@@ -50,6 +51,8 @@ struct MpcProblemData {
   Input previous_input;                 ///< u_{-1}
   std::vector<NodeObstacleConstraint> obstacles;
   MpcWeights weights;
+  /// Per node (K+1), multiplies the heading weight; empty means all 1.
+  std::vector<double> heading_weight_scale;
 };
 
 class MpcProblem {

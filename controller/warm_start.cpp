@@ -1,5 +1,6 @@
 #include "controller/warm_start.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -14,6 +15,27 @@ std::vector<std::vector<Input>> warmStartCandidates(const MpcProblemData& data,
   if (!options.motion_primitives) return candidates;
 
   const int k = data.intervals;
+  // Face the last node's reference (or its opposite, to back up), turning in
+  // place, then drive to it: the way out of a parked-beside-the-goal state,
+  // from which no smooth small change of the plan reduces the cost.
+  const Pose& goal = data.reference_states.back();
+  const double dx = goal.x - data.initial.x, dy = goal.y - data.initial.y;
+  const double interval_s = data.interval_slots * data.ts_s;
+  for (double direction : {1.0, -1.0}) {
+    const double facing = std::atan2(direction * dy, direction * dx);
+    double turn = std::remainder(facing - data.initial.theta, 2.0 * 3.14159265358979323846);
+    std::vector<Input> face_and_drive(k, Input{});
+    int i = 0;
+    for (; i < k && std::abs(turn) > 1e-9; ++i) {
+      const double omega = std::clamp(turn / interval_s, -options.max_yaw_rate, options.max_yaw_rate);
+      face_and_drive[i].omega = omega;
+      turn -= omega * interval_s;
+    }
+    const double drive_s = (k - i) * interval_s;
+    const double speed = drive_s > 0.0 ? std::min(options.max_speed, std::hypot(dx, dy) / drive_s) : 0.0;
+    for (; i < k; ++i) face_and_drive[i].v = direction * speed;
+    candidates.push_back(std::move(face_and_drive));
+  }
   const double speeds[] = {options.max_speed, 0.5 * options.max_speed, -0.5 * options.max_speed};
   const double turn_fractions[] = {-1.0, -0.5, 0.0, 0.5, 1.0};
   for (double v : speeds) {

@@ -110,6 +110,10 @@ void readMpc(const YamlSection& s, MpcOptions& mpc) {
   mpc.obstacle_prune_margin = s.number("obstacle_prune_margin_m", mpc.obstacle_prune_margin,
                                        Range::nonNegative());
   mpc.motion_primitives = s.boolean("motion_primitives", mpc.motion_primitives);
+  mpc.detour.enabled = s.boolean("detour_guidance", mpc.detour.enabled);
+  mpc.detour.margin_m = s.number("detour_margin_m", mpc.detour.margin_m, Range::nonNegative());
+  mpc.detour.lead_angle_rad =
+      degToRad(s.number("detour_lead_angle_deg", radToDeg(mpc.detour.lead_angle_rad), Range::between(1.0, 90.0)));
   s.finish();
 }
 

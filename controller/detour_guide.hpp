@@ -1,0 +1,67 @@
+// Detour guidance for the MPC's reference.
+//
+// A 1 s look-ahead cannot see past an obstacle that stands between the robot
+// and its reference: the closest reachable point to a target straight behind
+// a disc is on the disc's near side, so a plain MPC stops there (the
+// point-stabilisation deadlock, and the same trap whenever the reference runs
+// on behind an obstacle). The guide detects that the straight segment from
+// the robot to a node's reference crosses an inflated obstacle disc and, for
+// that node only, replaces the reference position by a waypoint on a circle
+// just outside the disc, a fixed angle ahead of the robot around the disc on
+// the chosen side. Tracking the waypoint makes the robot orbit the disc until
+// the true reference is in sight again, when the waypoint gives way to it.
+//
+// The side (clockwise or counter-clockwise) is the one with the shorter way
+// round; on a tie, the one closer to the robot's heading. Once chosen for an
+// obstacle it is kept while that obstacle blocks, so the plan does not flip
+// between sides from one slot to the next.
+//
+// Owns the remembered sides; copyable.
+#pragma once
+
+#include <map>
+#include <vector>
+
+#include "common/types.hpp"
+
+namespace ugv {
+
+struct DetourGuideOptions {
+  /// Turn guidance on. Off reproduces a plain tracking MPC.
+  bool enabled = true;
+  /// Waypoint circle radius beyond the inflated disc, metres.
+  double margin_m = 0.08;
+  /// How far ahead around the disc the waypoint leads, radians.
+  double lead_angle_rad = 0.6;
+  /// A side is switched only if the other way is this much shorter (fraction).
+  double switch_hysteresis = 0.25;
+  /// Ways round that differ by less than this (radians of arc) count as a tie.
+  double tie_band_rad = 0.2;
+};
+
+/// An obstacle disc as the guide sees it: centre and inflated radius.
+struct GuideDisc {
+  std::int32_t id = 0;
+  double x = 0.0;
+  double y = 0.0;
+  double radius = 0.0;  ///< safety radius + obstacle radius
+};
+
+class DetourGuide {
+ public:
+  explicit DetourGuide(const DetourGuideOptions& options = {}) : options_(options) {}
+
+  /// The position the robot at `robot` should aim for instead of `target`
+  /// given `discs`; `target` itself when nothing blocks the way.
+  Pose guide(const Pose& robot, const Pose& target, const std::vector<GuideDisc>& discs);
+
+  /// Forgets obstacles that did not block anything since the last call.
+  void endSlot();
+
+ private:
+  DetourGuideOptions options_;
+  std::map<std::int32_t, int> side_;          ///< obstacle id -> +1 ccw, -1 cw
+  std::map<std::int32_t, bool> used_this_slot_;
+};
+
+}  // namespace ugv
