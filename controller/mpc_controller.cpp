@@ -1,6 +1,7 @@
 #include "controller/mpc_controller.hpp"
 
 #include "common/obstacle_motion.hpp"
+#include "controller/mpc_decision.hpp"
 
 namespace ugv {
 
@@ -19,15 +20,8 @@ ControlDecision MpcController::step(Slot k, const SensorReading* fresh) {
   obstacles_now.reserve(observed_obstacles_.size());
   for (const Obstacle& o : observed_obstacles_) obstacles_now.push_back(predictObstacle(o, age_s));
 
-  ControlDecision decision;
-  decision.estimate = estimator_.estimate();
-  MpcPlan plan = planner_.plan(k, decision.estimate, obstacles_now);
-  decision.sequence = ControlSequence{k, std::move(plan.slot_inputs)};
-  decision.predicted_path = std::move(plan.node_states);
-  decision.status_code = static_cast<int>(plan.status);
-  decision.status = toString(plan.status);
-  decision.iterations = plan.evaluations;
-  decision.fallback = plan.status == MpcStatus::kFallbackShifted || plan.status == MpcStatus::kFallbackStop;
+  const Pose estimate = estimator_.estimate();
+  ControlDecision decision = decisionFromPlan(k, estimate, planner_.plan(k, estimate, obstacles_now));
   estimator_.commitPlan(k, decision.sequence);
   return decision;
 }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <spdlog/spdlog.h>
+
 #include "common/angles.hpp"
 #include "common/obstacle_motion.hpp"
 #include "common/unicycle.hpp"
@@ -19,19 +21,39 @@ const char* toString(MpcStatus status) {
   return "?";
 }
 
+std::vector<int> defaultShootingGrid(int horizon_slots) {
+  std::vector<int> grid;
+  int covered = 0;
+  for (int size : {5, 5, 10}) {
+    if (covered >= horizon_slots) break;
+    grid.push_back(std::min(size, horizon_slots - covered));
+    covered += grid.back();
+  }
+  while (covered < horizon_slots) {
+    grid.push_back(std::min(20, horizon_slots - covered));
+    covered += grid.back();
+  }
+  return grid;
+}
+
 MpcPlanner::MpcPlanner(const MpcOptions& options, const ReferenceTrajectory& reference)
-    : options_(options), reference_(reference), guide_(options.detour) {}
+    : options_(options),
+      reference_(reference),
+      grid_(options.interval_slots.empty() ? defaultShootingGrid(options.horizon_slots)
+                                           : options.interval_slots),
+      guide_(options.detour) {
+  node_offsets_.push_back(0);
+  for (int m : grid_) node_offsets_.push_back(node_offsets_.back() + m);
+}
 
 MpcProblemData MpcPlanner::buildProblem(Slot k, const Pose& estimate,
                                         const std::vector<Obstacle>& obstacles_now) {
-  const int m = options_.interval_slots;
-  const int intervals = options_.horizon_slots / m;
+  const int intervals = static_cast<int>(grid_.size());
   const double ts = options_.ts_s;
 
   MpcProblemData data;
   data.ts_s = ts;
-  data.interval_slots = m;
-  data.intervals = intervals;
+  data.interval_slots = grid_;
   data.initial = Pose{estimate.x, estimate.y, wrapAngle(estimate.theta)};
   data.weights = options_.weights;
   data.previous_input = last_slot_inputs_.empty() ? Input{} : last_slot_inputs_.front();
@@ -41,7 +63,7 @@ MpcProblemData MpcPlanner::buildProblem(Slot k, const Pose& estimate,
   double previous_heading = data.initial.theta;
   double previous_raw = data.initial.theta;
   for (int i = 0; i <= intervals; ++i) {
-    const double t = static_cast<double>(k + static_cast<Slot>(i) * m) * ts;
+    const double t = static_cast<double>(k + node_offsets_[i]) * ts;
     Pose r = reference_.poseAt(t);
     const double raw = r.theta;
     r.theta = previous_heading + wrapAngle(raw - previous_raw);
@@ -54,7 +76,7 @@ MpcProblemData MpcPlanner::buildProblem(Slot k, const Pose& estimate,
   for (int i = 0; i <= intervals; ++i) {
     std::vector<GuideDisc> discs;
     for (const Obstacle& o : obstacles_now) {
-      const Obstacle predicted = predictObstacle(o, i * m * ts);
+      const Obstacle predicted = predictObstacle(o, node_offsets_[i] * ts);
       discs.push_back(GuideDisc{o.id, predicted.x, predicted.y, options_.safety_radius + o.radius});
     }
     Pose& r = data.reference_states[i];
@@ -68,7 +90,7 @@ MpcProblemData MpcPlanner::buildProblem(Slot k, const Pose& estimate,
     const double min_distance = options_.safety_radius + o.radius;
     const double distance_now = std::hypot(o.x - estimate.x, o.y - estimate.y);
     for (int i = 1; i <= intervals; ++i) {
-      const double t = i * m * ts;
+      const double t = node_offsets_[i] * ts;
       const Obstacle predicted = predictObstacle(o, t);
       const double gap = std::hypot(predicted.x - estimate.x, predicted.y - estimate.y) - min_distance;
       if (gap > options_.max_speed * t + options_.obstacle_prune_margin) continue;
@@ -88,10 +110,9 @@ MpcProblemData MpcPlanner::buildProblem(Slot k, const Pose& estimate,
 std::vector<Input> MpcPlanner::shiftedIntervalInputs() const {
   std::vector<Input> inputs;
   if (last_slot_inputs_.empty()) return inputs;
-  const int m = options_.interval_slots;
   const size_t last = last_slot_inputs_.size() - 1;
-  for (int i = 0; i < options_.horizon_slots / m; ++i) {
-    inputs.push_back(last_slot_inputs_[std::min<size_t>(1 + static_cast<size_t>(i) * m, last)]);
+  for (size_t i = 0; i < grid_.size(); ++i) {
+    inputs.push_back(last_slot_inputs_[std::min<size_t>(1 + node_offsets_[i], last)]);
   }
   return inputs;
 }
@@ -107,11 +128,11 @@ namespace {
 
 void relieveHeadingWeights(MpcProblemData& data, const std::vector<double>& z, double relief_distance) {
   if (relief_distance <= 0.0) return;
-  data.heading_weight_scale.assign(data.intervals + 1, 1.0);
-  for (int i = 1; i <= data.intervals; ++i) {
+  data.heading_weight_scale.assign(data.intervals() + 1, 1.0);
+  for (int i = 1; i <= data.intervals(); ++i) {
     // Only a resting goal decouples heading from position; along a moving
     // reference the heading is what keeps the robot driving forwards.
-    const Input& feed_forward = data.reference_inputs[std::min(i, data.intervals - 1)];
+    const Input& feed_forward = data.reference_inputs[std::min(i, data.intervals() - 1)];
     if (std::abs(feed_forward.v) > 1e-9 || std::abs(feed_forward.omega) > 1e-9) continue;
     const double* s = z.data() + MpcProblem::stateOffset(i);
     const Pose& r = data.reference_states[i];
@@ -132,10 +153,24 @@ MpcPlan MpcPlanner::plan(Slot k, const Pose& estimate, const std::vector<Obstacl
   SlsqpOptions slsqp;
   slsqp.max_evaluations = options_.max_evaluations;
   slsqp.max_time_ms = options_.max_solve_time_ms;
+  slsqp.relative_tolerance = options_.relative_tolerance;
   slsqp.max_speed = options_.max_speed;
   slsqp.max_yaw_rate = options_.max_yaw_rate;
 
-  const SlsqpResult solved = solveSlsqp(problem, std::move(z0), slsqp);
+  SlsqpResult solved = solveSlsqp(problem, std::move(z0), slsqp);
+  // SLSQP's cost-change test can stop a few millimetres short of feasibility;
+  // a second pass from there with a tight tolerance and the remaining
+  // evaluation budget usually closes the gap, and is cheaper than a fallback.
+  const int remaining = options_.max_evaluations - solved.evaluations;
+  if (solved.status == SlsqpStatus::kConverged && remaining > 0 &&
+      problem.maxViolation(solved.z.data()) > options_.acceptance_tolerance) {
+    SlsqpOptions tight = slsqp;
+    tight.relative_tolerance = 1e-10;
+    tight.max_evaluations = remaining;
+    const int used = solved.evaluations;
+    solved = solveSlsqp(problem, solved.z, tight);
+    solved.evaluations += used;
+  }
 
   MpcPlan result;
   result.solver_status = solved.status;
@@ -144,27 +179,32 @@ MpcPlan MpcPlanner::plan(Slot k, const Pose& estimate, const std::vector<Obstacl
   result.max_violation =
       solved.status == SlsqpStatus::kFailed ? HUGE_VAL : problem.maxViolation(solved.z.data());
 
-  const int m = options_.interval_slots;
   if (result.max_violation <= options_.acceptance_tolerance) {
     result.status = solved.status == SlsqpStatus::kConverged ? MpcStatus::kOptimal
                                                              : MpcStatus::kAcceptedAtCap;
     result.cost = solved.cost;
-    for (int i = 0; i < problem.data().intervals; ++i) {
+    for (int i = 0; i < problem.data().intervals(); ++i) {
       const Input u{solved.z[MpcProblem::inputOffset(i)], solved.z[MpcProblem::inputOffset(i) + 1]};
-      result.slot_inputs.insert(result.slot_inputs.end(), m, u);
+      result.slot_inputs.insert(result.slot_inputs.end(), grid_[i], u);
     }
   } else {
     result.status = last_slot_inputs_.empty() ? MpcStatus::kFallbackStop
                                               : MpcStatus::kFallbackShifted;
     result.slot_inputs = shiftedSlotInputs();
     ++fallbacks_;
+    spdlog::debug("slot {}: MPC fell back ({}, nlopt {}, max violation {:.3g}, {} evaluations)", k,
+                  toString(solved.status), solved.nlopt_code, result.max_violation, solved.evaluations);
   }
 
   Pose s = problem.data().initial;
   result.node_states.push_back(s);
+  size_t next_node = 1;
   for (size_t j = 0; j < result.slot_inputs.size(); ++j) {
     s = stepUnicycle(s, result.slot_inputs[j], options_.ts_s);
-    if ((j + 1) % m == 0) result.node_states.push_back(s);
+    if (next_node < node_offsets_.size() && static_cast<int>(j) + 1 == node_offsets_[next_node]) {
+      result.node_states.push_back(s);
+      ++next_node;
+    }
   }
   last_slot_inputs_ = result.slot_inputs;
   return result;

@@ -3,8 +3,10 @@
 // solves it with SLSQP and returns the whole optimal input sequence U*_k.
 //
 // Speed comes from shaping the problem, not weakening it:
-//   - move blocking: K = N/M shooting intervals of M slots (default 10 x 10),
-//     so SLSQP's dense O(n^3) work is on 50 variables, not 500;
+//   - move blocking: K shooting intervals that grow along the horizon
+//     (default 5, 5, 10, 20, 20, 20, 20 slots for N = 100): fine where the
+//     plan is applied, coarse where it only has to look ahead, so SLSQP's
+//     dense O(n^3) work is on 35 variables, not 500;
 //   - obstacle constraints that cannot become active within the horizon (the
 //     obstacle's predicted disc is farther than V_max * t from the robot) are
 //     dropped per node;
@@ -14,7 +16,7 @@
 // When an obstacle stands between the robot and a node's reference, that
 // node's reference is replaced by a detour waypoint (detour_guide.hpp).
 // Between nodes the robot and an obstacle close in by at most
-// M Ts (V_max + v_obs); the config requires half of that to be less than
+// M_i Ts (V_max + v_obs); the config requires half of that to be less than
 // safety_radius - robot_radius, so a plan whose nodes keep the safety radius
 // cannot put the robot's body into an obstacle between them.
 //
@@ -37,8 +39,9 @@ struct MpcOptions {
   double ts_s = 0.01;
   /// N: look-ahead in slots. Paper: 100 (1 s).
   int horizon_slots = 100;
-  /// M: slots per shooting interval (input held). Must divide horizon_slots.
-  int interval_slots = 10;
+  /// M_i: slots per shooting interval (input held), summing to horizon_slots.
+  /// Empty: defaultShootingGrid(horizon_slots).
+  std::vector<int> interval_slots;
   MpcWeights weights;
   /// V_max (m/s) and Omega_max (rad/s). Paper: 1 m/s, 140 deg/s.
   double max_speed = 1.0;
@@ -47,6 +50,8 @@ struct MpcOptions {
   double safety_radius = 0.54;
   /// Deterministic cap on SLSQP objective evaluations per solve.
   int max_evaluations = 100;
+  /// SLSQP stops when the cost changes by less than this fraction (ftol_rel).
+  double relative_tolerance = 1e-4;
   /// Wall-clock cap per solve in ms, 0 = none. Real-time mode only.
   double max_solve_time_ms = 0.0;
   /// A solution is accepted when every constraint holds within this (m, rad).
@@ -86,6 +91,10 @@ struct MpcPlan {
   double max_violation = 0.0;
 };
 
+/// The default intervals for a horizon: 5, 5, 10, then 20s, the last one
+/// shortened to end exactly at horizon_slots.
+std::vector<int> defaultShootingGrid(int horizon_slots);
+
 class MpcPlanner {
  public:
   MpcPlanner(const MpcOptions& options, const ReferenceTrajectory& reference);
@@ -108,6 +117,8 @@ class MpcPlanner {
 
   MpcOptions options_;
   ReferenceTrajectory reference_;
+  std::vector<int> grid_;                ///< M_i in use
+  std::vector<int> node_offsets_;        ///< slots from k to node i (K+1)
   DetourGuide guide_;
   std::vector<Input> last_slot_inputs_;  ///< U*_{k-1}, empty before the first plan
   long fallbacks_ = 0;

@@ -20,7 +20,6 @@ double MpcProblem::cost(const double* z, double* grad) const {
   const int n = numVariables();
   if (grad) std::fill(grad, grad + n, 0.0);
   const MpcWeights& w = data_.weights;
-  const double m = data_.interval_slots;
   double total = 0.0;
 
   auto add_state_term = [&](int node, const std::array<double, 3>& q, double scale) {
@@ -36,7 +35,8 @@ double MpcProblem::cost(const double* z, double* grad) const {
     }
   };
 
-  for (int i = 0; i < data_.intervals; ++i) {
+  for (int i = 0; i < data_.intervals(); ++i) {
+    const double m = data_.interval_slots[i];
     if (i > 0) add_state_term(i, w.state, m);  // s_0 is fixed: its term is constant
     const double* u = z + inputOffset(i);
     const Input& ur = data_.reference_inputs[i];
@@ -52,17 +52,17 @@ double MpcProblem::cost(const double* z, double* grad) const {
       }
     }
   }
-  add_state_term(data_.intervals, w.terminal, 1.0);
+  add_state_term(data_.intervals(), w.terminal, 1.0);
   return total;
 }
 
 void MpcProblem::dynamicsConstraints(const double* z, double* c, double* jac) const {
   const int n = numVariables();
   if (jac) std::fill(jac, jac + numDynamicsConstraints() * n, 0.0);
-  for (int i = 0; i < data_.intervals; ++i) {
+  for (int i = 0; i < data_.intervals(); ++i) {
     const double* u = z + inputOffset(i);
     const IntervalStep step =
-        integrateInterval(stateAt(z, i), Input{u[0], u[1]}, data_.ts_s, data_.interval_slots);
+        integrateInterval(stateAt(z, i), Input{u[0], u[1]}, data_.ts_s, data_.interval_slots[i]);
     const Pose next = stateAt(z, i + 1);
     c[3 * i + 0] = next.x - step.end.x;
     c[3 * i + 1] = next.y - step.end.y;
@@ -98,10 +98,10 @@ void MpcProblem::obstacleConstraints(const double* z, double* g, double* jac) co
 std::vector<double> MpcProblem::rollout(const std::vector<Input>& inputs) const {
   std::vector<double> z(numVariables());
   Pose s = data_.initial;
-  for (int i = 0; i < data_.intervals; ++i) {
+  for (int i = 0; i < data_.intervals(); ++i) {
     z[inputOffset(i)] = inputs[i].v;
     z[inputOffset(i) + 1] = inputs[i].omega;
-    s = integrateInterval(s, inputs[i], data_.ts_s, data_.interval_slots).end;
+    s = integrateInterval(s, inputs[i], data_.ts_s, data_.interval_slots[i]).end;
     z[stateOffset(i + 1)] = s.x;
     z[stateOffset(i + 1) + 1] = s.y;
     z[stateOffset(i + 1) + 2] = s.theta;

@@ -1,11 +1,11 @@
 // The nonlinear program solved by the MPC each slot: direct multiple shooting
 // with move blocking.
 //
-// The horizon of N slots is cut into K = N / M shooting intervals of M slots;
-// the input is held over each interval. Decision vector (n = 5K):
+// The horizon of N slots is cut into K shooting intervals of M_i slots
+// (sum M_i = N); the input is held over each interval. Decision vector (n = 5K):
 //   z = [u_0, s_1, u_1, s_2, ..., u_{K-1}, s_K],  u_i = (v, omega), s_i = (x, y, theta)
 // with s_0 fixed to the current estimate. Then
-//   cost  = sum_i M [ |s_i - r_i|^2_Q + |u_i - ur_i|^2_R + |u_i - u_{i-1}|^2_Rd ] + |s_K - r_K|^2_QN
+//   cost  = sum_i M_i [ |s_i - r_i|^2_Q + |u_i - ur_i|^2_R + |u_i - u_{i-1}|^2_Rd ] + |s_K - r_K|^2_QN
 //   s.t.  s_{i+1} = F(s_i, u_i)                       (3K equalities)
 //         d_ij^2 - |p_i - o_j(t_i)|^2 <= 0            (one per kept node/obstacle pair)
 //         |v| <= V_max, |omega| <= W_max              (bounds)
@@ -43,9 +43,8 @@ struct NodeObstacleConstraint {
 
 struct MpcProblemData {
   double ts_s = 0.01;
-  int interval_slots = 10;  ///< M
-  int intervals = 10;       ///< K
-  Pose initial;             ///< s_0
+  std::vector<int> interval_slots;  ///< M_i, one per interval (K of them)
+  Pose initial;                     ///< s_0
   std::vector<Pose> reference_states;   ///< K+1 nodes, unwrapped headings
   std::vector<Input> reference_inputs;  ///< K intervals
   Input previous_input;                 ///< u_{-1}
@@ -53,14 +52,16 @@ struct MpcProblemData {
   MpcWeights weights;
   /// Per node (K+1), multiplies the heading weight; empty means all 1.
   std::vector<double> heading_weight_scale;
+
+  int intervals() const { return static_cast<int>(interval_slots.size()); }
 };
 
 class MpcProblem {
  public:
   explicit MpcProblem(MpcProblemData data);
 
-  int numVariables() const { return 5 * data_.intervals; }
-  int numDynamicsConstraints() const { return 3 * data_.intervals; }
+  int numVariables() const { return 5 * data_.intervals(); }
+  int numDynamicsConstraints() const { return 3 * data_.intervals(); }
   int numObstacleConstraints() const { return static_cast<int>(data_.obstacles.size()); }
 
   /// Cost at z; fills grad (n) when non-null.

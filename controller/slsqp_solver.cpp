@@ -45,7 +45,7 @@ void obstacles(unsigned /*m*/, double* g, unsigned /*n*/, const double* z, doubl
 SlsqpResult solveSlsqp(const MpcProblem& problem, std::vector<double> z0,
                        const SlsqpOptions& options) {
   const int n = problem.numVariables();
-  const int intervals = problem.data().intervals;
+  const int intervals = problem.data().intervals();
   std::vector<double> lower(n, -HUGE_VAL), upper(n, HUGE_VAL);
   for (int i = 0; i < intervals; ++i) {
     lower[MpcProblem::inputOffset(i)] = -options.max_speed;

@@ -14,24 +14,25 @@ std::vector<std::vector<Input>> warmStartCandidates(const MpcProblemData& data,
   candidates.push_back(data.reference_inputs);
   if (!options.motion_primitives) return candidates;
 
-  const int k = data.intervals;
+  const int k = data.intervals();
   // Face the last node's reference (or its opposite, to back up), turning in
   // place, then drive to it: the way out of a parked-beside-the-goal state,
   // from which no smooth small change of the plan reduces the cost.
   const Pose& goal = data.reference_states.back();
   const double dx = goal.x - data.initial.x, dy = goal.y - data.initial.y;
-  const double interval_s = data.interval_slots * data.ts_s;
   for (double direction : {1.0, -1.0}) {
     const double facing = std::atan2(direction * dy, direction * dx);
     double turn = std::remainder(facing - data.initial.theta, 2.0 * 3.14159265358979323846);
     std::vector<Input> face_and_drive(k, Input{});
     int i = 0;
     for (; i < k && std::abs(turn) > 1e-9; ++i) {
+      const double interval_s = data.interval_slots[i] * data.ts_s;
       const double omega = std::clamp(turn / interval_s, -options.max_yaw_rate, options.max_yaw_rate);
       face_and_drive[i].omega = omega;
       turn -= omega * interval_s;
     }
-    const double drive_s = (k - i) * interval_s;
+    double drive_s = 0.0;
+    for (int j = i; j < k; ++j) drive_s += data.interval_slots[j] * data.ts_s;
     const double speed = drive_s > 0.0 ? std::min(options.max_speed, std::hypot(dx, dy) / drive_s) : 0.0;
     for (; i < k; ++i) face_and_drive[i].v = direction * speed;
     candidates.push_back(std::move(face_and_drive));
@@ -41,7 +42,12 @@ std::vector<std::vector<Input>> warmStartCandidates(const MpcProblemData& data,
   for (double v : speeds) {
     for (double fraction : turn_fractions) {
       std::vector<Input> primitive(k, Input{v, 0.0});
-      for (int i = 0; i < (k + 1) / 2; ++i) primitive[i].omega = fraction * options.max_yaw_rate;
+      // Turn over the first half of the horizon (by time), then straight on.
+      int half_slots = 0, slots = 0;
+      for (int m : data.interval_slots) half_slots += m;
+      for (int i = 0; i < k && 2 * slots < half_slots; slots += data.interval_slots[i], ++i) {
+        primitive[i].omega = fraction * options.max_yaw_rate;
+      }
       candidates.push_back(std::move(primitive));
     }
   }

@@ -16,14 +16,22 @@
 #include "channel/link_emulator.hpp"
 #include "common/reference.hpp"
 #include "common/types.hpp"
+#include "controller/lqr_controller.hpp"
 #include "controller/mpc_planner.hpp"
+#include "controller/pid_controller.hpp"
 #include "controller/state_estimator.hpp"
 #include "sensor/beacon_sensor.hpp"
 #include "sensor/plant.hpp"
 
 namespace ugv {
 
-enum class ControllerAlgorithm { kMpc };
+/// controller.algorithm: the paper's scheme or one of its baselines.
+enum class ControllerAlgorithm {
+  kMpc,       ///< "mpc": EKF + compensator + MPC (MpcController)
+  kMpcBasic,  ///< "mpc_basic": same MPC, raw measurements, no compensation [mao2020robust]
+  kPid,       ///< "pid": PID with hold-last [8104807]
+  kLqr        ///< "lqr": time-varying LQR with predictive compensator [nguyen2015packet]
+};
 enum class RunMode { kLockstep, kRealtime };
 
 struct RobotConfig {
@@ -33,10 +41,14 @@ struct RobotConfig {
   double safety_radius_m = 0.54;
 };
 
+/// Every algorithm's options are read (and validated) whichever is selected,
+/// so a scenario stays valid when only controller.algorithm is overridden.
 struct ControllerConfig {
   ControllerAlgorithm algorithm = ControllerAlgorithm::kMpc;
-  StateEstimatorOptions estimator;
-  MpcOptions mpc;
+  StateEstimatorOptions estimator;  ///< mpc only
+  MpcOptions mpc;                   ///< mpc and mpc_basic
+  PidOptions pid;
+  LqrOptions lqr;
 };
 
 struct RunConfig {

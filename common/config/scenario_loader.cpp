@@ -1,5 +1,6 @@
 // Reads a scenario YAML into ScenarioConfig. Defaults are the paper's nominal
 // parameters; see README.md "Scenario keys" for every key.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -94,17 +95,33 @@ std::array<double, N> readWeights(const YamlSection& s, const std::string& key,
 
 void readMpc(const YamlSection& s, MpcOptions& mpc) {
   mpc.horizon_slots = static_cast<int>(s.integer("horizon_slots", mpc.horizon_slots, 1, 2000));
-  mpc.interval_slots = static_cast<int>(s.integer("interval_slots", mpc.interval_slots, 1, 2000));
-  if (mpc.horizon_slots % mpc.interval_slots != 0) {
-    throw s.error("interval_slots", "expected a divisor of horizon_slots (" +
-                                        std::to_string(mpc.horizon_slots) + "), got " +
-                                        std::to_string(mpc.interval_slots));
+  // One integer: uniform intervals of that many slots; a list: the intervals.
+  const auto grid = s.integerOrList("interval_slots", 1, 2000);
+  if (grid && grid->size() == 1) {
+    if (mpc.horizon_slots % (*grid)[0] != 0) {
+      throw s.error("interval_slots", "expected a divisor of horizon_slots (" +
+                                          std::to_string(mpc.horizon_slots) + "), got " +
+                                          std::to_string((*grid)[0]));
+    }
+    mpc.interval_slots.assign(mpc.horizon_slots / (*grid)[0], static_cast<int>((*grid)[0]));
+  } else if (grid) {
+    std::int64_t sum = 0;
+    for (std::int64_t m : *grid) sum += m;
+    if (sum != mpc.horizon_slots) {
+      throw s.error("interval_slots", "expected intervals summing to horizon_slots (" +
+                                          std::to_string(mpc.horizon_slots) + "), got a sum of " +
+                                          std::to_string(sum));
+    }
+    mpc.interval_slots.assign(grid->begin(), grid->end());
+  } else {
+    mpc.interval_slots = defaultShootingGrid(mpc.horizon_slots);
   }
   mpc.weights.state = readWeights(s, "state_weights", mpc.weights.state);
   mpc.weights.input = readWeights(s, "input_weights", mpc.weights.input);
   mpc.weights.input_rate = readWeights(s, "input_rate_weights", mpc.weights.input_rate);
   mpc.weights.terminal = readWeights(s, "terminal_weights", mpc.weights.terminal);
   mpc.max_evaluations = static_cast<int>(s.integer("max_evaluations", mpc.max_evaluations, 1, 100000));
+  mpc.relative_tolerance = s.number("relative_tolerance", mpc.relative_tolerance, Range::between(1e-12, 0.1));
   mpc.max_solve_time_ms = s.number("max_solve_time_ms", mpc.max_solve_time_ms, Range::nonNegative());
   mpc.acceptance_tolerance = s.number("acceptance_tolerance", mpc.acceptance_tolerance, Range::positive());
   mpc.obstacle_prune_margin = s.number("obstacle_prune_margin_m", mpc.obstacle_prune_margin,
@@ -205,7 +222,8 @@ ScenarioConfig readScenario(const std::string& file, const std::vector<std::stri
   // safety radius and the body, or a plan could clip an obstacle between nodes.
   double fastest_obstacle = 0.0;
   for (const Obstacle& o : c.obstacles) fastest_obstacle = std::max(fastest_obstacle, o.speed);
-  const double between_nodes = 0.5 * mpc.interval_slots * c.ts_s * (mpc.max_speed + fastest_obstacle);
+  const int longest_interval = *std::max_element(mpc.interval_slots.begin(), mpc.interval_slots.end());
+  const double between_nodes = 0.5 * longest_interval * c.ts_s * (mpc.max_speed + fastest_obstacle);
   if (between_nodes >= c.robot.safety_radius_m - c.robot.radius_m) {
     throw ConfigError(file, "controller.mpc.interval_slots",
                       "expected interval_slots * ts * (max speed + fastest obstacle) / 2 < "

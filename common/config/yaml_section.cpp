@@ -126,6 +126,34 @@ std::int64_t YamlSection::integer(const std::string& key, std::int64_t fallback,
   return v;
 }
 
+std::optional<std::vector<std::int64_t>> YamlSection::integerOrList(const std::string& key,
+                                                                   std::int64_t min,
+                                                                   std::int64_t max) const {
+  const YAML::Node value = child(key);
+  if (!value.IsDefined() || value.IsNull()) return std::nullopt;
+  const std::string expected = "expected an integer or a non-empty list of integers, each in [" +
+                               std::to_string(min) + ", " + std::to_string(max) + "]";
+  std::vector<YAML::Node> items;
+  if (value.IsScalar()) items.push_back(value);
+  if (value.IsSequence()) {
+    for (std::size_t i = 0; i < value.size(); ++i) items.push_back(value[i]);
+  }
+  if (items.empty()) throw error(key, expected + ", got " + describeNode(value));
+  std::vector<std::int64_t> out;
+  for (const YAML::Node& item : items) {
+    long long v = 0;
+    try {
+      if (!item.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
+      v = item.as<long long>();
+    } catch (const YAML::Exception&) {
+      throw error(key, expected + ", got " + describeNode(item));
+    }
+    if (v < min || v > max) throw error(key, expected + ", got " + std::to_string(v));
+    out.push_back(v);
+  }
+  return out;
+}
+
 bool YamlSection::boolean(const std::string& key, bool fallback) const {
   const YAML::Node value = child(key);
   if (!value.IsDefined() || value.IsNull()) return fallback;

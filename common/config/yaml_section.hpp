@@ -56,6 +56,11 @@ class YamlSection {
   std::vector<double> numbers(const std::string& key, const std::vector<double>& fallback,
                               Range range = {}) const;
 
+  /// An integer or a non-empty list of integers, each in [min, max]; empty
+  /// optional when the key is absent. A scalar comes back as a list of one.
+  std::optional<std::vector<std::int64_t>> integerOrList(const std::string& key, std::int64_t min,
+                                                         std::int64_t max) const;
+
   /// A nested mapping (absent -> empty section using defaults).
   YamlSection section(const std::string& key) const;
   /// A list of mappings (absent -> empty).

@@ -46,4 +46,4 @@ controller:
   compensation: paper
   mpc:
     horizon_slots: 100
-    interval_slots: 10
+    interval_slots: [5, 5, 10, 20, 20, 20, 20]   # move blocking: fine near, coarse far

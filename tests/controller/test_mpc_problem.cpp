@@ -16,8 +16,8 @@ MpcProblemData randomProblem(std::mt19937_64& rng, int intervals, int slots) {
   std::uniform_real_distribution<double> pos(-2.0, 2.0), ang(-3.0, 3.0), vel(-1.0, 1.0);
   MpcProblemData data;
   data.ts_s = 0.01;
-  data.interval_slots = slots;
-  data.intervals = intervals;
+  data.interval_slots.assign(intervals, slots);
+  data.interval_slots.back() = slots + 3;  // a non-uniform grid
   data.initial = Pose{pos(rng), pos(rng), ang(rng)};
   data.previous_input = Input{vel(rng), vel(rng)};
   for (int i = 0; i <= intervals; ++i) data.reference_states.push_back({pos(rng), pos(rng), ang(rng)});
