@@ -79,7 +79,10 @@ PredictStatus Ekf::predict(const Input& u) {
   const double ts = options_.ts_s;
   const Eigen::Matrix3d a = unicycleStateJacobian(estimate_, u, ts);
   const Eigen::Matrix<double, 3, 2> b = unicycleInputJacobian(estimate_, ts);
-  covariance_ = a * covariance_ * a.transpose() + b * process_noise_ * b.transpose();
+  Eigen::Matrix2d q = process_noise_;
+  q(0, 0) += std::pow(options_.input_proportional_std[0] * u.v, 2);
+  q(1, 1) += std::pow(options_.input_proportional_std[1] * u.omega, 2);
+  covariance_ = a * covariance_ * a.transpose() + b * q * b.transpose();
   estimate_ = stepUnicycle(estimate_, u, ts);
   estimate_.theta = wrapAngle(estimate_.theta);
   return PredictStatus::kPredicted;

@@ -49,6 +49,13 @@ struct EkfOptions {
   double process_speed_std = 0.005;
   /// sigma_omega of the yaw-rate disturbance assumed in Q, rad/s; >= 0.
   double process_yaw_rate_std = 0.0349;
+  /// Extra input noise proportional to the input itself: the std of d_v
+  /// grows by this fraction of |v|, that of d_omega by this fraction of
+  /// |omega|. The paper's EKF has none (0, 0). Model mismatch in motion (a
+  /// plan other than the believed one applied after a C->A loss, slip) is
+  /// largest at speed; a filter that ignores it leaves the stop overconfident
+  /// and slow to correct its bias at rest.
+  std::array<double, 2> input_proportional_std = {0.0, 0.0};
   /// sigma_r of the range noise assumed in R, metres; must be > 0.
   double range_std = 0.1;
   /// sigma_alpha of the bearing noise assumed in R, radians; must be > 0.

@@ -66,7 +66,7 @@ struct MpcOptions {
   /// full heading weight there makes it align early and park beside the
   /// goal (a unicycle cannot move sideways). Applies only where the
   /// reference is at rest (zero feed-forward); 0 keeps the weights fixed.
-  double heading_relief_distance_m = 0.02;
+  double heading_relief_distance_m = 0.005;
   /// Waypoints around obstacles that block the way to the reference (see detour_guide.hpp).
   DetourGuideOptions detour;
 };

@@ -78,6 +78,10 @@ void readEkf(const YamlSection& s, EkfOptions& ekf) {
                                      Range::positive());
   ekf.range_std = measurement[0];
   ekf.bearing_std = measurement[1];
+  const auto proportional = s.numbers("input_proportional_std",
+                                      {ekf.input_proportional_std[0], ekf.input_proportional_std[1]},
+                                      Range::nonNegative());
+  ekf.input_proportional_std = {proportional[0], proportional[1]};
   ekf.min_bearing_range_m = s.number("min_bearing_range_m", ekf.min_bearing_range_m, Range::nonNegative());
   ekf.min_range_m = s.number("min_range_m", ekf.min_range_m, Range::nonNegative());
   s.finish();
@@ -127,6 +131,8 @@ void readMpc(const YamlSection& s, MpcOptions& mpc) {
   mpc.obstacle_prune_margin = s.number("obstacle_prune_margin_m", mpc.obstacle_prune_margin,
                                        Range::nonNegative());
   mpc.motion_primitives = s.boolean("motion_primitives", mpc.motion_primitives);
+  mpc.heading_relief_distance_m =
+      s.number("heading_relief_distance_m", mpc.heading_relief_distance_m, Range::nonNegative());
   mpc.detour.enabled = s.boolean("detour_guidance", mpc.detour.enabled);
   mpc.detour.margin_m = s.number("detour_margin_m", mpc.detour.margin_m, Range::nonNegative());
   mpc.detour.lead_angle_rad =

@@ -44,6 +44,10 @@ channel:
 controller:
   algorithm: mpc
   compensation: paper
+  ekf:
+    # Not in the paper: input noise grows with |v| and |omega| (10 %), which
+    # keeps the filter honest about model mismatch in motion (README, EKF).
+    input_proportional_std: [0.1, 0.1]
   mpc:
     horizon_slots: 100
     interval_slots: [5, 5, 10, 20, 20, 20, 20]   # move blocking: fine near, coarse far

@@ -35,6 +35,17 @@ channel:
 controller:
   algorithm: mpc
   compensation: paper
+  ekf:
+    # Not in the paper: input noise grows with |v| and |omega| (10 %), which
+    # keeps the filter honest about model mismatch in motion (README, EKF).
+    input_proportional_std: [0.1, 0.1]
   mpc:
     horizon_slots: 100
     interval_slots: [5, 5, 10, 20, 20, 20, 20]   # move blocking: fine near, coarse far
+    # Parking, unlike tracking, must remove centimetre offsets that only a
+    # small turn-drive-turn manoeuvre can fix: stiffer position weights and
+    # lighter input weights make that manoeuvre worth its cost (README, MPC).
+    state_weights: [100, 100, 0.05]
+    terminal_weights: [500, 500, 5]
+    input_weights: [0.05, 0.005]
+    input_rate_weights: [0.05, 0.005]

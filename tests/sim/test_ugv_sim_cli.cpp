@@ -1,0 +1,104 @@
+// ugv_sim as a user runs it: the files it writes, byte-identical reruns, and
+// exit status 2 with a one-line message for a bad configuration.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+const std::string kSim = std::string(UGV_BINARY_DIR) + "/ugv_sim";
+const std::string kScenarios = std::string(UGV_SOURCE_DIR) + "/deploy/scenarios/";
+
+struct Outcome {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+Outcome run(const std::string& args) {
+  Outcome outcome;
+  FILE* pipe = popen((kSim + " " + args + " 2>&1").c_str(), "r");
+  if (!pipe) return outcome;
+  char buffer[4096];
+  while (size_t n = fread(buffer, 1, sizeof buffer, pipe)) outcome.output.append(buffer, n);
+  const int status = pclose(pipe);
+  outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return outcome;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string freshDir(const std::string& name) {
+  const std::string dir = std::string(UGV_BINARY_DIR) + "/cli_test_" + name;
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+TEST(UgvSimCli, RerunWithSameSeedIsByteIdentical) {
+  const std::string a = freshDir("a"), b = freshDir("b");
+  const std::string args = "--config " + kScenarios + "eight.yaml --set duration_s=1.5 --seed 7 --log-level warn";
+  ASSERT_EQ(run(args + " --out " + a).exit_code, 0);
+  ASSERT_EQ(run(args + " --out " + b).exit_code, 0);
+  const std::string first = slurp(a + "/trajectory.csv");
+  EXPECT_EQ(std::count(first.begin(), first.end(), '\n'), 151);  // header + 150 slots
+  EXPECT_EQ(first, slurp(b + "/trajectory.csv"));
+}
+
+TEST(UgvSimCli, WritesMetricsWithTheDocumentedKeys) {
+  const std::string dir = freshDir("metrics");
+  ASSERT_EQ(run("--config " + kScenarios + "circle.yaml --set duration_s=1 --log-level warn --out " + dir).exit_code,
+            0);
+  const YAML::Node m = YAML::LoadFile(dir + "/metrics.yaml");
+  for (const char* key : {"mean_position_error_m", "mean_heading_error_deg", "steady_state_position_error_m",
+                          "steady_state_heading_error_deg"}) {
+    EXPECT_TRUE(m["tracking"][key].IsScalar()) << key;
+  }
+  EXPECT_TRUE(m["safety"]["min_clearance_m"].IsScalar());
+  EXPECT_EQ(m["safety"]["collisions"].as<int>(), 0);
+  EXPECT_TRUE(m["estimation"]["position_rmse_m"].IsScalar());
+  for (const char* key : {"median", "p95", "p99", "max"}) EXPECT_TRUE(m["controller"]["solve_ms"][key].IsScalar());
+  EXPECT_TRUE(m["controller"]["solver_fallbacks"].IsScalar());
+  for (const char* link : {"sensor_to_controller", "controller_to_actuator"}) {
+    EXPECT_EQ(m["channel"][link]["packets"].as<int>(), 100) << link;
+    for (const char* key : {"dropped", "packet_error_rate", "mean_delay_slots"}) {
+      EXPECT_TRUE(m["channel"][link][key].IsScalar()) << link << "." << key;
+    }
+  }
+  EXPECT_TRUE(m["actuator"]["safe_stop_slots"].IsScalar());
+  EXPECT_EQ(m["run"]["slots"].as<int>(), 100);
+  EXPECT_EQ(m["run"]["seed"].as<int>(), 1);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/timing.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/obstacles.csv"));
+}
+
+TEST(UgvSimCli, BadConfigExitsTwoNamingFileAndKey) {
+  const std::string circle = kScenarios + "circle.yaml";
+  struct Case {
+    std::string args, must_mention;
+  } cases[] = {
+      {"--config " + circle + " --set channel.sensor_to_controller.snr_db=loud", "channel.sensor_to_controller.snr_db"},
+      {"--config " + circle + " --set controller.mpc.horizon=5", "controller.mpc.horizon"},
+      {"--config " + circle + " --set noise.range_std_m=-0.1", "noise.range_std_m"},
+      {"--config /no/such/file.yaml", "/no/such/file.yaml"},
+  };
+  for (const Case& c : cases) {
+    const Outcome outcome = run(c.args + " --out " + freshDir("bad"));
+    EXPECT_EQ(outcome.exit_code, 2) << c.args << "\n" << outcome.output;
+    EXPECT_NE(outcome.output.find(c.must_mention), std::string::npos) << outcome.output;
+    EXPECT_EQ(outcome.output.find("terminate"), std::string::npos) << outcome.output;
+    EXPECT_EQ(std::count(outcome.output.begin(), outcome.output.end(), '\n'), 1) << outcome.output;
+  }
+}
+
+}  // namespace
