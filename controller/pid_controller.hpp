@@ -39,12 +39,17 @@ struct PidOptions {
   /// Copies of the command per sequence sent; >= 1. The config sets the MPC
   /// horizon, so every method's actuator buffer reaches as far.
   int sequence_length = 100;
-  /// On e_d (m) -> v (m/s). Tuned on circle/eight (see the run notes of the
-  /// commit that added them): a higher kp_d or ki_d chases the sensor noise.
-  PidGains distance{1.0, 0.2, 0.0};
+  /// On e_d (m) -> v (m/s). The defaults of both loops were tuned by grid
+  /// search on circle and eight, seeds 2-5 (seed 1 is kept for reporting),
+  /// minimising the mean position error. The tuning set both derivative gains
+  /// to 0: on raw readings (0.1 m range, 2 deg bearing noise) even a filtered
+  /// D term adds more noise than damping. The strong integral is what
+  /// supplies the reference's speed in place of a feed-forward.
+  PidGains distance{3.0, 3.0, 0.0};
   /// On alpha (rad) -> omega (rad/s).
-  PidGains heading{3.0, 0.0, 0.1};
-  /// Derivative low-pass time constant of both loops, seconds; >= 0.
+  PidGains heading{3.0, 0.5, 0.0};
+  /// Derivative low-pass time constant of both loops, seconds; >= 0. Only
+  /// matters with a kd > 0.
   double derivative_filter_s = 0.05;
   /// |v| and |omega| limits: the robot's V_max (m/s) and W_max (rad/s).
   double max_speed = 1.0;

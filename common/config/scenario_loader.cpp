@@ -140,11 +140,47 @@ void readMpc(const YamlSection& s, MpcOptions& mpc) {
   s.finish();
 }
 
+constexpr ControllerAlgorithm kAlgorithms[] = {ControllerAlgorithm::kMpc, ControllerAlgorithm::kMpcBasic,
+                                               ControllerAlgorithm::kPid, ControllerAlgorithm::kLqr};
+
+ControllerAlgorithm readAlgorithm(const YamlSection& s) {
+  std::vector<std::string> names;
+  for (ControllerAlgorithm a : kAlgorithms) names.emplace_back(toString(a));
+  const std::string name = s.choice("algorithm", "mpc", names);
+  return *std::find_if(std::begin(kAlgorithms), std::end(kAlgorithms),
+                       [&](ControllerAlgorithm a) { return name == toString(a); });
+}
+
+PidGains readPidGains(const YamlSection& s, const std::string& key, const PidGains& fallback) {
+  const auto g = s.numbers(key, {fallback.kp, fallback.ki, fallback.kd}, Range::nonNegative());
+  return PidGains{g[0], g[1], g[2]};
+}
+
+void readPid(const YamlSection& s, PidOptions& pid) {
+  pid.distance = readPidGains(s, "distance_gains", pid.distance);
+  pid.heading = readPidGains(s, "heading_gains", pid.heading);
+  pid.derivative_filter_s = s.number("derivative_filter_s", pid.derivative_filter_s, Range::between(0.0, 10.0));
+  s.finish();
+}
+
+void readLqr(const YamlSection& s, LqrOptions& lqr) {
+  lqr.horizon_slots = static_cast<int>(s.integer("horizon_slots", lqr.horizon_slots, 1, 2000));
+  lqr.state_weights = readWeights(s, "state_weights", lqr.state_weights);
+  // R must be positive definite for the Riccati recursion.
+  const auto input = s.numbers("input_weights", {lqr.input_weights[0], lqr.input_weights[1]}, Range::positive());
+  lqr.input_weights = {input[0], input[1]};
+  lqr.terminal_weights = readWeights(s, "terminal_weights", lqr.terminal_weights);
+  s.finish();
+}
+
 }  // namespace
 
 const char* toString(ControllerAlgorithm algorithm) {
   switch (algorithm) {
     case ControllerAlgorithm::kMpc: return "mpc";
+    case ControllerAlgorithm::kMpcBasic: return "mpc_basic";
+    case ControllerAlgorithm::kPid: return "pid";
+    case ControllerAlgorithm::kLqr: return "lqr";
   }
   return "?";
 }
@@ -208,7 +244,7 @@ ScenarioConfig readScenario(const std::string& file, const std::vector<std::stri
   channel.finish();
 
   const YamlSection controller = top.section("controller");
-  controller.choice("algorithm", "mpc", {"mpc"});
+  c.controller.algorithm = readAlgorithm(controller);
   StateEstimatorOptions& est = c.controller.estimator;
   est.compensation = *parseCompensationMode(controller.choice("compensation", "paper", {"paper", "none", "replay"}));
   est.ekf.ts_s = c.ts_s;
@@ -221,6 +257,20 @@ ScenarioConfig readScenario(const std::string& file, const std::vector<std::stri
   mpc.ts_s = c.ts_s;
   mpc.safety_radius = c.robot.safety_radius_m;
   readMpc(controller.section("mpc"), mpc);
+  // The baselines share the robot's limits and the MPC's horizon, so every
+  // method sends sequences of the same length within the same bounds.
+  PidOptions& pid = c.controller.pid;
+  pid.ts_s = c.ts_s;
+  pid.sequence_length = mpc.horizon_slots;
+  pid.max_speed = mpc.max_speed;
+  pid.max_yaw_rate = mpc.max_yaw_rate;
+  readPid(controller.section("pid"), pid);
+  LqrOptions& lqr = c.controller.lqr;
+  lqr.ts_s = c.ts_s;
+  lqr.horizon_slots = mpc.horizon_slots;
+  lqr.max_speed = mpc.max_speed;
+  lqr.max_yaw_rate = mpc.max_yaw_rate;
+  readLqr(controller.section("lqr"), lqr);
   controller.finish();
 
   // Between shooting nodes robot and obstacle close in by at most
