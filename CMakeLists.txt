@@ -57,6 +57,21 @@ endif()
 if(UGV_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/idl/CMakeLists.txt)
   add_subdirectory(idl)
   ugv_library(ugv_dds common/dds ugv_idl fastrtps)
+  # Shell of the distributed processes: CLI, peers, start-up, liveness,
+  # packet checks, per-slot parts. The default profile is also looked up in
+  # this source tree.
+  ugv_library(ugv_node common/node ugv_dds ugv_config CLI11::CLI11)
+  target_compile_definitions(ugv_node PRIVATE UGV_REPO_ROOT="${CMAKE_CURRENT_SOURCE_DIR}")
+  # One executable per role, ugv_<role> (target ugv_<role>_app: the library
+  # has the plain name); the mains live in <role>/app/, outside the
+  # algorithm libraries' globs.
+  foreach(role sensor channel controller actuator)
+    add_executable(ugv_${role}_app ${role}/app/ugv_${role}.cpp)
+    set_target_properties(ugv_${role}_app PROPERTIES OUTPUT_NAME ugv_${role})
+    target_link_libraries(ugv_${role}_app PRIVATE ugv_node)
+  endforeach()
+  add_executable(ugv_merge sim/ugv_merge.cpp)
+  target_link_libraries(ugv_merge PRIVATE ugv_simcore ugv_node)
 endif()
 
 if(UGV_BUILD_TESTS)

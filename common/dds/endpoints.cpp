@@ -74,6 +74,11 @@ std::string describe(const char* kind, const std::string& topic, const std::stri
 
 }  // namespace
 
+bool SenderId::sameParticipant(const SenderId& other) const {
+  constexpr std::size_t kPrefixBytes = 12;  // RTPS GuidPrefix_t
+  return std::equal(guid.begin(), guid.begin() + kPrefixBytes, other.guid.begin());
+}
+
 namespace detail {
 
 WriterBase::WriterBase(const DdsParticipant& participant, std::string topic_name,
@@ -138,10 +143,17 @@ ReaderBase::~ReaderBase() {
   participant_->get()->delete_subscriber(subscriber_);
 }
 
-bool ReaderBase::takeSample(void* sample) {
+bool ReaderBase::takeSample(void* sample, SenderId* sender) {
   fdds::SampleInfo info;
   while (reader_->take_next_sample(sample, &info) == ReturnCode::RETCODE_OK) {
-    if (info.valid_data) return true;  // otherwise a lifecycle notice: skip it
+    if (!info.valid_data) continue;  // a lifecycle notice: skip it
+    // Fast DDS sets publication_handle from the writer's GUID.
+    if (sender != nullptr) {
+      const eprosima::fastrtps::rtps::GUID_t guid = eprosima::fastrtps::rtps::iHandle2GUID(info.publication_handle);
+      std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value), sender->guid.begin());
+      std::copy(std::begin(guid.entityId.value), std::end(guid.entityId.value), sender->guid.begin() + 12);
+    }
+    return true;
   }
   return false;
 }

@@ -14,6 +14,7 @@
 // unique_ptr). Calls on one endpoint from several threads are safe.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -58,6 +59,26 @@ struct MatchStatus {
   int wanted = 0;
   std::string missing;
   explicit operator bool() const { return ok; }
+};
+
+/// Who wrote a sample: the DDS writer's GUID, whose first 12 bytes (the GUID
+/// prefix) identify its participant, i.e. the sending process. Lets a
+/// receiver tell the packets of its expected peer from those of anyone else
+/// on the same topic. A plain value.
+struct SenderId {
+  std::array<std::uint8_t, 16> guid{};
+
+  /// True when both writers belong to the same participant.
+  bool sameParticipant(const SenderId& other) const;
+  bool operator==(const SenderId& other) const { return guid == other.guid; }
+  bool operator!=(const SenderId& other) const { return guid != other.guid; }
+};
+
+/// A received sample and its writer.
+template <typename T>
+struct Received {
+  T sample;
+  SenderId sender;
 };
 
 namespace detail {
@@ -108,8 +129,9 @@ class ReaderBase {
   ReaderBase(const DdsParticipant& participant, std::string topic_name,
              fdds::TopicDataType* (*new_type)(), const ReaderOptions& options);
   ~ReaderBase();
-  /// Takes the next sample with valid data into `sample`; false if none.
-  bool takeSample(void* sample);
+  /// Takes the next sample with valid data into `sample` and its writer into
+  /// `sender` (if not null); false if none.
+  bool takeSample(void* sample, SenderId* sender = nullptr);
 
  private:
   std::shared_ptr<detail::ParticipantHandle> participant_;
@@ -157,6 +179,15 @@ class Reader : public detail::ReaderBase {
   std::vector<T> takeAll() {
     std::vector<T> samples;
     for (T sample; takeSample(&sample); sample = T()) samples.push_back(std::move(sample));
+    return samples;
+  }
+
+  /// As takeAll(), with the writer of each sample.
+  std::vector<Received<T>> takeAllWithSenders() {
+    std::vector<Received<T>> samples;
+    for (Received<T> r; takeSample(&r.sample, &r.sender); r = Received<T>()) {
+      samples.push_back(std::move(r));
+    }
     return samples;
   }
 };

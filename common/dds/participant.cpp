@@ -1,5 +1,7 @@
 #include "common/dds/participant.hpp"
 
+#include <algorithm>
+
 #include <fstream>
 #include <iterator>
 #include <regex>
@@ -9,6 +11,8 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "common/dds/endpoints.hpp"
 
 namespace ugv {
 namespace {
@@ -100,5 +104,13 @@ DdsParticipant::DdsParticipant(const ParticipantOptions& options)
     : options_(options),
       handle_(std::make_shared<detail::ParticipantHandle>(createParticipant(options),
                                                           options.domain_id)) {}
+
+SenderId DdsParticipant::id() const {
+  const auto& guid = handle_->get()->guid();
+  SenderId id;
+  std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value), id.guid.begin());
+  std::copy(std::begin(guid.entityId.value), std::end(guid.entityId.value), id.guid.begin() + 12);
+  return id;
+}
 
 }  // namespace ugv

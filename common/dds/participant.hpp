@@ -29,6 +29,8 @@ class Topic;
 
 namespace ugv {
 
+struct SenderId;
+
 /// How to create a DdsParticipant.
 struct ParticipantOptions {
   /// XML profiles file; relative paths are relative to the working
@@ -83,6 +85,9 @@ class DdsParticipant {
 
   int domainId() const { return handle_->domainId(); }
   const ParticipantOptions& options() const { return options_; }
+  /// This participant's GUID as a SenderId: SenderId::sameParticipant() with
+  /// it tells whether a sample was written by this participant.
+  SenderId id() const;
 
   /// For Writer/Reader: shared ownership of the Fast DDS participant.
   const std::shared_ptr<detail::ParticipantHandle>& handle() const { return handle_; }

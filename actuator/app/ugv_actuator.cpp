@@ -1,0 +1,70 @@
+// ugv_actuator: the actuator end of a distributed run. Each slot k it waits
+// for the channel's ControlFrame of slot k, offers every sequence in it to
+// ActuatorLogic (as ugv_sim), actuates and publishes the AppliedInputPacket of
+// slot k to the plant. Writes actuator.csv. Options and exit statuses:
+// common/node/node.hpp, node_error.hpp; --help.
+#include "actuator/actuator_logic.hpp"
+#include "common/dds/converters.hpp"
+#include "common/node/csv_part.hpp"
+#include "common/node/inbox.hpp"
+#include "common/node/run_parts.hpp"
+
+namespace ugv {
+namespace {
+
+ugv_msgs::AppliedInputPacket appliedPacket(const ActuationResult& result, const ugv_msgs::PacketHeader& header) {
+  ugv_msgs::AppliedInputPacket packet;
+  packet.header(header);
+  packet.v(result.input.v);
+  packet.omega(result.input.omega);
+  packet.sequence_age(result.sequence_age ? static_cast<std::int32_t>(*result.sequence_age) : -1);
+  packet.buffer_exhausted(result.buffer_exhausted);
+  return packet;
+}
+
+void runActuator(Node& node) {
+  const ScenarioConfig& c = node.config();
+  ActuatorLogic actuator(c.actuator);
+  Writer<ugv_msgs::AppliedInputPacket> out(node.participant());
+  PacketStamper stamper(node.runId());
+  Inbox<ugv_msgs::ControlFrame> frames(node, Duty::kC2aLink, [&node](auto& frame, Slot k, const InnerReport& report) {
+    return sanitizeFrame(frame, k, node.limits(), report);
+  });
+  PartWriter<ActuatorPart> part(node.outDir());
+
+  node.start({&out}, {&frames.reader()});
+  for (Slot k = 0; k < c.totalSlots(); ++k) {
+    node.beginSlot(k);
+    const SlotInput<ugv_msgs::ControlFrame> input = frames.await(k);
+    ActuatorPart row;
+    row.slot = k;
+    if (input.packet) {
+      for (const ugv_msgs::DelayedControlPacket& delayed : input.packet->packets()) {
+        actuator.offer(fromMsg(delayed.packet()), k);
+      }
+      row.sequences_delivered = static_cast<int>(input.packet->packets().size());
+    }
+    const ActuationResult result = actuator.actuate(k);
+    if (!out.write(appliedPacket(result, stamper.next(k)))) {
+      throw std::runtime_error("could not publish the applied input of slot " + std::to_string(k));
+    }
+    row.applied = result.input;
+    row.control_age = result.sequence_age;
+    row.buffer_exhausted = result.buffer_exhausted;
+    part.write(row);
+    node.setCounter("invalid_sequences", actuator.invalidSequences());
+    node.setCounter("stale_sequences", actuator.receiver().stale());
+    node.setCounter("duplicate_sequences", actuator.receiver().duplicates());
+    node.endSlot(k);
+  }
+  node.finish({&out});
+}
+
+}  // namespace
+}  // namespace ugv
+
+int main(int argc, char** argv) {
+  return ugv::nodeMain(argc, argv,
+                       {"Actuator of a distributed UGV run (lock-step)", {},
+                        [] { return *ugv::knownRole("actuator"); }, ugv::runActuator});
+}

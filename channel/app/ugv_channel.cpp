@@ -1,0 +1,118 @@
+// ugv_channel: the wireless links of a distributed run, both by default or
+// one with --link s2c|c2a (then two channel processes make a run). Each slot
+// k a link waits for its producer's packet of slot k, gives it a fate with
+// ChannelLink (same link names "s2c"/"c2a" and seed as ugv_sim, so the same
+// fates), and publishes the frame of everything due at k, possibly empty.
+// Packets are forwarded as received, headers included. Writes
+// channel_s2c.csv / channel_c2a.csv. Options and exit statuses:
+// common/node/node.hpp, node_error.hpp; --help.
+#include <optional>
+#include <type_traits>
+#include <utility>
+
+#include "channel/channel_link.hpp"
+#include "common/node/csv_part.hpp"
+#include "common/node/inbox.hpp"
+#include "common/node/run_parts.hpp"
+
+namespace ugv {
+namespace {
+
+/// One link: Packet in from `producer`, Frame out, one Part row per slot.
+template <typename Packet, typename Frame, typename Part>
+class LinkRelay {
+ public:
+  LinkRelay(Node& node, const LinkOptions& options, const char* link_name, Duty producer)
+      : node_(node),
+        link_(options, node.config().seed, link_name),
+        inbox_(node, producer, [&node](auto& packet, Slot, const InnerReport&) { return checkContent(packet, node.limits()); }),
+        out_(node.participant()),
+        stamper_(node.runId()),
+        part_(node.outDir()) {}
+
+  const Reader<Packet>& reader() const { return inbox_.reader(); }
+  const Writer<Frame>& writer() const { return out_; }
+
+  void relay(Slot k) {
+    SlotInput<Packet> input = inbox_.await(k);
+    Part row;
+    row.slot = k;
+    if (input.packet) {
+      const PacketFate fate = link_.send(std::move(*input.packet), k);
+      row.dropped = fate.dropped;
+      row.delay_slots = fate.delay_slots;
+    } else {
+      row.dropped = row.rejected = true;  // refused: never enters the link
+    }
+    using Delayed = typename std::decay_t<decltype(std::declval<Frame&>().packets())>::value_type;
+    Frame frame;
+    frame.header(stamper_.next(k));
+    for (Packet& packet : link_.deliver(k)) {
+      Delayed delayed;
+      delayed.delay_ms(static_cast<double>(k - packet.header().generation_slot()) * node_.config().ts_s * 1e3);
+      delayed.packet(std::move(packet));
+      frame.packets().push_back(std::move(delayed));
+    }
+    if (frame.packets().size() > ugv_msgs::MAX_FRAME_PACKETS) {
+      throw std::length_error("more packets due at slot " + std::to_string(k) + " than a frame holds");
+    }
+    if (!out_.write(frame)) {
+      throw std::runtime_error("could not publish the frame of slot " + std::to_string(k) + " on " +
+                               out_.topicName());
+    }
+    row.delivered = static_cast<int>(frame.packets().size());
+    part_.write(row);
+  }
+
+ private:
+  Node& node_;
+  ChannelLink<Packet> link_;
+  Inbox<Packet> inbox_;
+  Writer<Frame> out_;
+  PacketStamper stamper_;
+  PartWriter<Part> part_;
+};
+
+using S2cRelay = LinkRelay<ugv_msgs::SensorPacket, ugv_msgs::SensorFrame, S2cPart>;
+using C2aRelay = LinkRelay<ugv_msgs::ControlPacket, ugv_msgs::ControlFrame, C2aPart>;
+
+void runChannel(Node& node, const std::string& link) {
+  const ScenarioConfig& c = node.config();
+  std::optional<S2cRelay> s2c;
+  std::optional<C2aRelay> c2a;
+  std::vector<const detail::WriterBase*> writers;
+  std::vector<const detail::ReaderBase*> readers;
+  if (link != "c2a") {
+    s2c.emplace(node, c.sensor_to_controller, "s2c", Duty::kSensor);
+    writers.push_back(&s2c->writer());
+    readers.push_back(&s2c->reader());
+  }
+  if (link != "s2c") {
+    c2a.emplace(node, c.controller_to_actuator, "c2a", Duty::kController);
+    writers.push_back(&c2a->writer());
+    readers.push_back(&c2a->reader());
+  }
+  node.start(writers, readers);
+  for (Slot k = 0; k < c.totalSlots(); ++k) {
+    node.beginSlot(k);
+    if (s2c) s2c->relay(k);  // the ring's order: S->C at k, then C->A at k
+    if (c2a) c2a->relay(k);
+    node.endSlot(k);
+  }
+  node.finish(writers);
+}
+
+}  // namespace
+}  // namespace ugv
+
+int main(int argc, char** argv) {
+  std::string link;
+  return ugv::nodeMain(
+      argc, argv,
+      {"Channel emulator of a distributed UGV run (lock-step): the S->C and C->A links",
+       [&link](CLI::App& app) {
+         app.add_option("--link", link, "Serve only this link (default: both)")->check(CLI::IsMember({"s2c", "c2a"}));
+       },
+       [&link] { return *ugv::knownRole(link.empty() ? "channel" : "channel-" + link); },
+       [&link](ugv::Node& node) { ugv::runChannel(node, link); }});
+}

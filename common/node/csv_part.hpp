@@ -1,0 +1,134 @@
+// The per-slot CSV files ("parts") each distributed process writes to its
+// --out folder, one row per finished slot, and ugv_merge joins by slot.
+//
+// A part is a struct with a static `kFile` name and a static
+// `fields(self, f)` that calls f(column_name, member) once per column, in
+// order; that single list defines the header, the writing and the parsing
+// (see run_parts.hpp). Values are written so that they parse back exactly:
+// doubles in shortest round-trip form, bools as 0/1, absent optionals empty.
+//
+// Rows are written with one write and flushed to the OS one by one, so a
+// process that is killed leaves every finished row and at most one partial
+// last line, which readPart() ignores.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace ugv {
+
+namespace csv {
+
+std::string format(double value);
+std::string format(std::int64_t value);
+std::string format(int value);
+std::string format(bool value);
+/// Throws std::invalid_argument if `value` contains a comma or a line break.
+std::string format(const std::string& value);
+template <typename T>
+std::string format(const std::optional<T>& value) {
+  return value ? format(*value) : std::string();
+}
+
+/// Each throws std::invalid_argument unless all of `text` is a value.
+void parse(const std::string& text, double& value);
+void parse(const std::string& text, std::int64_t& value);
+void parse(const std::string& text, int& value);
+void parse(const std::string& text, bool& value);
+void parse(const std::string& text, std::string& value);
+template <typename T>
+void parse(const std::string& text, std::optional<T>& value) {
+  value.reset();
+  if (text.empty()) return;
+  T v{};
+  parse(text, v);
+  value = v;
+}
+
+}  // namespace csv
+
+/// Writes one CSV file: the header at construction, then flushed rows.
+/// Movable, not copyable.
+class CsvWriter {
+ public:
+  /// Creates (truncates) `path`; throws std::runtime_error naming it on failure.
+  CsvWriter(const std::string& path, const std::vector<std::string>& columns);
+  /// Appends one row and flushes it; throws std::runtime_error on failure.
+  void writeRow(const std::vector<std::string>& fields);
+
+ private:
+  struct FileCloser {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+  };
+  std::string path_;
+  std::unique_ptr<std::FILE, FileCloser> file_;
+};
+
+/// A CSV file as read back: complete lines only.
+struct CsvTable {
+  std::vector<std::string> columns;
+  std::vector<std::vector<std::string>> rows;
+  bool truncated = false;  ///< the file ended in a partial line, ignored
+};
+
+/// Reads `path`; throws std::runtime_error if it cannot be read or is empty.
+CsvTable readCsv(const std::string& path);
+
+template <typename Part>
+std::vector<std::string> partColumns() {
+  std::vector<std::string> columns;
+  Part part;
+  Part::fields(part, [&](const char* name, const auto&) { columns.emplace_back(name); });
+  return columns;
+}
+
+/// Writes the rows of one part into `directory`/Part::kFile.
+template <typename Part>
+class PartWriter {
+ public:
+  explicit PartWriter(const std::string& directory)
+      : writer_(directory + "/" + Part::kFile, partColumns<Part>()) {}
+
+  void write(const Part& part) {
+    std::vector<std::string> fields;
+    Part::fields(part, [&](const char*, const auto& value) { fields.push_back(csv::format(value)); });
+    writer_.writeRow(fields);
+  }
+
+ private:
+  CsvWriter writer_;
+};
+
+/// The rows of `directory`/Part::kFile, in file order. Throws
+/// std::runtime_error naming the file and line on a header mismatch or a
+/// malformed complete line.
+template <typename Part>
+std::vector<Part> readPart(const std::string& directory, bool* truncated = nullptr) {
+  const std::string path = directory + "/" + Part::kFile;
+  const CsvTable table = readCsv(path);
+  if (table.columns != partColumns<Part>()) throw std::runtime_error(path + ": unexpected header");
+  std::vector<Part> parts;
+  for (std::size_t line = 0; line < table.rows.size(); ++line) {
+    const std::vector<std::string>& row = table.rows[line];
+    if (row.size() != table.columns.size()) {
+      throw std::runtime_error(path + ":" + std::to_string(line + 2) + ": wrong number of fields");
+    }
+    Part part;
+    std::size_t i = 0;
+    try {
+      Part::fields(part, [&](const char*, auto& value) { csv::parse(row[i++], value); });
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(path + ":" + std::to_string(line + 2) + ": " + e.what());
+    }
+    parts.push_back(part);
+  }
+  if (truncated != nullptr) *truncated = table.truncated;
+  return parts;
+}
+
+}  // namespace ugv

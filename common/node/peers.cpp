@@ -1,0 +1,177 @@
+#include "common/node/peers.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+
+namespace ugv {
+
+namespace {
+
+constexpr Duty kAllDuties[] = {Duty::kSensor, Duty::kS2cLink, Duty::kController, Duty::kC2aLink,
+                               Duty::kActuator};
+
+bool covers(const Role& role, Duty duty) {
+  return std::find(role.duties.begin(), role.duties.end(), duty) != role.duties.end();
+}
+
+}  // namespace
+
+const char* toString(Duty duty) {
+  switch (duty) {
+    case Duty::kSensor: return "sensor";
+    case Duty::kS2cLink: return "channel (s2c link)";
+    case Duty::kController: return "controller";
+    case Duty::kC2aLink: return "channel (c2a link)";
+    case Duty::kActuator: return "actuator";
+  }
+  return "unknown";
+}
+
+std::optional<Role> knownRole(const std::string& name) {
+  static const Role roles[] = {{"sensor", {Duty::kSensor}},
+                               {"channel", {Duty::kS2cLink, Duty::kC2aLink}},
+                               {"channel-s2c", {Duty::kS2cLink}},
+                               {"channel-c2a", {Duty::kC2aLink}},
+                               {"controller", {Duty::kController}},
+                               {"actuator", {Duty::kActuator}}};
+  for (const Role& role : roles) {
+    if (role.name == name) return role;
+  }
+  return std::nullopt;
+}
+
+PeerSet::PeerSet(const DdsParticipant& participant, Role self, std::uint64_t run_id, RejectionLog& rejections)
+    : self_(std::move(self)),
+      own_id_(participant.id()),
+      run_id_(run_id),
+      rejections_(rejections),
+      writer_(participant),
+      reader_(participant),
+      stamper_(run_id) {
+  publish();
+  heartbeat_ = std::thread([this] { heartbeatLoop(); });
+}
+
+PeerSet::~PeerSet() {
+  {
+    const std::lock_guard<std::mutex> lock(stop_mutex_);
+    stopping_ = true;
+  }
+  stop_cv_.notify_all();
+  heartbeat_.join();
+}
+
+void PeerSet::publish() {
+  const std::lock_guard<std::mutex> lock(publish_mutex_);
+  ugv_msgs::PeerStatus status;
+  status.header(stamper_.next(slot_));
+  status.role(self_.name);
+  status.state(state_);
+  status.start_epoch_ns(0);  // lock-step: slots are not tied to a clock
+  if (!writer_.write(status)) spdlog::warn("could not publish this process's status in time");
+}
+
+void PeerSet::heartbeatLoop() {
+  std::unique_lock<std::mutex> lock(stop_mutex_);
+  while (!stop_cv_.wait_for(lock, kHeartbeatPeriod, [this] { return stopping_; })) {
+    lock.unlock();
+    publish();
+    lock.lock();
+  }
+}
+
+void PeerSet::announce(ugv_msgs::PeerState state) {
+  {
+    const std::lock_guard<std::mutex> lock(publish_mutex_);
+    state_ = state;
+  }
+  publish();
+  if (state == ugv_msgs::DONE && !writer_.waitForAcknowledgments(std::chrono::seconds(1))) {
+    spdlog::debug("not every peer acknowledged the DONE status");
+  }
+}
+
+void PeerSet::poll() {
+  for (const Received<ugv_msgs::PeerStatus>& status : reader_.takeAllWithSenders()) accept(status);
+}
+
+void PeerSet::accept(const Received<ugv_msgs::PeerStatus>& received) {
+  const ugv_msgs::PeerStatus& status = received.sample;
+  if (received.sender.sameParticipant(own_id_)) return;
+  const std::string& topic = reader_.topicName();
+  const std::string role_name = status.role().to_string();
+  if (status.header().run_id() != run_id_) {
+    rejections_.reject(topic, {Rejection::kWrongRun, "status of a '" + role_name + "' of another run"});
+    return;
+  }
+  const std::optional<Role> role = knownRole(role_name);
+  if (!role) {
+    spdlog::debug("ignoring the status of a participant with role '{}'", role_name);
+    return;
+  }
+  auto peer = std::find_if(peers_.begin(), peers_.end(),
+                           [&](const Peer& p) { return p.sender.sameParticipant(received.sender); });
+  if (peer == peers_.end()) {
+    for (Duty duty : role->duties) {
+      if (covers(self_, duty) || bound_.count(duty) != 0) {
+        rejections_.reject(topic, {Rejection::kForeignSender, "a second participant claims to be the " +
+                                                                  std::string(toString(duty))});
+        return;
+      }
+    }
+    peers_.push_back(Peer{role_name, received.sender, HeaderValidator(run_id_), ugv_msgs::STARTING, Clock::now()});
+    for (Duty duty : role->duties) bound_[duty] = peers_.size() - 1;
+    spdlog::info("found the {}", role_name);
+    peer = std::prev(peers_.end());
+  } else if (peer->role != role_name) {
+    rejections_.reject(topic, {Rejection::kForeignSender, "the " + peer->role + " now claims to be a " +
+                                                              role_name});
+    return;
+  }
+  if (peer->validator.check(status.header()) != HeaderVerdict::kOk) {
+    rejections_.reject(topic, {Rejection::kReplay, "status of the " + peer->role + " with sequence number " +
+                                                       std::to_string(status.header().sequence_number())});
+    return;
+  }
+  peer->state = status.state();
+  peer->last_heard = Clock::now();
+}
+
+const PeerSet::Peer* PeerSet::peerFor(Duty duty) const {
+  const auto it = bound_.find(duty);
+  return it == bound_.end() ? nullptr : &peers_[it->second];
+}
+
+std::vector<std::string> PeerSet::notReady() const {
+  std::vector<std::string> missing;
+  for (Duty duty : kAllDuties) {
+    if (covers(self_, duty)) continue;
+    const Peer* peer = peerFor(duty);
+    if (peer == nullptr) {
+      missing.push_back(std::string(toString(duty)) + " (no status heard)");
+    } else if (peer->state == ugv_msgs::STARTING) {
+      missing.push_back(std::string(toString(duty)) + " (" + peer->role +
+                        " started, its endpoints are not all matched yet)");
+    }
+  }
+  return missing;
+}
+
+std::optional<std::string> PeerSet::lostPeer() const {
+  const auto now = Clock::now();
+  for (const Peer& peer : peers_) {
+    const auto silence = std::chrono::duration<double>(now - peer.last_heard).count();
+    if (peer.state != ugv_msgs::DONE && now - peer.last_heard > kSilenceLimit) {
+      return fmt::format("{} (silent for {:.1f} s)", peer.role, silence);
+    }
+  }
+  return std::nullopt;
+}
+
+bool PeerSet::isFrom(Duty duty, const SenderId& sender) const {
+  const Peer* peer = peerFor(duty);
+  return peer != nullptr && peer->sender.sameParticipant(sender);
+}
+
+}  // namespace ugv

@@ -1,0 +1,203 @@
+// ugv_merge: joins the per-slot parts a distributed run left in one folder
+// (sensor.csv, controller.csv, channel_s2c.csv, channel_c2a.csv,
+// actuator.csv; see common/node/run_parts.hpp) by slot into the outputs of
+// ugv_sim, written by the same code (TrajectoryRow, RunOutputs,
+// computeMetrics): trajectory.csv, timing.csv, obstacles.csv, metrics.yaml.
+// metrics.yaml gets a `dds:` section from the processes' <role>.stats.yaml.
+//
+// Give the scenario exactly as the run got it (--config, --set, --seed):
+// its run id must match the one the processes recorded. A run that ended
+// early is merged up to the last slot every part finished (dds.complete
+// false).
+// Exit status: 0 merged, 1 runtime failure (missing or malformed part),
+// 2 configuration error (including a run id mismatch).
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "common/config/config_error.hpp"
+#include "common/node/csv_part.hpp"
+#include "common/node/node_options.hpp"
+#include "common/node/node_stats.hpp"
+#include "common/node/run_parts.hpp"
+#include "sim/core/metrics.hpp"
+#include "sim/core/run_outputs.hpp"
+
+namespace ugv {
+namespace {
+
+struct Parts {
+  std::vector<SensorPart> sensor;
+  std::vector<ControllerPart> controller;
+  std::vector<S2cPart> s2c;
+  std::vector<C2aPart> c2a;
+  std::vector<ActuatorPart> actuator;
+  bool truncated = false;  ///< some part ended in a partial line
+
+  std::size_t commonSlots() const {
+    return std::min({sensor.size(), controller.size(), s2c.size(), c2a.size(), actuator.size()});
+  }
+};
+
+template <typename Part>
+std::vector<Part> read(const std::string& dir, bool& truncated) {
+  bool part_truncated = false;
+  std::vector<Part> parts = readPart<Part>(dir, &part_truncated);
+  truncated |= part_truncated;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (parts[i].slot != static_cast<Slot>(i)) {
+      throw std::runtime_error(dir + "/" + Part::kFile + ": row " + std::to_string(i + 1) + " is slot " +
+                               std::to_string(parts[i].slot));
+    }
+  }
+  return parts;
+}
+
+Parts readParts(const std::string& dir) {
+  Parts p;
+  p.sensor = read<SensorPart>(dir, p.truncated);
+  p.controller = read<ControllerPart>(dir, p.truncated);
+  p.s2c = read<S2cPart>(dir, p.truncated);
+  p.c2a = read<C2aPart>(dir, p.truncated);
+  p.actuator = read<ActuatorPart>(dir, p.truncated);
+  return p;
+}
+
+TrajectoryRow rowAt(const Parts& p, std::size_t i) {
+  const SensorPart& s = p.sensor[i];
+  const ControllerPart& c = p.controller[i];
+  TrajectoryRow row;
+  row.slot = s.slot;
+  row.time_s = s.time_s;
+  row.truth = s.truth;
+  row.reference = s.reference;
+  row.estimate = c.estimate;
+  if (c.meas_slot) {
+    if (!c.meas_range || !c.meas_bearing) throw std::runtime_error("controller.csv: partial measurement at slot " + std::to_string(i));
+    SensorReading measurement;
+    measurement.generation_slot = *c.meas_slot;
+    measurement.measurement = RangeBearing{*c.meas_range, *c.meas_bearing};
+    row.measurement = measurement;
+  }
+  row.sensor_age = c.sensor_age;
+  row.controller_status = c.status;
+  row.controller_status_name = c.status_name;
+  row.controller_iterations = c.iterations;
+  row.controller_fallback = c.fallback;
+  row.s2c_dropped = p.s2c[i].dropped;
+  row.s2c_delay = p.s2c[i].delay_slots;
+  row.c2a_dropped = p.c2a[i].dropped;
+  row.c2a_delay = p.c2a[i].delay_slots;
+  row.applied = p.actuator[i].applied;
+  row.control_age = p.actuator[i].control_age;
+  row.buffer_exhausted = p.actuator[i].buffer_exhausted;
+  return row;
+}
+
+std::vector<NodeStats> readAllStats(const std::string& dir) {
+  std::vector<std::string> paths;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() > 11 && name.compare(name.size() - 11, 11, ".stats.yaml") == 0) paths.push_back(entry.path().string());
+  }
+  std::sort(paths.begin(), paths.end());
+  std::vector<NodeStats> stats;
+  for (const std::string& path : paths) stats.push_back(readNodeStats(path));
+  return stats;
+}
+
+std::string ddsSection(const std::vector<NodeStats>& stats, const std::string& run_id, bool complete,
+                       std::size_t slots) {
+  long rejected = 0;
+  for (const NodeStats& s : stats) rejected += totalRejected(s);
+  YAML::Emitter out;
+  out << YAML::BeginMap << YAML::Key << "dds" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "run_id" << YAML::Value << YAML::DoubleQuoted << run_id;
+  out << YAML::Key << "complete" << YAML::Value << complete;
+  out << YAML::Key << "slots_merged" << YAML::Value << slots;
+  out << YAML::Key << "rejected_packets" << YAML::Value << rejected;
+  out << YAML::Key << "processes" << YAML::Value << YAML::BeginMap;
+  for (const NodeStats& s : stats) {
+    out << YAML::Key << s.role << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "exit_code" << YAML::Value << s.exit_code;
+    out << YAML::Key << "outcome" << YAML::Value << YAML::DoubleQuoted << s.outcome;
+    out << YAML::Key << "slots" << YAML::Value << s.slots;
+    out << YAML::Key << "rejected_packets" << YAML::Value << totalRejected(s);
+    out << YAML::Key << "rejected" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    for (const auto& [topic, reasons] : s.rejected) {
+      out << YAML::Key << topic << YAML::Value << YAML::BeginMap;
+      for (const auto& [reason, count] : reasons) out << YAML::Key << reason << YAML::Value << count;
+      out << YAML::EndMap;
+    }
+    out << YAML::EndMap;
+    out << YAML::Key << "counters" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    for (const auto& [name, count] : s.counters) out << YAML::Key << name << YAML::Value << count;
+    out << YAML::EndMap << YAML::EndMap;
+  }
+  out << YAML::EndMap << YAML::EndMap << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+int merge(const ScenarioArgs& args, const std::string& run_dir) {
+  ScenarioConfig config;
+  std::string run_id;
+  try {
+    config = loadScenario(args);
+    run_id = runIdText(scenarioRunId(args, config.seed));
+  } catch (const ConfigError& e) {
+    spdlog::error("config error: {}", e.what());
+    return kConfigErrorExitCode;
+  }
+  const Parts parts = readParts(run_dir);
+  const std::vector<NodeStats> stats = readAllStats(run_dir);
+  for (const NodeStats& s : stats) {
+    if (s.run_id != run_id) {
+      spdlog::error("{}/{} is of run {}, but this scenario (with these --set and --seed) is run {}", run_dir,
+                    statsFileName(s.role), s.run_id, run_id);
+      return kConfigErrorExitCode;
+    }
+  }
+  const std::size_t slots = parts.commonSlots();
+  const bool complete = slots == static_cast<std::size_t>(config.totalSlots()) && !parts.truncated;
+  RunOutputs outputs(run_dir, config);
+  std::vector<TrajectoryRow> rows;
+  std::vector<double> compute_ms;
+  for (std::size_t i = 0; i < slots; ++i) {
+    rows.push_back(rowAt(parts, i));
+    compute_ms.push_back(parts.controller[i].compute_ms);
+    outputs.append(rows.back(), compute_ms.back());
+  }
+  const RunMetrics metrics = computeMetrics(rows, compute_ms, config);
+  outputs.writeMetrics(metricsYaml(metrics, config) + ddsSection(stats, run_id, complete, slots));
+  if (!complete) spdlog::warn("incomplete run: merged {} of {} slots", slots, config.totalSlots());
+  spdlog::info("merged {} slots of run {} in {}: mean position error {:.4f} m, collisions {}", slots, run_id,
+               run_dir, metrics.mean_position_error_m, metrics.collisions);
+  return 0;
+}
+
+}  // namespace
+}  // namespace ugv
+
+int main(int argc, char** argv) {
+  CLI::App app{"Merges the per-process parts of a distributed UGV run into trajectory.csv, timing.csv, "
+               "obstacles.csv and metrics.yaml"};
+  ugv::ScenarioArgs args;
+  std::string run_dir, log_level = "info";
+  ugv::addScenarioOptions(app, args);
+  app.add_option("--run", run_dir, "Folder holding the run's parts; the outputs are written there")->required();
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_level(spdlog::level::from_str(log_level));
+  try {
+    return ugv::merge(args, run_dir);
+  } catch (const std::exception& e) {
+    spdlog::error("merge failed: {}", e.what());
+    return 1;
+  }
+}
