@@ -62,10 +62,12 @@ Pose DetourGuide::guide(const Pose& robot, const Pose& target, const std::vector
   };
   int side;
   const auto remembered = side_.find(d.id);
-  if (remembered != side_.end()) {
+  if (remembered != side_.end() && used_this_slot_.count(d.id)) {
+    side = remembered->second;  // decided for this slot by an earlier (farther) node
+  } else if (remembered != side_.end()) {
     side = remembered->second;
     const double kept = arc[side > 0 ? 1 : 0], other = arc[side > 0 ? 0 : 1];
-    if (other < (1.0 - options_.switch_hysteresis) * kept) side = -side;
+    if (other < kept - options_.switch_hysteresis_rad) side = -side;
   } else if (std::abs(arc[0] - arc[1]) > options_.tie_band_rad) {
     side = arc[1] < arc[0] ? +1 : -1;
   } else {

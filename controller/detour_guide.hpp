@@ -14,7 +14,9 @@
 // The side (clockwise or counter-clockwise) is the one with the shorter way
 // round; on a tie, the one closer to the robot's heading. Once chosen for an
 // obstacle it is kept while that obstacle blocks, so the plan does not flip
-// between sides from one slot to the next.
+// between sides from one slot to the next. Within a slot the side is settled
+// by the first query for that obstacle; callers should ask for the farthest
+// node first, since its target says best where the way leads.
 //
 // Owns the remembered sides; copyable.
 #pragma once
@@ -32,9 +34,11 @@ struct DetourGuideOptions {
   /// Waypoint circle radius beyond the inflated disc, metres.
   double margin_m = 0.08;
   /// How far ahead around the disc the waypoint leads, radians.
-  double lead_angle_rad = 0.6;
-  /// A side is switched only if the other way is this much shorter (fraction).
-  double switch_hysteresis = 0.25;
+  double lead_angle_rad = 1.0471975511965976;  // 60 deg
+  /// A side is switched only if the other way round is shorter by this
+  /// much (radians of arc): a target inside or just behind the disc moves
+  /// from one side of the robot's line to the other many times.
+  double switch_hysteresis_rad = 1.5;
   /// Ways round that differ by less than this (radians of arc) count as a tie.
   double tie_band_rad = 0.2;
 };
@@ -61,7 +65,7 @@ class DetourGuide {
  private:
   DetourGuideOptions options_;
   std::map<std::int32_t, int> side_;          ///< obstacle id -> +1 ccw, -1 cw
-  std::map<std::int32_t, bool> used_this_slot_;
+  std::map<std::int32_t, bool> used_this_slot_;  ///< obstacles whose side is settled this slot
 };
 
 }  // namespace ugv

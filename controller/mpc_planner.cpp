@@ -73,7 +73,7 @@ MpcProblemData MpcPlanner::buildProblem(Slot k, const Pose& estimate,
     if (i < intervals) data.reference_inputs.push_back(reference_.inputAt(t));
   }
 
-  for (int i = 0; i <= intervals; ++i) {
+  for (int i = intervals; i >= 0; --i) {  // farthest first: it picks the side
     std::vector<GuideDisc> discs;
     for (const Obstacle& o : obstacles_now) {
       const Obstacle predicted = predictObstacle(o, node_offsets_[i] * ts);
@@ -145,8 +145,10 @@ void relieveHeadingWeights(MpcProblemData& data, const std::vector<double>& z, d
 
 MpcPlan MpcPlanner::plan(Slot k, const Pose& estimate, const std::vector<Obstacle>& obstacles_now) {
   MpcProblemData data = buildProblem(k, estimate, obstacles_now);
-  const WarmStartOptions warm{options_.motion_primitives, 1e5, options_.max_speed,
-                              options_.max_yaw_rate};
+  WarmStartOptions warm;
+  warm.motion_primitives = options_.motion_primitives;
+  warm.max_speed = options_.max_speed;
+  warm.max_yaw_rate = options_.max_yaw_rate;
   std::vector<double> z0 = bestWarmStart(MpcProblem(data), shiftedIntervalInputs(), warm);
   relieveHeadingWeights(data, z0, options_.heading_relief_distance_m);
   const MpcProblem problem(std::move(data));

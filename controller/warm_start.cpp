@@ -71,9 +71,10 @@ std::vector<double> bestWarmStart(const MpcProblem& problem,
   const auto candidates = warmStartCandidates(problem.data(), shifted_plan, options);
   std::vector<double> best = problem.rollout(candidates.front());  // kept if every score is NaN
   double best_score = std::numeric_limits<double>::infinity();
-  for (const auto& inputs : candidates) {
-    std::vector<double> z = problem.rollout(inputs);
-    const double score = scoreRollout(problem, z, options);
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    std::vector<double> z = problem.rollout(candidates[c]);
+    const bool shifted = c == 0 && !shifted_plan.empty();
+    const double score = scoreRollout(problem, z, options) * (shifted ? 1.0 - options.shifted_plan_preference : 1.0);
     if (score < best_score) {
       best_score = score;
       best = std::move(z);

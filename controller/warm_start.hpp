@@ -25,6 +25,10 @@ struct WarmStartOptions {
   bool motion_primitives = true;
   /// Penalty per squared metre of obstacle penetration when scoring.
   double penetration_penalty = 1e5;
+  /// Another candidate replaces the shifted plan only if it scores this
+  /// fraction better: near a symmetric obstacle, ways round either side
+  /// score alike, and switching sides every slot leaves the robot dithering.
+  double shifted_plan_preference = 0.2;
   double max_speed = 1.0;
   double max_yaw_rate = 2.443460952792061;
 };
@@ -39,7 +43,8 @@ std::vector<std::vector<Input>> warmStartCandidates(const MpcProblemData& data,
 double scoreRollout(const MpcProblem& problem, const std::vector<double>& z,
                     const WarmStartOptions& options);
 
-/// The rollout of the best-scoring candidate (first one wins ties).
+/// The rollout of the best-scoring candidate (first one wins ties; the
+/// shifted plan, when given, is favoured by shifted_plan_preference).
 std::vector<double> bestWarmStart(const MpcProblem& problem,
                                   const std::vector<Input>& shifted_plan,
                                   const WarmStartOptions& options);

@@ -1,0 +1,42 @@
+// Benchmark of the MPC's per-slot solve on a whole scenario run: prints the
+// median, p95, p99 and max of the controller's compute time and the evaluation
+// counts. Wall-clock figures are for the README, never for a test.
+//   mpc_solve_bench SCENARIO.yaml [key=value ...]
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "common/config/config_error.hpp"
+#include "common/config/scenario_config.hpp"
+#include "sim/core/metrics.hpp"
+#include "sim/core/simulation.hpp"
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: %s SCENARIO.yaml [key=value ...]\n", argv[0]);
+    return 2;
+  }
+  std::vector<std::string> overrides(argv + 2, argv + argc);
+  ugv::ScenarioConfig config;
+  try {
+    config = ugv::loadScenario(argv[1], overrides);
+  } catch (const ugv::ConfigError& e) {
+    std::fprintf(stderr, "config error: %s\n", e.what());
+    return ugv::kConfigErrorExitCode;
+  }
+  ugv::Simulation simulation(config);
+  std::vector<ugv::TrajectoryRow> rows;
+  std::vector<double> compute_ms;
+  while (!simulation.done()) {
+    rows.push_back(simulation.step());
+    compute_ms.push_back(simulation.lastComputeMs());
+  }
+  const ugv::RunMetrics m = ugv::computeMetrics(rows, compute_ms, config);
+  std::printf("scenario %s, %ld slots, horizon %d slots in %zu intervals\n", config.name.c_str(), m.slots,
+              config.controller.mpc.horizon_slots, config.controller.mpc.interval_slots.size());
+  std::printf("solve ms: median %.3f  mean %.3f  p95 %.3f  p99 %.3f  max %.3f\n", m.solve_ms.median,
+              m.solve_ms.mean, m.solve_ms.p95, m.solve_ms.p99, m.solve_ms.max);
+  std::printf("evaluations: median %.0f  p99 %.0f  max %.0f;  fallbacks %ld\n", m.iterations.median,
+              m.iterations.p99, m.iterations.max, m.solver_fallbacks);
+  return 0;
+}
