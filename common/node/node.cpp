@@ -81,10 +81,12 @@ void Node::start(const std::vector<const detail::WriterBase*>& writers,
     if (own.empty() && !ready) {
       peers_->announce(ugv_msgs::READY);
       ready = true;
+      spdlog::debug("endpoints matched after {:.2f} s", std::chrono::duration<double>(Clock::now() - begin).count());
     }
     std::vector<std::string> missing = peers_->notReady();
     if (own.empty() && missing.empty()) break;
-    missing.insert(missing.end(), own.begin(), own.end());
+    // Own endpoints tell more only once every peer is there.
+    if (missing.empty()) missing = own;
     if (const int signal_number = stopSignal()) throw stopped(signal_number, "while waiting for peers");
     const auto now = Clock::now();
     if (now >= deadline) {

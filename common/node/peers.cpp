@@ -145,14 +145,16 @@ const PeerSet::Peer* PeerSet::peerFor(Duty duty) const {
 
 std::vector<std::string> PeerSet::notReady() const {
   std::vector<std::string> missing;
+  std::vector<const Peer*> starting;
   for (Duty duty : kAllDuties) {
     if (covers(self_, duty)) continue;
     const Peer* peer = peerFor(duty);
     if (peer == nullptr) {
       missing.push_back(std::string(toString(duty)) + " (no status heard)");
-    } else if (peer->state == ugv_msgs::STARTING) {
-      missing.push_back(std::string(toString(duty)) + " (" + peer->role +
-                        " started, its endpoints are not all matched yet)");
+    } else if (peer->state == ugv_msgs::STARTING &&
+               std::find(starting.begin(), starting.end(), peer) == starting.end()) {
+      starting.push_back(peer);
+      missing.push_back(peer->role + " (started, its endpoints are not all matched yet)");
     }
   }
   return missing;

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Starts one role of a distributed run, e.g. on each host of a multi-host run
+# (give every host the same scenario, --set, --seed, --domain and a profile
+# that reaches the others, e.g. a filled-in copy of deploy/profiles/multihost.xml):
+#
+#   deploy/run_node.sh sensor|channel|controller|actuator SCENARIO.yaml [options of ugv_<role>]
+#
+# Options are passed through (see ugv_<role> --help); --out defaults to
+# results/<scenario>-dds. Afterwards gather every host's parts and
+# *.stats.yaml in one folder and run deploy/merge_run.sh.
+# Binaries come from ${UGV_BUILD_DIR:-<repo>/build}.
+set -euo pipefail
+
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+repo=$(dirname "$here")
+build=${UGV_BUILD_DIR:-$repo/build}
+
+if [[ $# -lt 2 ]]; then
+  sed -n '2,/^set -euo/p' "${BASH_SOURCE[0]}" | sed '$d; s/^# \{0,1\}//' >&2
+  exit 2
+fi
+role=$1
+scenario=$2
+shift 2
+case $role in
+  sensor|channel|controller|actuator) ;;
+  *) echo "run_node.sh: unknown role '$role' (sensor, channel, controller, actuator)" >&2; exit 2 ;;
+esac
+out_args=(--out "$repo/results/$(basename "$scenario" .yaml)-dds")
+for arg in "$@"; do
+  [[ $arg == --out || $arg == --out=* ]] && out_args=()
+done
+exec "$build/ugv_$role" --config "$scenario" "${out_args[@]}" "$@"

@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# Runs one scenario as the four distributed processes on this host (Fast DDS,
+# loopback profile), waits for them, and merges their parts with ugv_merge
+# into trajectory.csv, timing.csv, obstacles.csv and metrics.yaml.
+#
+#   deploy/run_scenario.sh SCENARIO.yaml [--mode lockstep|realtime] [--domain ID]
+#                          [--set key=value]... [--seed N] [--out DIR]
+#
+# --out defaults to results/<scenario>-dds; each process's log is in
+# DIR/logs/<role>.log, its parts and <role>.stats.yaml in DIR. --domain
+# defaults to $UGV_DOMAIN or 0: concurrent runs need different domains.
+# Binaries come from ${UGV_BUILD_DIR:-<repo>/build}. Ctrl-C stops every
+# process cleanly. Exit status: 0 if every process finished and the merge
+# succeeded; otherwise 1, after naming each process that failed and why.
+set -uo pipefail
+
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+repo=$(dirname "$here")
+build=${UGV_BUILD_DIR:-$repo/build}
+
+usage() { sed -n '2,/^set -uo/p' "${BASH_SOURCE[0]}" | sed '$d; s/^# \{0,1\}//' >&2; exit 2; }
+[[ $# -ge 1 && $1 != -* ]] || usage
+scenario=$1
+shift
+domain=${UGV_DOMAIN:-0}
+out=""
+scenario_args=()  # what both the processes and ugv_merge must get
+while [[ $# -gt 0 ]]; do
+  case $1 in
+    --mode) [[ $# -ge 2 ]] || usage; scenario_args+=(--set "run.mode=$2"); shift 2 ;;
+    --domain) [[ $# -ge 2 ]] || usage; domain=$2; shift 2 ;;
+    --set) [[ $# -ge 2 ]] || usage; scenario_args+=(--set "$2"); shift 2 ;;
+    --seed) [[ $# -ge 2 ]] || usage; scenario_args+=(--seed "$2"); shift 2 ;;
+    --out) [[ $# -ge 2 ]] || usage; out=$2; shift 2 ;;
+    -h|--help) usage ;;
+    *) echo "run_scenario.sh: unknown argument '$1'" >&2; usage ;;
+  esac
+done
+[[ -f $scenario ]] || { echo "run_scenario.sh: no scenario file '$scenario'" >&2; exit 2; }
+[[ -n $out ]] || out=$repo/results/$(basename "$scenario" .yaml)-dds
+roles=(sensor channel controller actuator)
+for role in "${roles[@]}" merge; do
+  [[ -x $build/ugv_$role ]] || { echo "run_scenario.sh: $build/ugv_$role is missing (build first, or set UGV_BUILD_DIR)" >&2; exit 1; }
+done
+
+mkdir -p "$out/logs"
+declare -A pids
+for role in "${roles[@]}"; do
+  "$build/ugv_$role" --config "$scenario" "${scenario_args[@]}" --domain "$domain" --out "$out" \
+    >"$out/logs/$role.log" 2>&1 &
+  pids[$role]=$!
+done
+trap 'kill -TERM "${pids[@]}" 2>/dev/null' INT TERM
+
+meaning() {
+  case $1 in
+    0) echo "finished" ;;
+    2) echo "configuration error" ;;
+    3) echo "start-up timeout" ;;
+    4) echo "lost a peer" ;;
+    *) if (( $1 > 128 )); then echo "stopped by signal $(( $1 - 128 ))"; else echo "failed"; fi ;;
+  esac
+}
+
+failed=0
+for role in "${roles[@]}"; do
+  pid=${pids[$role]}
+  while :; do
+    wait "$pid"
+    rc=$?
+    kill -0 "$pid" 2>/dev/null || break  # a trapped signal interrupted wait: wait again
+  done
+  if (( rc != 0 )); then
+    failed=1
+    reason=$(grep -E '\[(error|critical)\]' "$out/logs/$role.log" | tail -n 1 | sed 's/^.*\] //')
+    echo "run_scenario.sh: ugv_$role exited $rc ($(meaning "$rc")): ${reason:-see $out/logs/$role.log}" >&2
+  fi
+done
+if (( failed )); then
+  echo "run_scenario.sh: run failed; parts and logs are in $out (ugv_merge can merge the finished slots)" >&2
+  exit 1
+fi
+
+"$build/ugv_merge" --config "$scenario" "${scenario_args[@]}" --run "$out" --log-level warn || {
+  echo "run_scenario.sh: ugv_merge failed" >&2
+  exit 1
+}
+echo "results in $out: trajectory.csv timing.csv obstacles.csv metrics.yaml (per-process parts, *.stats.yaml, logs/)"
