@@ -22,9 +22,15 @@
 //     for the slots that follow.
 // Inputs are clamped to |v| <= V_max, |omega| <= W_max after the feedback
 // (the LQR itself is unconstrained). No obstacle avoidance.
-// The defaults of Q, R and Q_N are the MPC's own per-slot weights
-// (mpc_problem.hpp), so without obstacles and constraints both minimise the
-// same cost.
+// Defaults: Q_N is the MPC's terminal weight; Q and R were tuned by grid
+// search on circle and eight, seeds 2-5 (seed 1 kept for reporting), like the
+// PID's gains: the lowest mean position error among the weights whose closed
+// loop, noise-free, settles a 0.3 m / 0.2 rad start offset to < 1 cm within
+// about 5 s. The MPC's own per-slot weights (Q = diag(10, 10, 0.05),
+// R = diag(0.5, 0.05)) settle in under 1 s but chase the raw readings' noise
+// (about four times the mean error); still softer weights gain a few
+// millimetres more but leave a weakly damped loop that takes over 15 s to
+// settle.
 //
 // Owns its localizer; copyable, but held by pointer as a Controller.
 #pragma once
@@ -50,9 +56,9 @@ struct LqrOptions {
   /// config defaults it to the MPC horizon.
   int horizon_slots = 100;
   /// diag(Q) on (x, y, theta) errors, per slot; >= 0.
-  std::array<double, 3> state_weights{10.0, 10.0, 0.05};
+  std::array<double, 3> state_weights{2.0, 2.0, 0.5};
   /// diag(R) on (v, omega) deviations from the feed-forward, per slot; > 0.
-  std::array<double, 2> input_weights{0.5, 0.05};
+  std::array<double, 2> input_weights{2.0, 1.0};
   /// diag(Q_N) on the error at the end of the horizon; >= 0.
   std::array<double, 3> terminal_weights{50.0, 50.0, 5.0};
   /// |v| and |omega| limits: the robot's V_max (m/s) and W_max (rad/s).

@@ -48,8 +48,8 @@ class PidAxis {
   /// its value is irrelevant at the first update).
   double update(double error, double dt);
 
+  /// The integral of the error so far (what the anti-windup holds).
   double integral() const { return integral_; }
-  double derivative() const { return derivative_; }
 
  private:
   PidAxisOptions options_;

@@ -70,8 +70,6 @@ class PidController final : public Controller {
 
   ControlDecision step(Slot k, const SensorReading* fresh) override;
 
-  const Input& lastCommand() const { return command_; }
-
  private:
   PidOptions options_;
   ReferenceTrajectory reference_;

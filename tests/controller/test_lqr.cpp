@@ -96,7 +96,7 @@ TEST(FiniteHorizonLqr, UnicycleOnStraightLineMatchesDare) {
   EXPECT_LT(residual.norm(), 1e-8 * p.norm());
 }
 
-// A circle of 1 km at 0.5 m/s: a straight line to within 5 cm over the 10 m
+// A circle of 1 km at 0.5 m/s: a straight line to within 20 cm over the 20 m
 // the tests drive.
 ReferenceTrajectory nearlyStraightLine() {
   ReferenceOptions r;
@@ -106,11 +106,7 @@ ReferenceTrajectory nearlyStraightLine() {
   return ReferenceTrajectory(r);
 }
 
-LqrOptions options() {
-  LqrOptions o;
-  o.horizon_slots = 50;
-  return o;
-}
+LqrOptions options() { return LqrOptions{}; }  // the defaults: N = 100, tuned weights
 
 // Runs the loop noise-free: the plant applies each sequence's first input; a
 // reading of slot k - delay arrives at slot k when (k % period) == 0.
@@ -130,11 +126,11 @@ double finalError(int slots, int period, int delay) {
   return std::hypot(truth.back().x - r.x, truth.back().y - r.y) + std::abs(wrapAngle(truth.back().theta - r.theta));
 }
 
-TEST(LqrController, ConvergesOnStraightLine) { EXPECT_LT(finalError(1000, 1, 0), 1e-3); }
+TEST(LqrController, ConvergesOnStraightLine) { EXPECT_LT(finalError(2000, 1, 0), 1e-3); }
 
 TEST(LqrController, PredictorBridgesDelayAndLoss) {
   // One reading in ten, each 3 slots old: noise-free, the predictor is exact.
-  EXPECT_LT(finalError(1000, 10, 3), 1e-3);
+  EXPECT_LT(finalError(2000, 10, 3), 1e-3);
 }
 
 TEST(LqrController, OnTheReferenceSendsTheFeedForward) {
@@ -143,9 +139,10 @@ TEST(LqrController, OnTheReferenceSendsTheFeedForward) {
   LqrController lqr(options(), ref.poseAt(0.0), ref);
   const SensorReading z{0, beaconRangeBearing(ref.poseAt(0.0)), {}};
   const ControlDecision d = lqr.step(0, &z);
-  ASSERT_EQ(d.sequence.inputs.size(), 50u);
-  ASSERT_EQ(d.predicted_path.size(), 51u);
+  ASSERT_EQ(d.sequence.inputs.size(), 100u);
+  ASSERT_EQ(d.predicted_path.size(), 101u);
   EXPECT_EQ(d.status_code, static_cast<int>(LqrStatus::kMeasured));
+  EXPECT_EQ(lqr.gains().size(), 100u);  // one K_i per slot of the horizon
   EXPECT_NEAR(d.sequence.inputs[0].v, 2.0 * kPi * 5.0 / 50.0, 1e-9);
   EXPECT_NEAR(d.sequence.inputs[0].omega, 2.0 * kPi / 50.0, 1e-9);
   EXPECT_EQ(lqr.step(1, nullptr).status_code, static_cast<int>(LqrStatus::kPredicted));
