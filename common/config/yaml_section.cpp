@@ -109,21 +109,25 @@ double YamlSection::requiredNumber(const std::string& key, Range range) const {
   return v;
 }
 
+std::int64_t YamlSection::toInteger(const YAML::Node& node, const std::string& key, std::int64_t min,
+                                    std::int64_t max, const std::string& expected) const {
+  long long v = 0;
+  try {
+    if (!node.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
+    v = node.as<long long>();
+  } catch (const YAML::Exception&) {
+    throw error(key, expected + ", got " + describeNode(node));
+  }
+  if (v < min || v > max) throw error(key, expected + ", got " + std::to_string(v));
+  return v;
+}
+
 std::int64_t YamlSection::integer(const std::string& key, std::int64_t fallback, std::int64_t min,
                                   std::int64_t max) const {
   const YAML::Node value = child(key);
   if (!value.IsDefined() || value.IsNull()) return fallback;
-  const std::string expected =
-      "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
-  long long v = 0;
-  try {
-    if (!value.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
-    v = value.as<long long>();
-  } catch (const YAML::Exception&) {
-    throw error(key, expected + ", got " + describeNode(value));
-  }
-  if (v < min || v > max) throw error(key, expected + ", got " + std::to_string(v));
-  return v;
+  return toInteger(value, key, min, max,
+                   "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
 }
 
 std::optional<std::vector<std::int64_t>> YamlSection::integerOrList(const std::string& key,
@@ -140,17 +144,7 @@ std::optional<std::vector<std::int64_t>> YamlSection::integerOrList(const std::s
   }
   if (items.empty()) throw error(key, expected + ", got " + describeNode(value));
   std::vector<std::int64_t> out;
-  for (const YAML::Node& item : items) {
-    long long v = 0;
-    try {
-      if (!item.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
-      v = item.as<long long>();
-    } catch (const YAML::Exception&) {
-      throw error(key, expected + ", got " + describeNode(item));
-    }
-    if (v < min || v > max) throw error(key, expected + ", got " + std::to_string(v));
-    out.push_back(v);
-  }
+  for (const YAML::Node& item : items) out.push_back(toInteger(item, key, min, max, expected));
   return out;
 }
 

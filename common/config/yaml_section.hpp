@@ -77,6 +77,8 @@ class YamlSection {
  private:
   YAML::Node child(const std::string& key) const;
   double toNumber(const YAML::Node& node, const std::string& key_path) const;
+  std::int64_t toInteger(const YAML::Node& node, const std::string& key, std::int64_t min, std::int64_t max,
+                         const std::string& expected) const;
 
   YAML::Node node_;
   std::string file_;
