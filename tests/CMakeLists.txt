@@ -25,3 +25,10 @@ ugv_test_area(acceptance ugv_simcore)
 if(TARGET ugv_dds)
   ugv_test_area(dds ugv_dds)
 endif()
+if(TARGET ugv_node)
+  # Unit tests of the distributed shell, and tests that launch the built
+  # processes (each test in its own DDS domain, loopback only).
+  ugv_test_area(distributed ugv_node ugv_simcore)
+  add_dependencies(test_distributed ugv_sim ugv_merge ugv_sensor_app ugv_channel_app ugv_controller_app
+                   ugv_actuator_app)
+endif()

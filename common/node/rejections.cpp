@@ -19,15 +19,17 @@ const char* toString(Rejection why) {
 void RejectionLog::reject(const std::string& topic, const Finding& finding) {
   ++counts_[topic][toString(finding.why)];
   ++total_;
+  Reports& reports = reports_[topic];
   const auto now = std::chrono::steady_clock::now();
-  if (total_ > 1 && now - last_report_ < report_interval_) {
-    ++unreported_;
+  if (reports.last != std::chrono::steady_clock::time_point{} && now - reports.last < report_interval_) {
+    ++reports.unreported;
     return;
   }
   spdlog::warn("rejected a packet on '{}' ({}): {}{}", topic, toString(finding.why), finding.detail,
-               unreported_ > 0 ? fmt::format(" [and {} more since the last report]", unreported_) : "");
-  unreported_ = 0;
-  last_report_ = now;
+               reports.unreported > 0 ? fmt::format(" [and {} more since the last report]", reports.unreported)
+                                      : "");
+  reports.unreported = 0;
+  reports.last = now;
 }
 
 }  // namespace ugv

@@ -2,8 +2,8 @@
 //
 // Every refusal is counted per topic and reason (the counts go to the
 // process's stats file and from there into the `dds:` section of
-// metrics.yaml) and logged as a warning, at most once per `report_interval`;
-// the next report says how many were not logged in between.
+// metrics.yaml) and logged as a warning, at most once per topic and
+// `report_interval`; the next report says how many were not logged since.
 #pragma once
 
 #include <chrono>
@@ -45,10 +45,13 @@ class RejectionLog {
 
  private:
   std::chrono::milliseconds report_interval_;
+  struct Reports {
+    std::chrono::steady_clock::time_point last{};
+    long unreported = 0;
+  };
   Counts counts_;
   long total_ = 0;
-  long unreported_ = 0;
-  std::chrono::steady_clock::time_point last_report_{};
+  std::map<std::string, Reports> reports_;  ///< per topic
 };
 
 }  // namespace ugv
