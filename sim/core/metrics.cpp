@@ -165,8 +165,12 @@ std::string metricsYaml(const RunMetrics& m, const ScenarioConfig& config) {
   out << YAML::EndMap;
   out << YAML::Key << "controller" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "algorithm" << YAML::Value << toString(config.controller.algorithm);
-  out << YAML::Key << "compensation" << YAML::Value
-      << std::string(toString(config.controller.estimator.compensation));
+  // Only the paper's scheme runs the compensating estimator; the baselines
+  // carry their own (documented) handling of stale data.
+  if (config.controller.algorithm == ControllerAlgorithm::kMpc) {
+    out << YAML::Key << "compensation" << YAML::Value
+        << std::string(toString(config.controller.estimator.compensation));
+  }
   emitPercentiles(out, "solve_ms", m.solve_ms);
   emitPercentiles(out, "iterations", m.iterations);
   out << YAML::Key << "solver_fallbacks" << YAML::Value << m.solver_fallbacks;
