@@ -32,7 +32,8 @@ void runActuator(Node& node) {
   });
   PartWriter<ActuatorPart> part(node.outDir());
 
-  node.start({&out}, {&frames.reader()});
+  const WriterTo sink{&out, Duty::kSensor};
+  node.start({sink}, {frames.source()});
   for (Slot k = 0; k < c.totalSlots(); ++k) {
     node.beginSlot(k);
     const SlotInput<ugv_msgs::ControlFrame> input = frames.await(k);
@@ -57,7 +58,7 @@ void runActuator(Node& node) {
     node.setCounter("duplicate_sequences", actuator.receiver().duplicates());
     node.endSlot(k);
   }
-  node.finish({&out});
+  node.finish({sink});
 }
 
 }  // namespace

@@ -18,20 +18,22 @@
 namespace ugv {
 namespace {
 
-/// One link: Packet in from `producer`, Frame out, one Part row per slot.
+/// One link: Packet in from `producer`, Frame out to `consumer`, one Part
+/// row per slot.
 template <typename Packet, typename Frame, typename Part>
 class LinkRelay {
  public:
-  LinkRelay(Node& node, const LinkOptions& options, const char* link_name, Duty producer)
+  LinkRelay(Node& node, const LinkOptions& options, const char* link_name, Duty producer, Duty consumer)
       : node_(node),
+        consumer_(consumer),
         link_(options, node.config().seed, link_name),
         inbox_(node, producer, [&node](auto& packet, Slot, const InnerReport&) { return checkContent(packet, node.limits()); }),
         out_(node.participant()),
         stamper_(node.runId()),
         part_(node.outDir()) {}
 
-  const Reader<Packet>& reader() const { return inbox_.reader(); }
-  const Writer<Frame>& writer() const { return out_; }
+  ReaderFrom source() const { return inbox_.source(); }
+  WriterTo sink() const { return {&out_, consumer_}; }
 
   void relay(Slot k) {
     SlotInput<Packet> input = inbox_.await(k);
@@ -66,6 +68,7 @@ class LinkRelay {
 
  private:
   Node& node_;
+  Duty consumer_;
   ChannelLink<Packet> link_;
   Inbox<Packet> inbox_;
   Writer<Frame> out_;
@@ -80,17 +83,17 @@ void runChannel(Node& node, const std::string& link) {
   const ScenarioConfig& c = node.config();
   std::optional<S2cRelay> s2c;
   std::optional<C2aRelay> c2a;
-  std::vector<const detail::WriterBase*> writers;
-  std::vector<const detail::ReaderBase*> readers;
+  std::vector<WriterTo> writers;
+  std::vector<ReaderFrom> readers;
   if (link != "c2a") {
-    s2c.emplace(node, c.sensor_to_controller, "s2c", Duty::kSensor);
-    writers.push_back(&s2c->writer());
-    readers.push_back(&s2c->reader());
+    s2c.emplace(node, c.sensor_to_controller, "s2c", Duty::kSensor, Duty::kController);
+    writers.push_back(s2c->sink());
+    readers.push_back(s2c->source());
   }
   if (link != "s2c") {
-    c2a.emplace(node, c.controller_to_actuator, "c2a", Duty::kController);
-    writers.push_back(&c2a->writer());
-    readers.push_back(&c2a->reader());
+    c2a.emplace(node, c.controller_to_actuator, "c2a", Duty::kController, Duty::kActuator);
+    writers.push_back(c2a->sink());
+    readers.push_back(c2a->source());
   }
   node.start(writers, readers);
   for (Slot k = 0; k < c.totalSlots(); ++k) {

@@ -1,16 +1,20 @@
 #include "common/dds/endpoints.hpp"
 
 #include <algorithm>
+#include <mutex>
 #include <stdexcept>
 #include <thread>
 
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/core/status/StatusMask.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
@@ -79,18 +83,64 @@ bool SenderId::sameParticipant(const SenderId& other) const {
   return std::equal(guid.begin(), guid.begin() + kPrefixBytes, other.guid.begin());
 }
 
+namespace {
+
+// Fast DDS makes the instance handle of an endpoint from its GUID.
+SenderId senderOf(const fdds::InstanceHandle_t& handle) {
+  const eprosima::fastrtps::rtps::GUID_t guid = eprosima::fastrtps::rtps::iHandle2GUID(handle);
+  SenderId id;
+  std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value), id.guid.begin());
+  std::copy(std::begin(guid.entityId.value), std::end(guid.entityId.value), id.guid.begin() + 12);
+  return id;
+}
+
+}  // namespace
+
 namespace detail {
+
+// Listener of our writer's or reader's match events (Fast DDS threads).
+class MatchedEndpoints : public fdds::DataWriterListener, public fdds::DataReaderListener {
+ public:
+  void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& status) override {
+    update(status.last_subscription_handle, status.current_count_change);
+  }
+  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& status) override {
+    update(status.last_publication_handle, status.current_count_change);
+  }
+  bool contains(const SenderId& participant) const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return std::any_of(ids_.begin(), ids_.end(), [&](const SenderId& id) { return id.sameParticipant(participant); });
+  }
+
+ private:
+  void update(const fdds::InstanceHandle_t& handle, int change) {
+    const SenderId id = senderOf(handle);
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (change > 0) {
+      ids_.push_back(id);
+    } else if (change < 0) {
+      ids_.erase(std::remove(ids_.begin(), ids_.end(), id), ids_.end());
+    }
+  }
+
+  mutable std::mutex mutex_;
+  std::vector<SenderId> ids_;
+};
 
 WriterBase::WriterBase(const DdsParticipant& participant, std::string topic_name,
                        fdds::TopicDataType* (*new_type)(), const WriterOptions& options)
-    : participant_(participant.handle()), topic_name_(std::move(topic_name)) {
+    : participant_(participant.handle()),
+      topic_name_(std::move(topic_name)),
+      matched_(std::make_unique<MatchedEndpoints>()) {
   fdds::Topic* topic = participant_->topic(topic_name_, new_type);
   fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
   applyCommonQos(qos, options.max_samples);
   qos.reliability().max_blocking_time = toDuration(options.max_blocking_time);
   qos.reliable_writer_qos().times.heartbeatPeriod = toDuration(options.heartbeat_period);
   publisher_ = participant_->get()->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-  if (publisher_ != nullptr) writer_ = publisher_->create_datawriter(topic, qos);
+  if (publisher_ != nullptr) {
+    writer_ = publisher_->create_datawriter(topic, qos, matched_.get(), fdds::StatusMask::publication_matched());
+  }
   if (writer_ == nullptr) {
     if (publisher_ != nullptr) participant_->get()->delete_publisher(publisher_);
     throw std::runtime_error("cannot create DDS writer on '" + topic_name_ + "'");
@@ -113,6 +163,8 @@ int WriterBase::matchedReaders() const {
   return status.current_count;
 }
 
+bool WriterBase::matchedWith(const SenderId& participant) const { return matched_->contains(participant); }
+
 MatchStatus WriterBase::waitForMatched(int readers, std::chrono::milliseconds timeout) const {
   return waitForCount([this] { return matchedReaders(); }, readers, timeout,
                       describe("writer", topic_name_, writer_->get_topic()->get_type_name(),
@@ -126,12 +178,16 @@ bool WriterBase::waitForAcknowledgments(std::chrono::milliseconds timeout) const
 
 ReaderBase::ReaderBase(const DdsParticipant& participant, std::string topic_name,
                        fdds::TopicDataType* (*new_type)(), const ReaderOptions& options)
-    : participant_(participant.handle()), topic_name_(std::move(topic_name)) {
+    : participant_(participant.handle()),
+      topic_name_(std::move(topic_name)),
+      matched_(std::make_unique<MatchedEndpoints>()) {
   fdds::Topic* topic = participant_->topic(topic_name_, new_type);
   fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
   applyCommonQos(qos, options.max_samples);
   subscriber_ = participant_->get()->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-  if (subscriber_ != nullptr) reader_ = subscriber_->create_datareader(topic, qos);
+  if (subscriber_ != nullptr) {
+    reader_ = subscriber_->create_datareader(topic, qos, matched_.get(), fdds::StatusMask::subscription_matched());
+  }
   if (reader_ == nullptr) {
     if (subscriber_ != nullptr) participant_->get()->delete_subscriber(subscriber_);
     throw std::runtime_error("cannot create DDS reader on '" + topic_name_ + "'");
@@ -147,12 +203,7 @@ bool ReaderBase::takeSample(void* sample, SenderId* sender) {
   fdds::SampleInfo info;
   while (reader_->take_next_sample(sample, &info) == ReturnCode::RETCODE_OK) {
     if (!info.valid_data) continue;  // a lifecycle notice: skip it
-    // Fast DDS sets publication_handle from the writer's GUID.
-    if (sender != nullptr) {
-      const eprosima::fastrtps::rtps::GUID_t guid = eprosima::fastrtps::rtps::iHandle2GUID(info.publication_handle);
-      std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value), sender->guid.begin());
-      std::copy(std::begin(guid.entityId.value), std::end(guid.entityId.value), sender->guid.begin() + 12);
-    }
+    if (sender != nullptr) *sender = senderOf(info.publication_handle);
     return true;
   }
   return false;
@@ -163,6 +214,8 @@ int ReaderBase::matchedWriters() const {
   reader_->get_subscription_matched_status(status);
   return status.current_count;
 }
+
+bool ReaderBase::matchedWith(const SenderId& participant) const { return matched_->contains(participant); }
 
 MatchStatus ReaderBase::waitForMatched(int writers, std::chrono::milliseconds timeout) const {
   return waitForCount([this] { return matchedWriters(); }, writers, timeout,

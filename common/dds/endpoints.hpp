@@ -83,6 +83,9 @@ struct Received {
 
 namespace detail {
 
+/// Keeps the GUIDs of the remote endpoints matched with one of ours.
+class MatchedEndpoints;
+
 /// Untyped part of Writer<T>; see Writer for the public API.
 class WriterBase {
  public:
@@ -92,6 +95,9 @@ class WriterBase {
   const std::string& topicName() const { return topic_name_; }
   /// Number of readers currently matched.
   int matchedReaders() const;
+  /// True when a reader of `participant`'s participant is matched (see
+  /// SenderId::sameParticipant), e.g. the peer this writer is meant for.
+  bool matchedWith(const SenderId& participant) const;
   /// Waits until at least `readers` readers are matched, or `timeout`.
   MatchStatus waitForMatched(int readers, std::chrono::milliseconds timeout) const;
   /// Waits until every matched reader acknowledged every sample written so
@@ -107,6 +113,7 @@ class WriterBase {
  private:
   std::shared_ptr<detail::ParticipantHandle> participant_;
   std::string topic_name_;
+  std::unique_ptr<MatchedEndpoints> matched_;
   fdds::Publisher* publisher_ = nullptr;
   fdds::DataWriter* writer_ = nullptr;
 };
@@ -120,6 +127,8 @@ class ReaderBase {
   const std::string& topicName() const { return topic_name_; }
   /// Number of writers currently matched.
   int matchedWriters() const;
+  /// True when a writer of `participant`'s participant is matched.
+  bool matchedWith(const SenderId& participant) const;
   /// Waits until at least `writers` writers are matched, or `timeout`.
   MatchStatus waitForMatched(int writers, std::chrono::milliseconds timeout) const;
   /// Waits until a sample not yet taken is available; false on timeout.
@@ -136,6 +145,7 @@ class ReaderBase {
  private:
   std::shared_ptr<detail::ParticipantHandle> participant_;
   std::string topic_name_;
+  std::unique_ptr<MatchedEndpoints> matched_;
   fdds::Subscriber* subscriber_ = nullptr;
   fdds::DataReader* reader_ = nullptr;
 };

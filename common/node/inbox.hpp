@@ -37,6 +37,8 @@ class Inbox {
         gate_(node.runId()) {}
 
   const Reader<T>& reader() const { return reader_; }
+  /// For Node::start: the reader and the duty that writes to it.
+  ReaderFrom source() const { return {&reader_, producer_}; }
 
   /// Waits for the producer's packet for slot k, calling node.pulse()
   /// between waits (which throws NodeAbort on a stop signal or a lost peer).

@@ -23,15 +23,21 @@ std::string join(const std::vector<std::string>& items) {
   return text;
 }
 
-std::vector<std::string> unmatched(const std::vector<const detail::WriterBase*>& writers,
-                                   const std::vector<const detail::ReaderBase*>& readers) {
+template <typename Endpoint>
+void addUnmatched(const std::pair<const Endpoint*, Duty>& endpoint, const PeerSet& peers,
+                  std::vector<std::string>& missing) {
+  const SenderId* peer = peers.participantOf(endpoint.second);
+  if (peer == nullptr || !endpoint.first->matchedWith(*peer)) {
+    missing.push_back("'" + endpoint.first->topicName() + "' not matched with the " +
+                      toString(endpoint.second) + " yet");
+  }
+}
+
+std::vector<std::string> unmatched(const std::vector<WriterTo>& writers, const std::vector<ReaderFrom>& readers,
+                                   const PeerSet& peers) {
   std::vector<std::string> missing;
-  for (const detail::WriterBase* w : writers) {
-    if (w->matchedReaders() < 1) missing.push_back("no reader yet on '" + w->topicName() + "'");
-  }
-  for (const detail::ReaderBase* r : readers) {
-    if (r->matchedWriters() < 1) missing.push_back("no writer yet on '" + r->topicName() + "'");
-  }
+  for (const WriterTo& w : writers) addUnmatched(w, peers, missing);
+  for (const ReaderFrom& r : readers) addUnmatched(r, peers, missing);
   return missing;
 }
 
@@ -66,8 +72,7 @@ Node::Node(const NodeOptions& options, const ScenarioConfig& config, Role role, 
       participant_(participant),
       peers_(std::make_unique<PeerSet>(participant_, std::move(role), run_id, rejections_)) {}
 
-void Node::start(const std::vector<const detail::WriterBase*>& writers,
-                 const std::vector<const detail::ReaderBase*>& readers) {
+void Node::start(const std::vector<WriterTo>& writers, const std::vector<ReaderFrom>& readers) {
   const auto begin = Clock::now();
   const auto deadline =
       begin + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(config_.run.startup_timeout_s));
@@ -77,7 +82,7 @@ void Node::start(const std::vector<const detail::WriterBase*>& writers,
   auto next_report = begin + std::chrono::seconds(5);
   for (;;) {
     peers_->poll();
-    const std::vector<std::string> own = unmatched(writers, readers);
+    const std::vector<std::string> own = unmatched(writers, readers, *peers_);
     if (own.empty() && !ready) {
       peers_->announce(ugv_msgs::READY);
       ready = true;
@@ -118,10 +123,10 @@ void Node::pulse() {
   }
 }
 
-void Node::finish(const std::vector<const detail::WriterBase*>& writers) {
-  for (const detail::WriterBase* w : writers) {
-    if (!w->waitForAcknowledgments(std::chrono::seconds(5))) {
-      spdlog::warn("not every reader acknowledged '{}' within 5 s", w->topicName());
+void Node::finish(const std::vector<WriterTo>& writers) {
+  for (const WriterTo& w : writers) {
+    if (!w.first->waitForAcknowledgments(std::chrono::seconds(5))) {
+      spdlog::warn("not every reader acknowledged '{}' within 5 s", w.first->topicName());
     }
   }
   peers_->announce(ugv_msgs::DONE);

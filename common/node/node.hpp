@@ -3,13 +3,13 @@
 // liveness, signals, stats. A role's main() only says what the process is
 // (NodeSpec) and runs its slot loop with the Node it is given:
 //
-//   node.start({writers...}, {readers...});   // everyone matched and READY
+//   node.start({{writer, consumer duty}...}, {inbox.source()...});
 //   for (Slot k = 0; k < total; ++k) {
 //     node.beginSlot(k);
 //     ... inbox.await(k) ...   // polls node.pulse() between waits
 //     node.endSlot(k);
 //   }
-//   node.finish({writers...});                // acknowledged, then DONE
+//   node.finish({{writer, consumer duty}...});   // acknowledged, then DONE
 //
 // nodeMain() maps how the run ended to the exit status (node_error.hpp) and
 // always writes <out>/<role>.stats.yaml.
@@ -23,6 +23,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/config/scenario_config.hpp"
@@ -33,6 +34,10 @@
 #include "common/node/rejections.hpp"
 
 namespace ugv {
+
+/// An endpoint of this process and the duty of the peer at its other end.
+using WriterTo = std::pair<const detail::WriterBase*, Duty>;
+using ReaderFrom = std::pair<const detail::ReaderBase*, Duty>;
 
 class Node {
  public:
@@ -48,12 +53,13 @@ class Node {
   PeerSet& peers() { return *peers_; }
   RejectionLog& rejections() { return rejections_; }
 
-  /// Waits until each given endpoint is matched and every other duty is
-  /// served by a READY peer, logging whom it waits for; then RUNNING.
-  /// Throws NodeAbort(kExitStartupTimeout) naming what is missing after
-  /// run.startup_timeout_s, or NodeAbort on a stop signal.
-  void start(const std::vector<const detail::WriterBase*>& writers,
-             const std::vector<const detail::ReaderBase*>& readers);
+  /// Waits until each given endpoint is matched with the participant bound
+  /// to its duty (then this process is READY) and every other duty is
+  /// served by a READY peer, logging whom it waits for; then RUNNING. So no
+  /// packet is written before its reader can get it, even with strangers on
+  /// the topics. Throws NodeAbort(kExitStartupTimeout) naming what is
+  /// missing after run.startup_timeout_s, or NodeAbort on a stop signal.
+  void start(const std::vector<WriterTo>& writers, const std::vector<ReaderFrom>& readers);
   void beginSlot(Slot k);
   /// Slot k is finished and its rows written.
   void endSlot(Slot k) { slots_done_ = k + 1; }
@@ -62,7 +68,7 @@ class Node {
   void pulse();
   /// Waits (up to 5 s each) until the peers acknowledged everything the
   /// writers sent, then announces DONE.
-  void finish(const std::vector<const detail::WriterBase*>& writers);
+  void finish(const std::vector<WriterTo>& writers);
 
   long slotsDone() const { return slots_done_; }
   /// A role's own figure for the stats file (e.g. invalid readings).

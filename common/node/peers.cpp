@@ -171,6 +171,11 @@ std::optional<std::string> PeerSet::lostPeer() const {
   return std::nullopt;
 }
 
+const SenderId* PeerSet::participantOf(Duty duty) const {
+  const Peer* peer = peerFor(duty);
+  return peer == nullptr ? nullptr : &peer->sender;
+}
+
 bool PeerSet::isFrom(Duty duty, const SenderId& sender) const {
   const Peer* peer = peerFor(duty);
   return peer != nullptr && peer->sender.sameParticipant(sender);

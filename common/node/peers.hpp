@@ -73,6 +73,8 @@ class PeerSet {
   std::optional<std::string> lostPeer() const;
   /// True when `sender` belongs to the participant bound to `duty`.
   bool isFrom(Duty duty, const SenderId& sender) const;
+  /// The participant bound to `duty` (a SenderId of it); nullptr if none.
+  const SenderId* participantOf(Duty duty) const;
 
   const Role& self() const { return self_; }
   const Writer<ugv_msgs::PeerStatus>& writer() const { return writer_; }

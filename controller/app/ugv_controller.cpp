@@ -42,7 +42,8 @@ void runController(Node& node) {
   });
   PartWriter<ControllerPart> part(node.outDir());
 
-  node.start({&out}, {&frames.reader()});
+  const WriterTo sink{&out, Duty::kC2aLink};
+  node.start({sink}, {frames.source()});
   for (Slot k = 0; k < c.totalSlots(); ++k) {
     node.beginSlot(k);
     const SlotInput<ugv_msgs::SensorFrame> input = frames.await(k);
@@ -64,7 +65,7 @@ void runController(Node& node) {
     node.setCounter("duplicate_readings", station.receiver().duplicates());
     node.endSlot(k);
   }
-  node.finish({&out});
+  node.finish({sink});
 }
 
 }  // namespace

@@ -24,7 +24,8 @@ void runSensor(Node& node) {
   PartWriter<SensorPart> part(node.outDir());
   long invalid_inputs = 0;
 
-  node.start({&out}, {&applied.reader()});
+  const WriterTo sink{&out, Duty::kS2cLink};
+  node.start({sink}, {applied.source()});
   for (Slot k = 0; k < c.totalSlots(); ++k) {
     node.beginSlot(k);
     SensorPart row;
@@ -43,7 +44,7 @@ void runSensor(Node& node) {
     node.setCounter("invalid_applied_inputs", invalid_inputs);
     node.endSlot(k);
   }
-  node.finish({&out});
+  node.finish({sink});
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
-// A rogue participant on the run's domain, knowing the run id, floods every
-// topic while a lock-step run is going: NaNs, wrong lengths, stale and
+// A rogue participant on the run's domain, there before the run starts and
+// knowing its run id, floods every topic while a lock-step run is going: NaNs, wrong lengths, stale and
 // future slots, oversized frames, verbatim replays of the run's own packets,
 // packets of another run and a second claim to the controller's role. The
 // run must still equal ugv_sim, and the processes must have counted what
@@ -130,11 +130,12 @@ TEST(Rogue, FloodedRunStillEqualsSimAndCountsWhatItRefused) {
   const std::string dir = test::freshDir("rogue");
   const std::vector<std::string> sets = {"duration_s=10"};
   const int domain = test::claimDomain();
-  Children children;
-  test::startRoles(children, test::kRoles, "circle", sets, domain, dir);
-
+  // The rogue's endpoints are there from the start, so they match every
+  // process's before its peers' do: start-up must wait for the right peers.
   ScenarioArgs args{test::scenario("circle"), sets, std::nullopt};
   Rogue rogue(domain, scenarioRunId(args, loadScenario(args).seed));
+  Children children;
+  test::startRoles(children, test::kRoles, "circle", sets, domain, dir);
   ASSERT_TRUE(rogue.waitUntilRunning(30s));
   // Attack until the last slot, or a minute.
   const auto deadline = std::chrono::steady_clock::now() + 60s;
