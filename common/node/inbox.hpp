@@ -36,7 +36,6 @@ class Inbox {
       : node_(node), producer_(producer), check_(std::move(check)), reader_(node.participant()),
         gate_(node.runId()) {}
 
-  const Reader<T>& reader() const { return reader_; }
   /// For Node::start: the reader and the duty that writes to it.
   ReaderFrom source() const { return {&reader_, producer_}; }
 

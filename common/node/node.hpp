@@ -49,7 +49,6 @@ class Node {
   const PacketLimits& limits() const { return limits_; }
   const DdsParticipant& participant() const { return participant_; }
   const std::string& outDir() const { return out_dir_; }
-  const Role& role() const { return peers_->self(); }
   PeerSet& peers() { return *peers_; }
   RejectionLog& rejections() { return rejections_; }
 

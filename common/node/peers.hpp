@@ -76,10 +76,6 @@ class PeerSet {
   /// The participant bound to `duty` (a SenderId of it); nullptr if none.
   const SenderId* participantOf(Duty duty) const;
 
-  const Role& self() const { return self_; }
-  const Writer<ugv_msgs::PeerStatus>& writer() const { return writer_; }
-  const Reader<ugv_msgs::PeerStatus>& reader() const { return reader_; }
-
  private:
   using Clock = std::chrono::steady_clock;
   struct Peer {
