@@ -3,7 +3,11 @@
 // actuator.csv; see common/node/run_parts.hpp) by slot into the outputs of
 // ugv_sim, written by the same code (TrajectoryRow, RunOutputs,
 // computeMetrics): trajectory.csv, timing.csv, obstacles.csv, metrics.yaml.
-// metrics.yaml gets a `dds:` section from the processes' <role>.stats.yaml.
+// metrics.yaml gets a `dds:` section from the processes' <role>.stats.yaml,
+// and for a real-time run a `realtime:` section (deadline misses per
+// process, per-hop latencies). In a real-time run controller.csv may lack
+// slots (a controller outage or skipped slots): they are merged as
+// controller_status_name "no_controller", holding the last estimate.
 //
 // Give the scenario exactly as the run got it (--config, --set, --seed):
 // its run id must match the one the processes recorded. A run that ended
@@ -24,6 +28,7 @@
 #include "common/node/csv_part.hpp"
 #include "common/node/node_options.hpp"
 #include "common/node/node_stats.hpp"
+#include "common/node/peers.hpp"
 #include "common/node/run_parts.hpp"
 #include "sim/core/metrics.hpp"
 #include "sim/core/run_outputs.hpp"
@@ -58,10 +63,31 @@ std::vector<Part> read(const std::string& dir, bool& truncated) {
   return parts;
 }
 
-Parts readParts(const std::string& dir) {
+/// Real time: controller rows by slot, the slots without a row filled in.
+std::vector<ControllerPart> withGaps(const std::string& dir, bool& truncated) {
+  std::vector<ControllerPart> rows;
+  for (ControllerPart& part : readPart<ControllerPart>(dir, &truncated)) {
+    if (part.slot < static_cast<Slot>(rows.size())) {
+      throw std::runtime_error(dir + "/" + ControllerPart::kFile + ": slot " + std::to_string(part.slot) +
+                               " out of order");
+    }
+    while (static_cast<Slot>(rows.size()) < part.slot) {
+      ControllerPart gap;
+      gap.slot = static_cast<Slot>(rows.size());
+      if (!rows.empty()) gap.estimate = rows.back().estimate;
+      gap.status = -1;
+      gap.status_name = "no_controller";
+      rows.push_back(gap);
+    }
+    rows.push_back(std::move(part));
+  }
+  return rows;
+}
+
+Parts readParts(const std::string& dir, bool realtime) {
   Parts p;
   p.sensor = read<SensorPart>(dir, p.truncated);
-  p.controller = read<ControllerPart>(dir, p.truncated);
+  p.controller = realtime ? withGaps(dir, p.truncated) : read<ControllerPart>(dir, p.truncated);
   p.s2c = read<S2cPart>(dir, p.truncated);
   p.c2a = read<C2aPart>(dir, p.truncated);
   p.actuator = read<ActuatorPart>(dir, p.truncated);
@@ -143,6 +169,39 @@ std::string ddsSection(const std::vector<NodeStats>& stats, const std::string& r
   return std::string(out.c_str()) + "\n";
 }
 
+/// The `realtime:` section: each process's deadline misses and the hop
+/// latencies it measured on its inputs.
+std::string realtimeSection(const std::vector<NodeStats>& stats, const std::vector<ControllerPart>& controller) {
+  YAML::Emitter out;
+  out.SetDoublePrecision(4);
+  out << YAML::BeginMap << YAML::Key << "realtime" << YAML::Value << YAML::BeginMap;
+  const long gaps = std::count_if(controller.begin(), controller.end(),
+                                  [](const ControllerPart& c) { return c.status_name == "no_controller"; });
+  out << YAML::Key << "controller_absent_slots" << YAML::Value << gaps;
+  for (const char* figure : {"deadline_misses", "deadline_miss_fraction"}) {
+    out << YAML::Key << figure << YAML::Value << YAML::Flow << YAML::BeginMap;
+    for (const NodeStats& s : stats) {
+      if (s.figures.count(figure) != 0) out << YAML::Key << s.role << YAML::Value << s.figures.at(figure);
+    }
+    out << YAML::EndMap;
+  }
+  out << YAML::Key << "hop_latency_ms" << YAML::Value << YAML::BeginMap;
+  for (Duty producer : {Duty::kSensor, Duty::kS2cLink, Duty::kController, Duty::kC2aLink, Duty::kActuator}) {
+    const std::string hop = hopFrom(producer);
+    for (const NodeStats& s : stats) {
+      if (s.figures.count(hop + "_samples") == 0) continue;
+      out << YAML::Key << hop << YAML::Value << YAML::Flow << YAML::BeginMap;
+      for (const char* q : {"median", "p99", "max"}) {
+        out << YAML::Key << q << YAML::Value << s.figures.at(hop + "_latency_ms_" + q);
+      }
+      out << YAML::Key << "samples" << YAML::Value << static_cast<long>(s.figures.at(hop + "_samples"));
+      out << YAML::EndMap;
+    }
+  }
+  out << YAML::EndMap << YAML::EndMap << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
 int merge(const ScenarioArgs& args, const std::string& run_dir) {
   ScenarioConfig config;
   std::string run_id;
@@ -153,7 +212,8 @@ int merge(const ScenarioArgs& args, const std::string& run_dir) {
     spdlog::error("config error: {}", e.what());
     return kConfigErrorExitCode;
   }
-  const Parts parts = readParts(run_dir);
+  const bool realtime = config.run.mode == RunMode::kRealtime;
+  const Parts parts = readParts(run_dir, realtime);
   const std::vector<NodeStats> stats = readAllStats(run_dir);
   for (const NodeStats& s : stats) {
     if (s.run_id != run_id) {
@@ -173,7 +233,8 @@ int merge(const ScenarioArgs& args, const std::string& run_dir) {
     outputs.append(rows.back(), compute_ms.back());
   }
   const RunMetrics metrics = computeMetrics(rows, compute_ms, config);
-  outputs.writeMetrics(metricsYaml(metrics, config) + ddsSection(stats, run_id, complete, slots));
+  outputs.writeMetrics(metricsYaml(metrics, config) + ddsSection(stats, run_id, complete, slots) +
+                       (realtime ? realtimeSection(stats, parts.controller) : ""));
   if (!complete) spdlog::warn("incomplete run: merged {} of {} slots", slots, config.totalSlots());
   spdlog::info("merged {} slots of run {} in {}: mean position error {:.4f} m, collisions {}", slots, run_id,
                run_dir, metrics.mean_position_error_m, metrics.collisions);

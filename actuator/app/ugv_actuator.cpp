@@ -1,8 +1,11 @@
 // ugv_actuator: the actuator end of a distributed run. Each slot k it waits
 // for the channel's ControlFrame of slot k, offers every sequence in it to
 // ActuatorLogic (as ugv_sim), actuates and publishes the AppliedInputPacket of
-// slot k to the plant. Writes actuator.csv. Options and exit statuses:
-// common/node/node.hpp, node_error.hpp; --help.
+// slot k to the plant. In real time it takes every frame that arrives until
+// the actuation point of slot k (0.8 Ts; later ones count for k + 1, which
+// shows as C->A age), actuates then and publishes; one published after the
+// slot's end is a deadline miss. Writes actuator.csv. Options and exit
+// statuses: common/node/node.hpp, node_error.hpp; --help.
 #include "actuator/actuator_logic.hpp"
 #include "common/dds/converters.hpp"
 #include "common/node/csv_part.hpp"
@@ -22,33 +25,42 @@ ugv_msgs::AppliedInputPacket appliedPacket(const ActuationResult& result, const 
   return packet;
 }
 
+using FrameInbox = Inbox<ugv_msgs::ControlFrame>;
+
+/// The frames to use at slot k: lock-step the one of slot k; real time every
+/// frame in by the actuation point.
+std::vector<ugv_msgs::ControlFrame> framesAt(Node& node, FrameInbox& frames, Slot k) {
+  if (node.realtime()) return frames.collect(k, node.clock().at(k, kActuationPoint), false);
+  std::vector<ugv_msgs::ControlFrame> out;
+  if (std::optional<ugv_msgs::ControlFrame> frame = frames.await(k).packet) out.push_back(std::move(*frame));
+  return out;
+}
+
 void runActuator(Node& node) {
   const ScenarioConfig& c = node.config();
   ActuatorLogic actuator(c.actuator);
   Writer<ugv_msgs::AppliedInputPacket> out(node.participant());
   PacketStamper stamper(node.runId());
-  Inbox<ugv_msgs::ControlFrame> frames(node, Duty::kC2aLink, [&node](auto& frame, Slot k, const InnerReport& report) {
+  FrameInbox frames(node, Duty::kC2aLink, [&node](auto& frame, Slot k, const InnerReport& report) {
     return sanitizeFrame(frame, k, node.limits(), report);
   });
   PartWriter<ActuatorPart> part(node.outDir());
 
   const WriterTo sink{&out, Duty::kSensor};
   node.start({sink}, {frames.source()});
-  for (Slot k = 0; k < c.totalSlots(); ++k) {
+  for (Slot k = node.firstSlot(); k < c.totalSlots(); ++k) {
     node.beginSlot(k);
-    const SlotInput<ugv_msgs::ControlFrame> input = frames.await(k);
     ActuatorPart row;
     row.slot = k;
-    if (input.packet) {
-      for (const ugv_msgs::DelayedControlPacket& delayed : input.packet->packets()) {
-        actuator.offer(fromMsg(delayed.packet()), k);
-      }
-      row.sequences_delivered = static_cast<int>(input.packet->packets().size());
+    for (const ugv_msgs::ControlFrame& frame : framesAt(node, frames, k)) {
+      for (const ugv_msgs::DelayedControlPacket& delayed : frame.packets()) actuator.offer(fromMsg(delayed.packet()), k);
+      row.sequences_delivered += static_cast<int>(frame.packets().size());
     }
     const ActuationResult result = actuator.actuate(k);
     if (!out.write(appliedPacket(result, stamper.next(k)))) {
       throw std::runtime_error("could not publish the applied input of slot " + std::to_string(k));
     }
+    if (node.realtime() && systemClockNs() > node.clock().at(k + 1)) node.figures().countMiss();
     row.applied = result.input;
     row.control_age = result.sequence_age;
     row.buffer_exhausted = result.buffer_exhausted;
@@ -66,6 +78,6 @@ void runActuator(Node& node) {
 
 int main(int argc, char** argv) {
   return ugv::nodeMain(argc, argv,
-                       {"Actuator of a distributed UGV run (lock-step)", {},
+                       {"Actuator of a distributed UGV run", {},
                         [] { return *ugv::knownRole("actuator"); }, ugv::runActuator});
 }

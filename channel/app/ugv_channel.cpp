@@ -3,7 +3,11 @@
 // k a link waits for its producer's packet of slot k, gives it a fate with
 // ChannelLink (same link names "s2c"/"c2a" and seed as ugv_sim, so the same
 // fates), and publishes the frame of everything due at k, possibly empty.
-// Packets are forwarded as received, headers included. Writes
+// Packets are forwarded as received, headers included. In real time a link
+// waits for its producer's packet of slot k until its deadline (S->C: 0.3 Ts
+// into the slot; C->A: the slot's end), forwards the frame as soon as the
+// packet is in, and otherwise sends the frame at the deadline without it
+// (counted as a deadline miss; a later packet of slot k is ignored). Writes
 // channel_s2c.csv / channel_c2a.csv. Options and exit statuses:
 // common/node/node.hpp, node_error.hpp; --help.
 #include <optional>
@@ -23,9 +27,12 @@ namespace {
 template <typename Packet, typename Frame, typename Part>
 class LinkRelay {
  public:
-  LinkRelay(Node& node, const LinkOptions& options, const char* link_name, Duty producer, Duty consumer)
+  /// `deadline`: real time, how far into slot k (in Ts) to wait for its packet.
+  LinkRelay(Node& node, const LinkOptions& options, const char* link_name, Duty producer, Duty consumer,
+            double deadline)
       : node_(node),
         consumer_(consumer),
+        deadline_(deadline),
         link_(options, node.config().seed, link_name),
         inbox_(node, producer, [&node](auto& packet, Slot, const InnerReport&) { return checkContent(packet, node.limits()); }),
         out_(node.participant()),
@@ -36,15 +43,15 @@ class LinkRelay {
   WriterTo sink() const { return {&out_, consumer_}; }
 
   void relay(Slot k) {
-    SlotInput<Packet> input = inbox_.await(k);
+    std::optional<Packet> input = node_.realtime() ? inTime(k) : inbox_.await(k).packet;
     Part row;
     row.slot = k;
-    if (input.packet) {
-      const PacketFate fate = link_.send(std::move(*input.packet), k);
+    if (input) {
+      const PacketFate fate = link_.send(std::move(*input), k);
       row.dropped = fate.dropped;
       row.delay_slots = fate.delay_slots;
     } else {
-      row.dropped = row.rejected = true;  // refused: never enters the link
+      row.dropped = row.rejected = true;  // refused or missing: never enters the link
     }
     using Delayed = typename std::decay_t<decltype(std::declval<Frame&>().packets())>::value_type;
     Frame frame;
@@ -67,8 +74,17 @@ class LinkRelay {
   }
 
  private:
+  /// Real time: the producer's packet of slot k, if it arrives by the deadline.
+  std::optional<Packet> inTime(Slot k) {
+    std::vector<Packet> got = inbox_.collect(k, node_.clock().at(k, deadline_), true);
+    if (!got.empty() && got.back().header().generation_slot() == k) return std::move(got.back());
+    node_.figures().countMiss();
+    return std::nullopt;
+  }
+
   Node& node_;
   Duty consumer_;
+  double deadline_;
   ChannelLink<Packet> link_;
   Inbox<Packet> inbox_;
   Writer<Frame> out_;
@@ -86,17 +102,17 @@ void runChannel(Node& node, const std::string& link) {
   std::vector<WriterTo> writers;
   std::vector<ReaderFrom> readers;
   if (link != "c2a") {
-    s2c.emplace(node, c.sensor_to_controller, "s2c", Duty::kSensor, Duty::kController);
+    s2c.emplace(node, c.sensor_to_controller, "s2c", Duty::kSensor, Duty::kController, kSensorWait);
     writers.push_back(s2c->sink());
     readers.push_back(s2c->source());
   }
   if (link != "s2c") {
-    c2a.emplace(node, c.controller_to_actuator, "c2a", Duty::kController, Duty::kActuator);
+    c2a.emplace(node, c.controller_to_actuator, "c2a", Duty::kController, Duty::kActuator, 1.0);
     writers.push_back(c2a->sink());
     readers.push_back(c2a->source());
   }
   node.start(writers, readers);
-  for (Slot k = 0; k < c.totalSlots(); ++k) {
+  for (Slot k = node.firstSlot(); k < c.totalSlots(); ++k) {
     node.beginSlot(k);
     if (s2c) s2c->relay(k);  // the ring's order: S->C at k, then C->A at k
     if (c2a) c2a->relay(k);
@@ -112,7 +128,7 @@ int main(int argc, char** argv) {
   std::string link;
   return ugv::nodeMain(
       argc, argv,
-      {"Channel emulator of a distributed UGV run (lock-step): the S->C and C->A links",
+      {"Channel emulator of a distributed UGV run: the S->C and C->A links",
        [&link](CLI::App& app) {
          app.add_option("--link", link, "Serve only this link (default: both)")->check(CLI::IsMember({"s2c", "c2a"}));
        },

@@ -4,6 +4,7 @@
 
 #include <cerrno>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -65,16 +66,34 @@ void parse(const std::string& text, std::string& value) { value = text; }
 
 }  // namespace csv
 
-CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& columns)
-    : path_(path), file_(std::fopen(path.c_str(), "w")) {
+namespace {
+
+std::string csvLine(const std::vector<std::string>& fields) {
+  std::string line;
+  for (const std::string& field : fields) line += (line.empty() ? "" : ",") + field;
+  return line + '\n';
+}
+
+/// True when `path` starts with `header`; then cuts a partial last line.
+bool prepareResume(const std::string& path, const std::string& header) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (text.compare(0, header.size(), header) != 0) return false;
+  std::filesystem::resize_file(path, text.rfind('\n') + 1);
+  return true;
+}
+
+}  // namespace
+
+CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& columns, bool resume) : path_(path) {
+  const bool append = resume && prepareResume(path, csvLine(columns));
+  file_.reset(std::fopen(path.c_str(), append ? "a" : "w"));
   if (!file_) throw std::runtime_error("cannot open " + path + " for writing");
-  writeRow(columns);
+  if (!append) writeRow(columns);
 }
 
 void CsvWriter::writeRow(const std::vector<std::string>& fields) {
-  std::string line;
-  for (const std::string& field : fields) line += (line.empty() ? "" : ",") + field;
-  line += '\n';
+  const std::string line = csvLine(fields);
   // One fwrite and a flush per row: a killed process leaves whole rows.
   if (std::fwrite(line.data(), 1, line.size(), file_.get()) != line.size() || std::fflush(file_.get()) != 0) {
     throw std::runtime_error("cannot write " + path_);

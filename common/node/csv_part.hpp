@@ -56,8 +56,10 @@ void parse(const std::string& text, std::optional<T>& value) {
 /// Movable, not copyable.
 class CsvWriter {
  public:
-  /// Creates (truncates) `path`; throws std::runtime_error naming it on failure.
-  CsvWriter(const std::string& path, const std::vector<std::string>& columns);
+  /// Creates (truncates) `path`, or with `resume` appends to it if it has
+  /// the same header (dropping a partial last line); throws
+  /// std::runtime_error naming it on failure.
+  CsvWriter(const std::string& path, const std::vector<std::string>& columns, bool resume = false);
   /// Appends one row and flushes it; throws std::runtime_error on failure.
   void writeRow(const std::vector<std::string>& fields);
 
@@ -91,8 +93,10 @@ std::vector<std::string> partColumns() {
 template <typename Part>
 class PartWriter {
  public:
-  explicit PartWriter(const std::string& directory)
-      : writer_(directory + "/" + Part::kFile, partColumns<Part>()) {}
+  /// `resume`: append to the part a previous process of the role left
+  /// (a restarted process joining a real-time run).
+  explicit PartWriter(const std::string& directory, bool resume = false)
+      : writer_(directory + "/" + Part::kFile, partColumns<Part>(), resume) {}
 
   void write(const Part& part) {
     std::vector<std::string> fields;

@@ -1,7 +1,10 @@
-// The receiving end of one topic in the lock-step ring: a Reader<T>, the
-// header checks of its producer (PacketGate) and a content check. await(k)
-// returns the producer's packet for slot k; every other packet is refused,
-// counted and logged (RejectionLog), never handed out.
+// The receiving end of one topic of the ring: a Reader<T>, the header checks
+// of its producer (PacketGate) and a content check. Lock-step: await(k)
+// returns the producer's packet for slot k. Real time: collect(k, deadline)
+// returns what arrives before a wall-clock deadline. Every other packet is
+// refused, counted and logged (RejectionLog), never handed out. When the
+// producer's duty is bound to a new participant (a restarted peer, real
+// time), the sequence-number check starts afresh for it.
 //
 // T is one of the packets of idl/ugv_packets.idl. Not copyable.
 #pragma once
@@ -11,6 +14,8 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "common/node/node.hpp"
 
@@ -39,25 +44,70 @@ class Inbox {
   /// For Node::start: the reader and the duty that writes to it.
   ReaderFrom source() const { return {&reader_, producer_}; }
 
-  /// Waits for the producer's packet for slot k, calling node.pulse()
-  /// between waits (which throws NodeAbort on a stop signal or a lost peer).
+  /// Lock-step: waits for the producer's packet for slot k, calling
+  /// node.pulse() between waits (which throws NodeAbort on a stop signal or
+  /// a lost peer).
   SlotInput<T> await(Slot k) {
     for (;;) {
       while (!pending_.empty()) {
-        Received<T> received = std::move(pending_.front());
+        Arrival arrival = std::move(pending_.front());
         pending_.pop_front();
-        if (std::optional<SlotInput<T>> input = admit(std::move(received), k)) return std::move(*input);
+        if (std::optional<SlotInput<T>> input = admit(std::move(arrival.received), k)) return std::move(*input);
       }
-      node_.pulse();
-      if (reader_.waitForData(std::chrono::milliseconds(50))) {
-        for (Received<T>& received : reader_.takeAllWithSenders()) pending_.push_back(std::move(received));
+      take(std::chrono::milliseconds(50));
+    }
+  }
+
+  /// Real time: the valid packets for slots up to k that arrive before
+  /// `deadline_ns` (system clock), in arrival order; returns at once when
+  /// the one for slot k is in if `until_k`. Packets for later slots wait for
+  /// a later call. Each accepted packet's hop latency goes to the node's
+  /// figures.
+  std::vector<T> collect(Slot k, std::int64_t deadline_ns, bool until_k) {
+    std::vector<T> out;
+    for (;;) {
+      while (!pending_.empty() && pending_.front().received.sample.header().generation_slot() <= k) {
+        Arrival arrival = std::move(pending_.front());
+        pending_.pop_front();
+        const Slot slot = arrival.received.sample.header().generation_slot();
+        const std::int64_t sent_ns = arrival.received.sample.header().sender_stamp_ns();
+        std::optional<SlotInput<T>> input = admit(std::move(arrival.received), slot);
+        if (!input || !input->packet) continue;
+        node_.figures().addLatency(hopFrom(producer_), sent_ns, arrival.at_ns);
+        out.push_back(std::move(*input->packet));
+        if (until_k && slot == k) return out;
       }
+      const std::int64_t left_ns = deadline_ns - systemClockNs();
+      if (left_ns <= 0) return out;
+      take(std::min(std::chrono::milliseconds(50),
+                    std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::nanoseconds(left_ns)) +
+                        std::chrono::milliseconds(1)));
     }
   }
 
  private:
+  struct Arrival {
+    Received<T> received;
+    std::int64_t at_ns;  ///< system clock when taken from the reader
+  };
+
+  /// Calls node.pulse(), then waits up to `timeout` for packets.
+  void take(std::chrono::milliseconds timeout) {
+    node_.pulse();
+    if (reader_.waitForData(timeout)) {
+      const std::int64_t now = systemClockNs();
+      for (Received<T>& received : reader_.takeAllWithSenders()) pending_.push_back({std::move(received), now});
+    }
+  }
+
   std::optional<SlotInput<T>> admit(Received<T> received, Slot k) {
     const InnerReport report = [this](const Finding& finding) { node_.rejections().reject(reader_.topicName(), finding); };
+    if (const SenderId* producer = node_.peers().participantOf(producer_)) {
+      if (!gate_sender_ || !gate_sender_->sameParticipant(*producer)) {
+        gate_ = PacketGate(node_.runId());
+        gate_sender_ = *producer;
+      }
+    }
     const bool from_producer = node_.peers().isFrom(producer_, received.sender);
     if (std::optional<Finding> finding = gate_.check(received.sample.header(), from_producer, k)) {
       report(*finding);
@@ -76,7 +126,8 @@ class Inbox {
   ContentCheck check_;
   Reader<T> reader_;
   PacketGate gate_;
-  std::deque<Received<T>> pending_;
+  std::optional<SenderId> gate_sender_;  ///< the participant gate_ checks sequence numbers of
+  std::deque<Arrival> pending_;
 };
 
 }  // namespace ugv

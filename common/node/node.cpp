@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <thread>
@@ -69,8 +70,9 @@ Node::Node(const NodeOptions& options, const ScenarioConfig& config, Role role, 
       run_id_(run_id),
       limits_(packetLimits(config, run_id)),
       out_dir_(options.out_dir),
+      plant_(std::find(role.duties.begin(), role.duties.end(), Duty::kSensor) != role.duties.end()),
       participant_(participant),
-      peers_(std::make_unique<PeerSet>(participant_, std::move(role), run_id, rejections_)) {}
+      peers_(std::make_unique<PeerSet>(participant_, std::move(role), run_id, rejections_, realtime())) {}
 
 void Node::start(const std::vector<WriterTo>& writers, const std::vector<ReaderFrom>& readers) {
   const auto begin = Clock::now();
@@ -104,9 +106,30 @@ void Node::start(const std::vector<WriterTo>& writers, const std::vector<ReaderF
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  if (realtime()) startClock(deadline);
   peers_->announce(ugv_msgs::RUNNING);
-  spdlog::info("all peers ready after {:.2f} s; running {} slots in lock-step",
-               std::chrono::duration<double>(Clock::now() - begin).count(), config_.totalSlots());
+  spdlog::info("all peers ready after {:.2f} s; running slots {}..{} {}",
+               std::chrono::duration<double>(Clock::now() - begin).count(), first_slot_, config_.totalSlots() - 1,
+               realtime() ? fmt::format("in real time from epoch {} ns", clock_->epochNs()) : "in lock-step");
+}
+
+void Node::startClock(Clock::time_point deadline) {
+  std::int64_t epoch = 0;
+  if (plant_) {
+    epoch = systemClockNs() + std::chrono::nanoseconds(kStartDelay).count();
+    peers_->setStartEpoch(epoch);
+  }
+  while (epoch == 0) {
+    peers_->poll();
+    epoch = peers_->startEpochNs();
+    if (const int signal_number = stopSignal()) throw stopped(signal_number, "while waiting for the start epoch");
+    if (epoch == 0 && Clock::now() >= deadline) {
+      throw NodeAbort(kExitStartupTimeout, "start-up timeout: the plant announced no start epoch");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  clock_.emplace(epoch, config_.ts_s);
+  first_slot_ = std::max<Slot>(0, clock_->slotAt(systemClockNs()) + 1);
 }
 
 void Node::beginSlot(Slot k) {
@@ -118,7 +141,9 @@ void Node::beginSlot(Slot k) {
 void Node::pulse() {
   if (const int signal_number = stopSignal()) throw stopped(signal_number, "at slot " + std::to_string(slot_));
   peers_->poll();
-  if (const std::optional<std::string> lost = peers_->lostPeer()) {
+  if (realtime()) {
+    for (const std::string& lost : peers_->newlyLost()) spdlog::warn("lost peer {} at slot {}; going on", lost, slot_);
+  } else if (const std::optional<std::string> lost = peers_->lostPeer()) {
     throw NodeAbort(kExitPeerLost, "lost peer " + *lost + " at slot " + std::to_string(slot_));
   }
 }
@@ -147,9 +172,6 @@ int nodeMain(int argc, char** argv, const NodeSpec& spec) {
   ParticipantOptions dds;
   try {
     config = loadScenario(options.scenario);
-    if (config.run.mode != RunMode::kLockstep) {
-      throw ConfigError(config.file, "run.mode", "lockstep (real-time runs are not implemented yet)");
-    }
     run_id = scenarioRunId(options.scenario, config.seed);
     dds = participantOptions(options);
   } catch (const ConfigError& e) {
@@ -186,6 +208,7 @@ int nodeMain(int argc, char** argv, const NodeSpec& spec) {
     stats.slots = node->slotsDone();
     stats.rejected = node->rejections().counts();
     stats.counters = node->counters();
+    if (node->realtime()) stats.figures = node->figures().summary(node->slotsDone() - node->firstSlot());
     if (node->rejections().total() > 0) {
       spdlog::warn("refused {} packets in all (see {})", node->rejections().total(), statsFileName(role.name));
     }

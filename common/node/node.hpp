@@ -14,14 +14,19 @@
 // nodeMain() maps how the run ended to the exit status (node_error.hpp) and
 // always writes <out>/<role>.stats.yaml.
 //
-// Lock-step now; real time will start slot k at a start epoch announced by
-// the plant (PeerStatus::start_epoch_ns) instead of on the input's arrival.
+// Lock-step (run.mode lockstep): slot k starts when its input arrives.
+// Real time (run.mode realtime): once all peers are ready the plant announces
+// a start epoch kStartDelay ahead (PeerStatus::start_epoch_ns) and slot k
+// starts at epoch + k Ts (clock()); a process joining a run under way starts
+// at the next slot (firstSlot()); a lost peer is only logged, and a restarted
+// one of the same role takes its place (peers.hpp).
 #pragma once
 
 #include <chrono>
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -32,6 +37,7 @@
 #include "common/node/packet_checks.hpp"
 #include "common/node/peers.hpp"
 #include "common/node/rejections.hpp"
+#include "common/node/slot_clock.hpp"
 
 namespace ugv {
 
@@ -51,6 +57,12 @@ class Node {
   const std::string& outDir() const { return out_dir_; }
   PeerSet& peers() { return *peers_; }
   RejectionLog& rejections() { return rejections_; }
+  bool realtime() const { return config_.run.mode == RunMode::kRealtime; }
+  /// Real time only, after start().
+  const SlotClock& clock() const { return *clock_; }
+  /// The first slot to run: 0, or in real time the next slot of a run under way.
+  Slot firstSlot() const { return first_slot_; }
+  RealtimeFigures& figures() { return figures_; }
 
   /// Waits until each given endpoint is matched with the participant bound
   /// to its duty (then this process is READY) and every other duty is
@@ -59,6 +71,8 @@ class Node {
   /// the topics. Throws NodeAbort(kExitStartupTimeout) naming what is
   /// missing after run.startup_timeout_s, or NodeAbort on a stop signal.
   void start(const std::vector<WriterTo>& writers, const std::vector<ReaderFrom>& readers);
+  /// How far ahead of the moment all peers are ready the plant puts slot 0.
+  static constexpr std::chrono::milliseconds kStartDelay{500};
   void beginSlot(Slot k);
   /// Slot k is finished and its rows written.
   void endSlot(Slot k) { slots_done_ = k + 1; }
@@ -79,11 +93,18 @@ class Node {
   std::uint64_t run_id_;
   PacketLimits limits_;
   std::string out_dir_;
+  bool plant_;  ///< serves the sensor duty: announces the start epoch
   RejectionLog rejections_;
   DdsParticipant participant_;
   std::unique_ptr<PeerSet> peers_;
+  /// Real time: waits for (or, as the plant, sets) the start epoch.
+  void startClock(std::chrono::steady_clock::time_point deadline);
+
   long slots_done_ = 0;
   Slot slot_ = 0;
+  Slot first_slot_ = 0;
+  std::optional<SlotClock> clock_;
+  RealtimeFigures figures_;
   std::map<std::string, long> counters_;
 };
 

@@ -26,7 +26,13 @@ void writeNodeStats(const std::string& directory, const NodeStats& stats) {
   out << YAML::EndMap;
   out << YAML::Key << "counters" << YAML::Value << YAML::BeginMap;
   for (const auto& [name, count] : stats.counters) out << YAML::Key << name << YAML::Value << count;
-  out << YAML::EndMap << YAML::EndMap;
+  out << YAML::EndMap;
+  if (!stats.figures.empty()) {
+    out << YAML::Key << "realtime" << YAML::Value << YAML::BeginMap;
+    for (const auto& [name, value] : stats.figures) out << YAML::Key << name << YAML::Value << value;
+    out << YAML::EndMap;
+  }
+  out << YAML::EndMap;
   const std::string path = directory + "/" + statsFileName(stats.role);
   std::ofstream file(path);
   file << out.c_str() << "\n";
@@ -49,6 +55,9 @@ NodeStats readNodeStats(const std::string& path) {
     }
     for (const auto& counter : root["counters"]) {
       stats.counters[counter.first.as<std::string>()] = counter.second.as<long>();
+    }
+    if (const YAML::Node figures = root["realtime"]) {
+      for (const auto& figure : figures) stats.figures[figure.first.as<std::string>()] = figure.second.as<double>();
     }
     return stats;
   } catch (const YAML::Exception& e) {

@@ -1,7 +1,8 @@
 // <role>.stats.yaml: what a distributed process reports about its run when it
 // ends, however it ends: its exit status and why, the slots it finished, the
 // packets it refused (topic -> reason -> count) and its role's own counters.
-// ugv_merge collects these into the `dds:` section of metrics.yaml.
+// ugv_merge collects these into the `dds:` (and `realtime:`) sections of
+// metrics.yaml.
 #pragma once
 
 #include <map>
@@ -19,6 +20,8 @@ struct NodeStats {
   long slots = 0;  ///< slots finished (rows in the process's parts)
   RejectionLog::Counts rejected;
   std::map<std::string, long> counters;
+  /// Real-time figures (slot_clock.hpp: RealtimeFigures::summary); empty in lock-step.
+  std::map<std::string, double> figures;
 };
 
 /// "<role>.stats.yaml".

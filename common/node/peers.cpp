@@ -28,6 +28,17 @@ const char* toString(Duty duty) {
   return "unknown";
 }
 
+const char* hopFrom(Duty producer) {
+  switch (producer) {
+    case Duty::kSensor: return "sensor_to_channel";
+    case Duty::kS2cLink: return "channel_to_controller";
+    case Duty::kController: return "controller_to_channel";
+    case Duty::kC2aLink: return "channel_to_actuator";
+    case Duty::kActuator: return "actuator_to_plant";
+  }
+  return "unknown";
+}
+
 std::optional<Role> knownRole(const std::string& name) {
   static const Role roles[] = {{"sensor", {Duty::kSensor}},
                                {"channel", {Duty::kS2cLink, Duty::kC2aLink}},
@@ -41,11 +52,13 @@ std::optional<Role> knownRole(const std::string& name) {
   return std::nullopt;
 }
 
-PeerSet::PeerSet(const DdsParticipant& participant, Role self, std::uint64_t run_id, RejectionLog& rejections)
+PeerSet::PeerSet(const DdsParticipant& participant, Role self, std::uint64_t run_id, RejectionLog& rejections,
+                 bool allow_rebind)
     : self_(std::move(self)),
       own_id_(participant.id()),
       run_id_(run_id),
       rejections_(rejections),
+      allow_rebind_(allow_rebind),
       writer_(participant),
       reader_(participant),
       stamper_(run_id) {
@@ -68,7 +81,7 @@ void PeerSet::publish() {
   status.header(stamper_.next(slot_));
   status.role(self_.name);
   status.state(state_);
-  status.start_epoch_ns(0);  // lock-step: slots are not tied to a clock
+  status.start_epoch_ns(start_epoch_ns_);  // 0 in lock-step: slots are not tied to a clock
   if (!writer_.write(status)) spdlog::warn("could not publish this process's status in time");
 }
 
@@ -112,7 +125,12 @@ void PeerSet::accept(const Received<ugv_msgs::PeerStatus>& received) {
   }
   auto peer = std::find_if(peers_.begin(), peers_.end(),
                            [&](const Peer& p) { return p.sender.sameParticipant(received.sender); });
-  if (peer == peers_.end()) {
+  const std::optional<std::size_t> replaced = peer == peers_.end() ? replaceable(*role, role_name) : std::nullopt;
+  if (replaced) {
+    spdlog::warn("a new {} takes over from the lost one", role_name);
+    peers_[*replaced] = Peer{role_name, received.sender, HeaderValidator(run_id_), ugv_msgs::STARTING, Clock::now()};
+    peer = peers_.begin() + static_cast<std::ptrdiff_t>(*replaced);
+  } else if (peer == peers_.end()) {
     for (Duty duty : role->duties) {
       if (covers(self_, duty) || bound_.count(duty) != 0) {
         rejections_.reject(topic, {Rejection::kForeignSender, "a second participant claims to be the " +
@@ -135,7 +153,26 @@ void PeerSet::accept(const Received<ugv_msgs::PeerStatus>& received) {
     return;
   }
   peer->state = status.state();
+  peer->start_epoch_ns = status.start_epoch_ns();
   peer->last_heard = Clock::now();
+}
+
+std::optional<std::size_t> PeerSet::replaceable(const Role& role, const std::string& role_name) const {
+  if (!allow_rebind_ || role.duties.empty()) return std::nullopt;
+  const auto it = bound_.find(role.duties.front());
+  if (it == bound_.end()) return std::nullopt;
+  const Peer& old = peers_[it->second];
+  if (old.role != role_name || !isLost(old, Clock::now())) return std::nullopt;
+  return it->second;
+}
+
+std::int64_t PeerSet::startEpochNs() const {
+  const Peer* plant = peerFor(Duty::kSensor);
+  return plant == nullptr ? 0 : plant->start_epoch_ns;
+}
+
+bool PeerSet::isLost(const Peer& peer, Clock::time_point now) const {
+  return peer.state != ugv_msgs::DONE && now - peer.last_heard > kSilenceLimit;
 }
 
 const PeerSet::Peer* PeerSet::peerFor(Duty duty) const {
@@ -164,11 +201,21 @@ std::optional<std::string> PeerSet::lostPeer() const {
   const auto now = Clock::now();
   for (const Peer& peer : peers_) {
     const auto silence = std::chrono::duration<double>(now - peer.last_heard).count();
-    if (peer.state != ugv_msgs::DONE && now - peer.last_heard > kSilenceLimit) {
-      return fmt::format("{} (silent for {:.1f} s)", peer.role, silence);
-    }
+    if (isLost(peer, now)) return fmt::format("{} (silent for {:.1f} s)", peer.role, silence);
   }
   return std::nullopt;
+}
+
+std::vector<std::string> PeerSet::newlyLost() {
+  const auto now = Clock::now();
+  std::vector<std::string> lost;
+  for (Peer& peer : peers_) {
+    if (peer.reported_lost || !isLost(peer, now)) continue;
+    peer.reported_lost = true;
+    lost.push_back(fmt::format("{} (silent for {:.1f} s)", peer.role,
+                               std::chrono::duration<double>(now - peer.last_heard).count()));
+  }
+  return lost;
 }
 
 const SenderId* PeerSet::participantOf(Duty duty) const {

@@ -1,8 +1,16 @@
 // ugv_controller: the controller end of a distributed run. Each slot k it
 // waits for the channel's SensorFrame of slot k, runs ControllerStation::onSlot
 // (smart receiver + the scenario's controller, as ugv_sim) and publishes the
-// ControlPacket of slot k. Writes controller.csv. Options and exit statuses:
-// common/node/node.hpp, node_error.hpp; --help.
+// ControlPacket of slot k. In real time it starts slot k on the clock, takes
+// every frame in by 0.3 Ts (returning as soon as the one of slot k is in),
+// solves with a wall-clock cap (controller.mpc.max_solve_time_ms, default
+// 0.6 Ts) and publishes; a packet published after the actuation point (0.8 Ts)
+// is a deadline miss, and slots the controller fell behind by are skipped
+// (misses too, absent from controller.csv). A restarted controller joining a
+// run under way appends to controller.csv. Writes controller.csv. Options and
+// exit statuses: common/node/node.hpp, node_error.hpp; --help.
+#include <algorithm>
+
 #include "common/config/controller_factory.hpp"
 #include "common/dds/converters.hpp"
 #include "common/node/csv_part.hpp"
@@ -32,26 +40,56 @@ ControllerPart partOf(Slot k, const StationDecision& station, int delivered) {
   return row;
 }
 
+using FrameInbox = Inbox<ugv_msgs::SensorFrame>;
+
+/// The frames to use at slot k: lock-step the one of slot k; real time every
+/// frame in by the wait (all of them for slots up to k).
+std::vector<ugv_msgs::SensorFrame> framesAt(Node& node, FrameInbox& frames, Slot k) {
+  if (node.realtime()) {
+    SlotClock::sleepUntil(node.clock().at(k));
+    return frames.collect(k, node.clock().at(k, kSensorWait), true);
+  }
+  std::vector<ugv_msgs::SensorFrame> out;
+  if (std::optional<ugv_msgs::SensorFrame> frame = frames.await(k).packet) out.push_back(std::move(*frame));
+  return out;
+}
+
+/// The slot after k: k + 1, or in real time the slot under way if the
+/// controller fell further behind (the skipped slots are deadline misses).
+Slot nextSlot(Node& node, Slot k) {
+  if (!node.realtime()) return k + 1;
+  if (systemClockNs() > node.clock().at(k, kActuationPoint)) node.figures().countMiss();
+  const Slot now = node.clock().slotAt(systemClockNs());
+  for (Slot skipped = k + 1; skipped < now; ++skipped) node.figures().countMiss();
+  return std::max(k + 1, now);
+}
+
+/// The scenario's controller; in real time the MPC gets its wall-clock cap.
+std::unique_ptr<Controller> controllerFor(const Node& node) {
+  ScenarioConfig c = node.config();
+  if (node.realtime() && c.controller.mpc.max_solve_time_ms == 0.0) {
+    c.controller.mpc.max_solve_time_ms = kSolveBudget * c.ts_s * 1e3;
+  }
+  return makeController(c);
+}
+
 void runController(Node& node) {
   const ScenarioConfig& c = node.config();
-  ControllerStation station(makeController(c));
+  ControllerStation station(controllerFor(node));
   Writer<ugv_msgs::ControlPacket> out(node.participant());
   PacketStamper stamper(node.runId());
-  Inbox<ugv_msgs::SensorFrame> frames(node, Duty::kS2cLink, [&node](auto& frame, Slot k, const InnerReport& report) {
+  FrameInbox frames(node, Duty::kS2cLink, [&node](auto& frame, Slot k, const InnerReport& report) {
     return sanitizeFrame(frame, k, node.limits(), report);
   });
-  PartWriter<ControllerPart> part(node.outDir());
 
   const WriterTo sink{&out, Duty::kC2aLink};
   node.start({sink}, {frames.source()});
-  for (Slot k = 0; k < c.totalSlots(); ++k) {
+  PartWriter<ControllerPart> part(node.outDir(), node.firstSlot() > 0);
+  for (Slot k = node.firstSlot(); k < c.totalSlots(); k = nextSlot(node, k)) {
     node.beginSlot(k);
-    const SlotInput<ugv_msgs::SensorFrame> input = frames.await(k);
     std::vector<SensorReading> readings;
-    if (input.packet) {
-      for (const ugv_msgs::DelayedSensorPacket& delayed : input.packet->packets()) {
-        readings.push_back(fromMsg(delayed.packet()));
-      }
+    for (const ugv_msgs::SensorFrame& frame : framesAt(node, frames, k)) {
+      for (const ugv_msgs::DelayedSensorPacket& delayed : frame.packets()) readings.push_back(fromMsg(delayed.packet()));
     }
     const int delivered = static_cast<int>(readings.size());
     const StationDecision decision = station.onSlot(k, std::move(readings));
@@ -73,6 +111,6 @@ void runController(Node& node) {
 
 int main(int argc, char** argv) {
   return ugv::nodeMain(argc, argv,
-                       {"Controller station of a distributed UGV run (lock-step)", {},
+                       {"Controller station of a distributed UGV run", {},
                         [] { return *ugv::knownRole("controller"); }, ugv::runController});
 }

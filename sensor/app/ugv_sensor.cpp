@@ -1,8 +1,11 @@
 // ugv_sensor: the plant end of a distributed run. Each slot k it senses s_k
 // and the obstacles (SensorStation, as ugv_sim), publishes the SensorPacket,
 // waits for the actuator's AppliedInputPacket of slot k and steps the plant
-// with it. Writes sensor.csv (truth and reference per slot). Options and exit
-// statuses: common/node/node.hpp, node_error.hpp; --help.
+// with it. In real time it publishes at the start of slot k and steps at its
+// end with the input of slot k received by then; if none came it applies the
+// actuator's safe stop (v = omega = 0) and counts a deadline miss. Writes
+// sensor.csv (truth and reference per slot). Options and exit statuses:
+// common/node/node.hpp, node_error.hpp; --help.
 #include "common/dds/converters.hpp"
 #include "common/node/csv_part.hpp"
 #include "common/node/inbox.hpp"
@@ -13,21 +16,35 @@
 namespace ugv {
 namespace {
 
+using AppliedInbox = Inbox<ugv_msgs::AppliedInputPacket>;
+
+/// Real time: the applied input of slot k received by the end of slot k.
+std::optional<ugv_msgs::AppliedInputPacket> appliedInTime(Node& node, AppliedInbox& applied, Slot k) {
+  std::optional<ugv_msgs::AppliedInputPacket> input;
+  for (ugv_msgs::AppliedInputPacket& packet : applied.collect(k, node.clock().at(k + 1), false)) {
+    if (packet.header().generation_slot() == k) input = std::move(packet);
+  }
+  SlotClock::sleepUntil(node.clock().at(k + 1));
+  if (!input) node.figures().countMiss();
+  return input;
+}
+
 void runSensor(Node& node) {
   const ScenarioConfig& c = node.config();
   SensorStation station(c.plant, c.sensor, c.obstacles, c.seed);
   const ReferenceTrajectory reference(c.reference);
   Writer<ugv_msgs::SensorPacket> out(node.participant());
   PacketStamper stamper(node.runId());
-  Inbox<ugv_msgs::AppliedInputPacket> applied(
+  AppliedInbox applied(
       node, Duty::kActuator, [&node](auto& packet, Slot, const InnerReport&) { return checkContent(packet, node.limits()); });
   PartWriter<SensorPart> part(node.outDir());
   long invalid_inputs = 0;
 
   const WriterTo sink{&out, Duty::kS2cLink};
   node.start({sink}, {applied.source()});
-  for (Slot k = 0; k < c.totalSlots(); ++k) {
+  for (Slot k = node.firstSlot(); k < c.totalSlots(); ++k) {
     node.beginSlot(k);
+    if (node.realtime()) SlotClock::sleepUntil(node.clock().at(k));
     SensorPart row;
     row.slot = k;
     row.time_s = static_cast<double>(k) * c.ts_s;
@@ -36,10 +53,12 @@ void runSensor(Node& node) {
     if (!out.write(toMsg(station.sense(), stamper.next(k)))) {
       throw std::runtime_error("could not publish the sensor packet of slot " + std::to_string(k));
     }
-    const SlotInput<ugv_msgs::AppliedInputPacket> input = applied.await(k);
-    // A refused applied input stops the vehicle for the slot; never applied.
-    invalid_inputs += input.packet ? 0 : 1;
-    station.step(input.packet ? Input{input.packet->v(), input.packet->omega()} : Input{});
+    const std::optional<ugv_msgs::AppliedInputPacket> input =
+        node.realtime() ? appliedInTime(node, applied, k) : applied.await(k).packet;
+    // A refused (or, in real time, missing) applied input stops the vehicle
+    // for the slot; never applied.
+    invalid_inputs += input || node.realtime() ? 0 : 1;
+    station.step(input ? Input{input->v(), input->omega()} : Input{});
     part.write(row);
     node.setCounter("invalid_applied_inputs", invalid_inputs);
     node.endSlot(k);
@@ -52,6 +71,6 @@ void runSensor(Node& node) {
 
 int main(int argc, char** argv) {
   return ugv::nodeMain(argc, argv,
-                       {"Plant and beacon sensor of a distributed UGV run (lock-step)", {},
+                       {"Plant and beacon sensor of a distributed UGV run", {},
                         [] { return *ugv::knownRole("sensor"); }, ugv::runSensor});
 }
