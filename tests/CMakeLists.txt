@@ -24,6 +24,7 @@ ugv_test_area(sim ugv_simcore)
 ugv_test_area(acceptance ugv_simcore)
 if(TARGET ugv_dds)
   ugv_test_area(dds ugv_dds)
+  add_subdirectory(netns)
 endif()
 if(TARGET ugv_node)
   # Unit tests of the distributed shell, and tests that launch the built

@@ -14,6 +14,14 @@
     * 127.0.0.1 in <interfaceWhiteList>, <defaultUnicastLocatorList> and
       <metatrafficUnicastLocatorList> with this host's testbed address,
     * the <RemoteServer> <address>/<port> with the server's -l / -p.
+  and give the server this host's copy too, with -x ugv_ds_server@<copy>.
+
+  ugv_ds_server: the server's transport, the clients' one (UDPv4 only, same
+  whitelist). Needed when a client runs on the server's host with a
+  non-loopback address: a server without a whitelist rewrites a client
+  locator that is one of its own addresses to 127.0.0.1, where that client
+  does not listen, and the client is never discovered (Fast DDS 2.9). With
+  -x the server also stays out of /dev/shm.
 
   * RemoteServer prefix 44.53.00.5f.45.50.52.4f.53.49.4d.41 is the GUID
     prefix `fastdds discovery -i 0` uses; for -i N the third byte is N
@@ -75,6 +83,20 @@
               </udpv4>
             </locator>
           </metatrafficUnicastLocatorList>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <participant profile_name="ugv_ds_server">
+      <rtps>
+        <userTransports>
+          <transport_id>ugv_udp_ds</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>SERVER</discoveryProtocol>
+          </discovery_config>
         </builtin>
       </rtps>
     </participant>
