@@ -30,7 +30,7 @@ std::string_view toString(CompensationMode mode) {
 }
 
 StateEstimator::StateEstimator(const StateEstimatorOptions& options)
-    : options_(options), filter_(options.ekf) {
+    : options_(options), filter_(options.ekf), anchor_slot_(options.first_slot), slot_(options.first_slot) {
   if (options_.history_slots < 1) {
     throw std::invalid_argument("StateEstimatorOptions: history_slots must be >= 1");
   }

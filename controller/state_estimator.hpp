@@ -73,6 +73,9 @@ struct StateEstimatorOptions {
   /// Slots of history kept (2.56 s at 10 ms); must be >= 1. Measurements older
   /// than this many slots are refused with kTooOld.
   int history_slots = 256;
+  /// The first slot: 0, or the slot at which a restarted controller joins a
+  /// real-time run under way (slots are consecutive from it).
+  Slot first_slot = 0;
 };
 
 /// What fuseMeasurement did with a measurement.

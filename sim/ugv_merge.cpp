@@ -6,7 +6,7 @@
 // metrics.yaml gets a `dds:` section from the processes' <role>.stats.yaml,
 // and for a real-time run a `realtime:` section (deadline misses per
 // process, per-hop latencies). In a real-time run controller.csv may lack
-// slots (a controller outage or skipped slots): they are merged as
+// slots (a controller outage before a restart): they are merged as
 // controller_status_name "no_controller", holding the last estimate.
 //
 // Give the scenario exactly as the run got it (--config, --set, --seed):

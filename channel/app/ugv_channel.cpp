@@ -7,10 +7,12 @@
 // waits for its producer's packet of slot k until its deadline (S->C: 0.3 Ts
 // into the slot; C->A: the slot's end), forwards the frame as soon as the
 // packet is in, and otherwise sends the frame at the deadline without it
-// (counted as a deadline miss; a later packet of slot k is ignored). Writes
+// (a deadline miss; the packet enters the link late, at the slot it arrives
+// in, if at most kMaxLateSlots late). Writes
 // channel_s2c.csv / channel_c2a.csv. Options and exit statuses:
 // common/node/node.hpp, node_error.hpp; --help.
 #include <optional>
+#include <vector>
 #include <type_traits>
 #include <utility>
 
@@ -43,15 +45,17 @@ class LinkRelay {
   WriterTo sink() const { return {&out_, consumer_}; }
 
   void relay(Slot k) {
-    std::optional<Packet> input = node_.realtime() ? inTime(k) : inbox_.await(k).packet;
     Part row;
     row.slot = k;
-    if (input) {
-      const PacketFate fate = link_.send(std::move(*input), k);
-      row.dropped = fate.dropped;
-      row.delay_slots = fate.delay_slots;
-    } else {
-      row.dropped = row.rejected = true;  // refused or missing: never enters the link
+    row.dropped = row.rejected = true;  // until the packet of slot k enters the link
+    for (Packet& packet : inputs(k)) {
+      const bool own = packet.header().generation_slot() == k;
+      const PacketFate fate = link_.send(std::move(packet), k);
+      if (own) {
+        row.dropped = fate.dropped;
+        row.delay_slots = fate.delay_slots;
+        row.rejected = false;
+      }
     }
     using Delayed = typename std::decay_t<decltype(std::declval<Frame&>().packets())>::value_type;
     Frame frame;
@@ -74,12 +78,20 @@ class LinkRelay {
   }
 
  private:
-  /// Real time: the producer's packet of slot k, if it arrives by the deadline.
-  std::optional<Packet> inTime(Slot k) {
-    std::vector<Packet> got = inbox_.collect(k, node_.clock().at(k, deadline_), true);
-    if (!got.empty() && got.back().header().generation_slot() == k) return std::move(got.back());
-    node_.figures().countMiss();
-    return std::nullopt;
+  /// The packets entering the link at slot k. Lock-step: the producer's
+  /// packet of slot k (none if refused). Real time: what arrives by the
+  /// deadline, late packets of up to kMaxLateSlots before k included.
+  std::vector<Packet> inputs(Slot k) {
+    std::vector<Packet> got;
+    if (!node_.realtime()) {
+      if (std::optional<Packet> packet = inbox_.await(k).packet) got.push_back(std::move(*packet));
+      return got;
+    }
+    for (Packet& packet : inbox_.collect(k, node_.clock().at(k, deadline_), true)) {
+      if (packet.header().generation_slot() >= k - kMaxLateSlots) got.push_back(std::move(packet));
+    }
+    if (got.empty() || got.back().header().generation_slot() != k) node_.figures().countMiss();
+    return got;
   }
 
   Node& node_;

@@ -77,11 +77,14 @@ class Inbox {
         out.push_back(std::move(*input->packet));
         if (until_k && slot == k) return out;
       }
-      const std::int64_t left_ns = deadline_ns - systemClockNs();
-      if (left_ns <= 0) return out;
-      take(std::min(std::chrono::milliseconds(50),
-                    std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::nanoseconds(left_ns)) +
-                        std::chrono::milliseconds(1)));
+      const std::chrono::nanoseconds left(deadline_ns - systemClockNs());
+      if (left.count() <= 0) return out;
+      if (left < std::chrono::milliseconds(1)) {  // waitForData counts whole milliseconds
+        SlotClock::sleepUntil(deadline_ns);
+        take(std::chrono::milliseconds(0));
+      } else {
+        take(std::min(std::chrono::milliseconds(50), std::chrono::duration_cast<std::chrono::milliseconds>(left)));
+      }
     }
   }
 

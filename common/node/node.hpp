@@ -4,7 +4,7 @@
 // (NodeSpec) and runs its slot loop with the Node it is given:
 //
 //   node.start({{writer, consumer duty}...}, {inbox.source()...});
-//   for (Slot k = 0; k < total; ++k) {
+//   for (Slot k = node.firstSlot(); k < total; ++k) {
 //     node.beginSlot(k);
 //     ... inbox.await(k) ...   // polls node.pulse() between waits
 //     node.endSlot(k);

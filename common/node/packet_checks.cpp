@@ -5,6 +5,7 @@
 
 #include "actuator/sequence_check.hpp"
 #include "common/dds/converters.hpp"
+#include "common/node/slot_clock.hpp"
 #include "controller/controller_station.hpp"
 
 namespace ugv {
@@ -14,8 +15,9 @@ PacketLimits packetLimits(const ScenarioConfig& config, std::uint64_t run_id) {
   limits.run_id = run_id;
   limits.obstacles = config.obstacles.size();
   limits.sequence_length = controlSequenceLength(config);
-  limits.s2c_max_delay_slots = config.sensor_to_controller.max_delay_slots;
-  limits.c2a_max_delay_slots = config.controller_to_actuator.max_delay_slots;
+  const int late = config.run.mode == RunMode::kRealtime ? static_cast<int>(kMaxLateSlots) : 0;
+  limits.s2c_max_delay_slots = config.sensor_to_controller.max_delay_slots + late;
+  limits.c2a_max_delay_slots = config.controller_to_actuator.max_delay_slots + late;
   return limits;
 }
 

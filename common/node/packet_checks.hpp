@@ -8,7 +8,8 @@
 // Content: lengths as the scenario implies (all obstacles, control sequences
 // of the controller's length) and finite, in-range values. Packets delivered
 // inside a frame keep their sender's header: they must be of this run and
-// generated within the link's delay window; bad ones are removed from the
+// generated within the link's delay window (in real time widened by
+// kMaxLateSlots, slot_clock.hpp); bad ones are removed from the
 // frame (and reported), the frame itself still marks its slot.
 #pragma once
 

@@ -25,6 +25,10 @@ inline constexpr double kSensorWait = 0.3;
 inline constexpr double kSolveBudget = 0.6;
 /// The actuator applies its freshest sequence here; later ones count for k+1.
 inline constexpr double kActuationPoint = 0.8;
+/// A packet reaching the channel up to this many slots after its own slot
+/// still enters the link (at the slot it arrived in); frames accept packets
+/// this much older than the link's delay window.
+inline constexpr Slot kMaxLateSlots = 10;
 
 class SlotClock {
  public:

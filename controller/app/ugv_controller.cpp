@@ -5,12 +5,11 @@
 // every frame in by 0.3 Ts (returning as soon as the one of slot k is in),
 // solves with a wall-clock cap (controller.mpc.max_solve_time_ms, default
 // 0.6 Ts) and publishes; a packet published after the actuation point (0.8 Ts)
-// is a deadline miss, and slots the controller fell behind by are skipped
-// (misses too, absent from controller.csv). A restarted controller joining a
-// run under way appends to controller.csv. Writes controller.csv. Options and
-// exit statuses: common/node/node.hpp, node_error.hpp; --help.
-#include <algorithm>
-
+// is a deadline miss (a controller behind the clock catches up: its frames
+// are already in). A restarted controller joining a run under way starts its
+// MPC at the next slot from the EKF prior (controller.ekf.*) and appends to
+// controller.csv. Options and exit statuses: common/node/node.hpp,
+// node_error.hpp; --help.
 #include "common/config/controller_factory.hpp"
 #include "common/dds/converters.hpp"
 #include "common/node/csv_part.hpp"
@@ -54,28 +53,23 @@ std::vector<ugv_msgs::SensorFrame> framesAt(Node& node, FrameInbox& frames, Slot
   return out;
 }
 
-/// The slot after k: k + 1, or in real time the slot under way if the
-/// controller fell further behind (the skipped slots are deadline misses).
-Slot nextSlot(Node& node, Slot k) {
-  if (!node.realtime()) return k + 1;
-  if (systemClockNs() > node.clock().at(k, kActuationPoint)) node.figures().countMiss();
-  const Slot now = node.clock().slotAt(systemClockNs());
-  for (Slot skipped = k + 1; skipped < now; ++skipped) node.figures().countMiss();
-  return std::max(k + 1, now);
-}
-
-/// The scenario's controller; in real time the MPC gets its wall-clock cap.
+/// The scenario's controller; in real time the MPC gets its wall-clock cap,
+/// and starts at the slot this process joins the run.
 std::unique_ptr<Controller> controllerFor(const Node& node) {
   ScenarioConfig c = node.config();
   if (node.realtime() && c.controller.mpc.max_solve_time_ms == 0.0) {
     c.controller.mpc.max_solve_time_ms = kSolveBudget * c.ts_s * 1e3;
   }
+  if (node.firstSlot() > 0 && c.controller.algorithm != ControllerAlgorithm::kMpc) {
+    throw std::runtime_error(std::string("joining a run under way needs controller.algorithm mpc, not ") +
+                             toString(c.controller.algorithm));
+  }
+  c.controller.estimator.first_slot = node.firstSlot();
   return makeController(c);
 }
 
 void runController(Node& node) {
   const ScenarioConfig& c = node.config();
-  ControllerStation station(controllerFor(node));
   Writer<ugv_msgs::ControlPacket> out(node.participant());
   PacketStamper stamper(node.runId());
   FrameInbox frames(node, Duty::kS2cLink, [&node](auto& frame, Slot k, const InnerReport& report) {
@@ -84,8 +78,9 @@ void runController(Node& node) {
 
   const WriterTo sink{&out, Duty::kC2aLink};
   node.start({sink}, {frames.source()});
+  ControllerStation station(controllerFor(node));
   PartWriter<ControllerPart> part(node.outDir(), node.firstSlot() > 0);
-  for (Slot k = node.firstSlot(); k < c.totalSlots(); k = nextSlot(node, k)) {
+  for (Slot k = node.firstSlot(); k < c.totalSlots(); ++k) {
     node.beginSlot(k);
     std::vector<SensorReading> readings;
     for (const ugv_msgs::SensorFrame& frame : framesAt(node, frames, k)) {
@@ -97,6 +92,7 @@ void runController(Node& node) {
     if (!out.write(toMsg(decision.decision.sequence, stamper.next(k), solver))) {
       throw std::runtime_error("could not publish the control packet of slot " + std::to_string(k));
     }
+    if (node.realtime() && systemClockNs() > node.clock().at(k, kActuationPoint)) node.figures().countMiss();
     part.write(partOf(k, decision, delivered));
     node.setCounter("invalid_readings", station.invalidReadings());
     node.setCounter("stale_readings", station.receiver().stale());

@@ -16,6 +16,10 @@
     participants per domain discover each other (the default, 4, is too few
     for the four processes plus tools).
 
+  * Discovery announcements every 1 s and a 4 s lease (Fast DDS: 3 s, 20 s),
+    so a restarted process (real-time mode) is discovered within a second
+    even if its first announcements are missed, and the readers of a killed
+    one stop holding back reliable writers after 4 s.
   Every process of a run must use this same profile: Fast DDS 2.9 does not
   match a loopback-whitelisted participant with a non-whitelisted one on the
   same host (fixed upstream only in later releases).
@@ -49,6 +53,14 @@
           </locator>
         </defaultUnicastLocatorList>
         <builtin>
+          <discovery_config>
+            <leaseDuration>
+              <sec>4</sec>
+            </leaseDuration>
+            <leaseAnnouncement>
+              <sec>1</sec>
+            </leaseAnnouncement>
+          </discovery_config>
           <metatrafficUnicastLocatorList>
             <locator>
               <udpv4>

@@ -1,0 +1,118 @@
+// Real-time distributed runs (run.mode realtime): a short circle finishes
+// and merges with the realtime: figures, and a controller killed mid-run and
+// restarted is re-bound: the actuator exhausts its buffer (safe stop) about
+// 1 s into the outage and applies inputs again once the new controller is
+// in. Wall-clock figures are only bounded loosely (the tests share 2 cores
+// with each other); the measured ones are in the README.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+
+#include "common/node/csv_part.hpp"
+#include "harness.hpp"
+
+namespace ugv {
+namespace {
+
+using namespace std::chrono_literals;
+using test::Children;
+
+/// Starts the roles, waits for each (all must exit 0) and merges the run.
+void finishAndMerge(Children& children, const std::vector<std::string>& roles, const std::vector<std::string>& sets,
+                    const std::string& dir) {
+  for (const std::string& role : roles) {
+    EXPECT_EQ(children.wait(role, 30s), 0) << role << ":\n" << test::readText(dir + "/" + role + ".log");
+  }
+  std::vector<std::string> args = test::scenarioArgs("circle", sets);
+  args.insert(args.end(), {"--run", dir});
+  ASSERT_EQ(test::runToEnd(test::binary("ugv_merge"), args, dir + "/merge.log"), 0)
+      << test::readText(dir + "/merge.log");
+}
+
+/// Waits until `dir`/actuator.csv has `rows` rows (at most 30 s).
+void awaitRows(const std::string& dir, long rows) {
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  while (test::rowsIn(dir + "/actuator.csv") < rows && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(5ms);
+  }
+  ASSERT_GE(test::rowsIn(dir + "/actuator.csv"), rows);
+}
+
+/// The values of `column` in `dir`/trajectory.csv, as numbers.
+std::vector<double> column(const std::string& dir, const std::string& name) {
+  const CsvTable table = readCsv(dir + "/trajectory.csv");
+  const auto it = std::find(table.columns.begin(), table.columns.end(), name);
+  EXPECT_NE(it, table.columns.end()) << name;
+  const auto index = static_cast<std::size_t>(it - table.columns.begin());
+  std::vector<double> values;
+  for (const std::vector<std::string>& row : table.rows) values.push_back(std::stod(row.at(index)));
+  return values;
+}
+
+TEST(Realtime, ShortCircleFinishesAndMerges) {
+  const std::string dir = test::freshDir("realtime_circle");
+  const std::vector<std::string> sets = {"run.mode=realtime", "duration_s=3"};
+  Children children;
+  test::startRoles(children, test::kRoles, "circle", sets, test::claimDomain(), dir);
+  finishAndMerge(children, test::kRoles, sets, dir);
+  const YAML::Node metrics = YAML::LoadFile(dir + "/metrics.yaml");
+  EXPECT_TRUE(metrics["dds"]["complete"].as<bool>());
+  EXPECT_EQ(metrics["safety"]["collisions"].as<long>(), 0);
+  const YAML::Node realtime = metrics["realtime"];
+  ASSERT_TRUE(realtime) << "no realtime: section";
+  // The plant's misses are slots whose applied input came after the slot's
+  // end. Idle, it is 0; the bound only catches a broken schedule, allowing
+  // for the other tests competing for the 2 cores.
+  EXPECT_LT(realtime["deadline_miss_fraction"]["sensor"].as<double>(), 0.2);
+  for (const char* hop : {"sensor_to_channel", "channel_to_controller", "controller_to_channel",
+                          "channel_to_actuator", "actuator_to_plant"}) {
+    EXPECT_GT(realtime["hop_latency_ms"][hop]["samples"].as<long>(), 250) << hop;
+  }
+}
+
+TEST(Realtime, RestartedControllerTakesOverAfterTheOutage) {
+  const std::string dir = test::freshDir("realtime_restart");
+  const std::vector<std::string> sets = {"run.mode=realtime", "duration_s=6"};
+  const int domain = test::claimDomain();
+  const std::vector<std::string> others = {"sensor", "channel", "actuator"};
+  Children children;
+  test::startRoles(children, test::kRoles, "circle", sets, domain, dir);
+  awaitRows(dir, 150);
+  children.signal("controller", SIGKILL);
+  const long killed_at = test::rowsIn(dir + "/actuator.csv");
+  EXPECT_EQ(children.wait("controller", 5s), 128 + SIGKILL);
+  awaitRows(dir, 300);
+  const long restarted_at = test::rowsIn(dir + "/actuator.csv");
+  std::vector<std::string> args = test::scenarioArgs("circle", sets);
+  args.insert(args.end(), {"--domain", std::to_string(domain), "--out", dir});
+  children.launch("controller", test::binary("ugv_controller"), args, dir + "/controller2.log");
+  finishAndMerge(children, test::kRoles, sets, dir);
+
+  const std::vector<double> exhausted = column(dir, "buffer_exhausted");
+  const std::vector<double> v = column(dir, "v");
+  ASSERT_EQ(exhausted.size(), 600u);
+  // The buffer (100 slots) carries the actuator through the first second.
+  const auto first_exhausted = std::find(exhausted.begin() + killed_at, exhausted.end(), 1.0) - exhausted.begin();
+  EXPECT_GE(first_exhausted, killed_at + 80);
+  EXPECT_LE(first_exhausted, killed_at + 110);
+  // Control resumes once the new controller is bound (the old one silent
+  // for 2.5 s), well before the end.
+  long resumed = -1;
+  for (std::size_t k = static_cast<std::size_t>(restarted_at); k < v.size(); ++k) {
+    if (exhausted[k] == 0.0 && v[k] != 0.0) {
+      resumed = static_cast<long>(k);
+      break;
+    }
+  }
+  EXPECT_GT(resumed, 0) << "no input applied after the restart";
+  EXPECT_LT(resumed, 550);
+  const YAML::Node metrics = YAML::LoadFile(dir + "/metrics.yaml");
+  EXPECT_GT(metrics["realtime"]["controller_absent_slots"].as<long>(), 100);
+  EXPECT_GT(metrics["actuator"]["safe_stop_slots"].as<long>(), 50);
+}
+
+}  // namespace
+}  // namespace ugv
