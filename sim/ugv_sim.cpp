@@ -1,5 +1,6 @@
 // ugv_sim: runs a whole scenario in one process, slot by slot, and writes
-// trajectory.csv, timing.csv, obstacles.csv and metrics.yaml to --out.
+// trajectory.csv, timing.csv, obstacles.csv, predictions.csv and metrics.yaml
+// to --out.
 // Exit status: 0 done, 1 runtime failure, 2 configuration error.
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
@@ -59,6 +60,7 @@ int main(int argc, char** argv) {
       rows.push_back(simulation.step());
       compute_ms.push_back(simulation.lastComputeMs());
       outputs.append(rows.back(), compute_ms.back());
+      outputs.appendPredictions(rows.back().slot, simulation.lastPredictedPath());
       const int decile = static_cast<int>(10 * rows.size() / total);
       if (decile > last_decile) {
         last_decile = decile;

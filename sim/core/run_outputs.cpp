@@ -47,6 +47,19 @@ void RunOutputs::append(const TrajectoryRow& row, double compute_ms) {
   std::fflush(timing_.get());
 }
 
+void RunOutputs::appendPredictions(Slot slot, const std::vector<Pose>& path) {
+  if (!predictions_) {
+    predictions_ = open("predictions.csv");
+    std::fprintf(predictions_.get(), "slot,node,x,y\n");
+  }
+  std::string lines;
+  for (std::size_t node = 0; node < path.size(); ++node) {
+    lines += fmt::format("{},{},{},{}\n", slot, node, path[node].x, path[node].y);
+  }
+  std::fputs(lines.c_str(), predictions_.get());
+  std::fflush(predictions_.get());
+}
+
 void RunOutputs::writeMetrics(const std::string& yaml) const {
   writeFileAtomically((std::filesystem::path(directory_) / "metrics.yaml").string(), yaml);
 }

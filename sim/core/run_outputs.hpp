@@ -3,6 +3,8 @@
 //   trajectory.csv  one row per slot (see trajectory_row.hpp); deterministic
 //   timing.csv      slot, controller compute time in ms (wall clock)
 //   obstacles.csv   the obstacles' initial states (constant-velocity motion)
+//   predictions.csv slot, node, x, y: the controller's predicted path per slot
+//                   (only for writers that call appendPredictions); deterministic
 //   metrics.yaml    written at the end (see metrics.hpp)
 // Owns its open files; movable, not copyable.
 #pragma once
@@ -25,6 +27,9 @@ class RunOutputs {
 
   /// Appends one slot and flushes it to the OS.
   void append(const TrajectoryRow& row, double compute_ms);
+  /// Appends the predicted path decided at `slot` (one line per node; none for
+  /// an empty path) to predictions.csv, created on the first call, and flushes.
+  void appendPredictions(Slot slot, const std::vector<Pose>& path);
   /// Writes metrics.yaml (atomically: temp file, then rename).
   void writeMetrics(const std::string& yaml) const;
 
@@ -40,6 +45,7 @@ class RunOutputs {
   std::string directory_;
   File trajectory_;
   File timing_;
+  File predictions_;
 };
 
 /// Writes `text` to `path` via a temporary file and rename; throws on failure.

@@ -1,5 +1,7 @@
 #include "sim/core/simulation.hpp"
 
+#include <utility>
+
 #include "common/config/controller_factory.hpp"
 
 namespace ugv {
@@ -25,7 +27,7 @@ TrajectoryRow Simulation::step() {
   row.s2c_dropped = sensor_fate.dropped;
   row.s2c_delay = sensor_fate.delay_slots;
 
-  const StationDecision station = controller_.onSlot(k, sensor_to_controller_.deliver(k));
+  StationDecision station = controller_.onSlot(k, sensor_to_controller_.deliver(k));
   last_compute_ms_ = station.compute_ms;
   if (station.accepted) row.measurement = *station.accepted;
   row.sensor_age = station.sensor_age;
@@ -46,6 +48,7 @@ TrajectoryRow Simulation::step() {
   row.control_age = actuation.sequence_age;
   row.buffer_exhausted = actuation.buffer_exhausted;
 
+  last_predicted_path_ = std::move(station.decision.predicted_path);
   sensor_.step(actuation.input);
   return row;
 }

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <memory>
+#include <vector>
 
 #include "actuator/actuator_logic.hpp"
 #include "channel/channel_link.hpp"
@@ -30,6 +31,9 @@ class Simulation {
   TrajectoryRow step();
   /// Wall time of the controller's compute in the last step(), ms.
   double lastComputeMs() const { return last_compute_ms_; }
+  /// The controller's predicted states in the last step() (MPC: the shooting
+  /// nodes, LQR: its rollout; empty for methods without a prediction).
+  const std::vector<Pose>& lastPredictedPath() const { return last_predicted_path_; }
 
   Slot slot() const { return sensor_.plant().slot(); }
   bool done() const { return slot() >= config_.totalSlots(); }
@@ -47,6 +51,7 @@ class Simulation {
   ChannelLink<ControlSequence> controller_to_actuator_;
   ActuatorLogic actuator_;
   double last_compute_ms_ = 0.0;
+  std::vector<Pose> last_predicted_path_;
 };
 
 }  // namespace ugv

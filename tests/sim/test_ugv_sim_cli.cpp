@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -53,6 +54,32 @@ TEST(UgvSimCli, RerunWithSameSeedIsByteIdentical) {
   const std::string first = slurp(a + "/trajectory.csv");
   EXPECT_EQ(std::count(first.begin(), first.end(), '\n'), 151);  // header + 150 slots
   EXPECT_EQ(first, slurp(b + "/trajectory.csv"));
+  EXPECT_EQ(slurp(a + "/predictions.csv"), slurp(b + "/predictions.csv"));
+}
+
+TEST(UgvSimCli, PredictionsHoldTheMpcNodesOfEverySlot) {
+  const std::string dir = freshDir("predictions");
+  ASSERT_EQ(run("--config " + kScenarios + "circle.yaml --set duration_s=0.5 --log-level warn --out " + dir).exit_code,
+            0);
+  std::ifstream in(dir + "/predictions.csv");
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_EQ(line, "slot,node,x,y");
+  // circle.yaml: 7 shooting intervals, so 8 nodes per slot; node 0 is the
+  // estimate the decision started from, near the start pose (5, 0).
+  int rows = 0;
+  while (std::getline(in, line)) {
+    int slot = -1, node = -1;
+    double x = 0, y = 0;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%d,%d,%lf,%lf", &slot, &node, &x, &y), 4) << line;
+    EXPECT_EQ(slot, rows / 8) << line;
+    EXPECT_EQ(node, rows % 8) << line;
+    if (node == 0) {
+      EXPECT_LT(std::hypot(x - 5.0, y), 0.3) << line;
+    }
+    ++rows;
+  }
+  EXPECT_EQ(rows, 50 * 8);
 }
 
 TEST(UgvSimCli, WritesMetricsWithTheDocumentedKeys) {
