@@ -33,3 +33,5 @@ if(TARGET ugv_node)
   add_dependencies(test_distributed ugv_sim ugv_merge ugv_sensor_app ugv_channel_app ugv_controller_app
                    ugv_actuator_app)
 endif()
+# The paper's experiments (deploy/experiments/ with --quick).
+add_subdirectory(experiments)

@@ -1,0 +1,130 @@
+#!/usr/bin/python3
+"""CTest driver for deploy/experiments/: runs one experiment script with
+--quick into OUT and checks its table.csv / table.md parse, its plots exist
+and are images, and a few things the results must show; or, for
+`plot_run`, plots a short ugv_sim run including the GIF.
+
+  check_experiment.py compare_methods|horizon_sweep|channel_sweep|plot_run OUT
+
+Prints one line per check; exits 1 if any failed.
+"""
+import csv
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+from PIL import Image
+
+REPO = Path(__file__).resolve().parents[2]
+EXPERIMENTS = REPO / "deploy" / "experiments"
+BUILD = Path(os.environ.get("UGV_BUILD_DIR", REPO / "build"))
+RUN_PLOTS = ["trajectory.png", "snapshots.png", "states.png", "inputs.png", "channel.png"]
+EXPECTED = {  # rows of table.csv, plots
+    "compare_methods": (8, ["boxplots.png", "trajectories_circle.png", "trajectories_eight.png"] +
+                        ["%s_mpc/%s" % (s, p) for s in ("circle", "eight") for p in RUN_PLOTS]),
+    "horizon_sweep": (5, ["horizon.png", "trajectories.png"] + ["N100/" + p for p in RUN_PLOTS]),
+    "channel_sweep": (15, ["per.png", "errors.png"] + ["snr5_50ms/" + p for p in RUN_PLOTS]),
+}
+failures = []
+
+
+def expect(ok, what):
+    print("%s  %s" % ("ok  " if ok else "FAIL", what), flush=True)
+    if not ok:
+        failures.append(what)
+
+
+def check_images(out, names):
+    for name in names:
+        path = out / name
+        try:
+            with Image.open(path) as image:
+                image.verify()
+            expect(path.stat().st_size > 5000, "%s is an image" % name)
+        except (OSError, SyntaxError) as error:
+            expect(False, "%s is an image (%s)" % (name, error))
+
+
+def check_tables(out, rows_expected):
+    with open(out / "table.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    expect(len(rows) == rows_expected, "table.csv has %d rows (%d)" % (rows_expected, len(rows)))
+    numbers = [k for k in rows[0] if k.endswith(("_mean", "_std"))] if rows else []
+    try:
+        for row in rows:
+            for key in numbers:
+                float(row[key])
+        expect(bool(numbers), "table.csv: %d mean/std columns parse as numbers" % len(numbers))
+    except ValueError as error:
+        expect(False, "table.csv numbers parse (%s)" % error)
+    lines = (out / "table.md").read_text().splitlines()
+    table = [line for line in lines if line.startswith("|")]
+    widths = {line.count("|") for line in table}
+    expect(lines[0].startswith("# ") and len(table) == rows_expected + 2 and len(widths) == 1,
+           "table.md: title, header, separator and %d rows of one width" % rows_expected)
+    return rows
+
+
+def behaviour(experiment, rows):
+    if experiment == "channel_sweep":
+        for r in rows:
+            gap = abs(float(r["per_mean"]) - float(r["analytical_per"]))
+            expect(gap <= 0.02, "SNR %s dB, %s ms: empirical S->C PER %.3f within 0.02 of analytical %.3f" % (
+                r["snr_db"], r["max_latency_ms"], float(r["per_mean"]), float(r["analytical_per"])))
+    elif experiment == "compare_methods":
+        for scenario in ("circle", "eight"):
+            group = {r["method"]: r for r in rows if r["scenario"] == scenario}
+            errors = {m: float(r["position_error_cm_mean"]) for m, r in group.items()}
+            best = min(errors, key=errors.get)
+            expect(best == "mpc", "%s: mpc has the lowest mean error (%s)" % (
+                scenario, ", ".join("%s %.1f cm" % kv for kv in errors.items())))
+            expect(int(group["mpc"]["collision_slots"]) == 0, "%s: mpc has no collision (%s slots)" % (
+                scenario, group["mpc"]["collision_slots"]))
+    elif experiment == "horizon_sweep":
+        by_n = {int(r["horizon_slots"]): r for r in rows}
+        expect(float(by_n[100]["solve_mean_ms_mean"]) > float(by_n[10]["solve_mean_ms_mean"]),
+               "mean solve time grows from N = 10 to N = 100")
+        expect(float(by_n[100]["steady_position_error_cm_mean"]) < 5.0 and int(by_n[100]["collision_slots"]) == 0,
+               "N = 100 parks within 5 cm without collision (%s cm)" % by_n[100]["steady_position_error_cm_mean"])
+
+
+def run(command):
+    print("+ " + " ".join(str(c) for c in command), flush=True)
+    return subprocess.run([str(c) for c in command], cwd=REPO).returncode
+
+
+def check_plot_run(out):
+    folder = out / "run"
+    status = run([BUILD / "ugv_sim", "--config", REPO / "deploy/scenarios/circle.yaml", "--set", "duration_s=3",
+                  "--out", folder, "--log-level", "warn"])
+    expect(status == 0, "ugv_sim circle 3 s")
+    expect(run([sys.executable, EXPERIMENTS / "plot_run.py", folder, "--out", out / "plots"]) == 0, "plot_run.py")
+    check_images(out / "plots", RUN_PLOTS)
+    gif = out / "plots" / "run.gif"
+    if gif.exists():
+        with Image.open(gif) as image:
+            expect(image.n_frames > 50, "run.gif has %d frames" % image.n_frames)
+    expect(gif.exists() and gif.stat().st_size <= 2_000_000, "run.gif exists and is at most 2 MB")
+
+
+def main():
+    if len(sys.argv) != 3 or sys.argv[1] not in list(EXPECTED) + ["plot_run"]:
+        sys.exit(__doc__)
+    experiment, out = sys.argv[1], Path(sys.argv[2])
+    if experiment == "plot_run":
+        check_plot_run(out)
+    else:
+        status = run([sys.executable, EXPERIMENTS / (experiment + ".py"), "--quick", "--out", out])
+        expect(status == 0, "%s.py --quick exits 0" % experiment)
+        if status == 0:
+            rows_expected, plots = EXPECTED[experiment]
+            behaviour(experiment, check_tables(out, rows_expected))
+            check_images(out, plots)
+    if failures:
+        print("%d check(s) failed:\n  %s" % (len(failures), "\n  ".join(failures)))
+        sys.exit(1)
+
+
+if __name__ == "__main__":
+    main()
