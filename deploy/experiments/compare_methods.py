@@ -126,6 +126,7 @@ def trajectories(args, runs, folders):
                 plot_run.draw_obstacles(ax, data, 0.0)
             ax.plot(data.t["x"], data.t["y"], color=colour, lw=1, label="%s (%s)" % (method, PAPER_NAME[method]))
         plot_run.legend_proxies(ax, data)
+        ax.plot([], [], ":", color="tab:purple", label="moving obstacle's track")
         plot_run.set_map_limits(ax, data, obstacles=True)
         plot_run.finish_map(ax, "%s, seed 1: every method (obstacles at t = 0)" % scenario)
         ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1))

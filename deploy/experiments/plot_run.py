@@ -76,17 +76,16 @@ class RunData:
 
 def draw_obstacles(ax, data, time_s, tracks=True):
     """Obstacles at time_s (static grey, moving purple) and, with `tracks`, the
-    moving ones' whole tracks over the run (dotted, start hollow)."""
+    moving ones' whole tracks over the run (dotted, arrow at the end)."""
     end = data.time[-1]
     for x, y, r, moving in data.obstacles_at(time_s):
         ax.add_patch(Circle((x, y), r, color="tab:purple" if moving else "0.3", alpha=0.8, zorder=3))
     if tracks:
-        for o, name, (x0, y0, r, moving), (x1, y1, _, _) in zip(data.obstacles, data.names, data.obstacles_at(0),
+        for o, name, (x0, y0, _, moving), (x1, y1, _, _) in zip(data.obstacles, data.names, data.obstacles_at(0),
                                                                  data.obstacles_at(end)):
             ax.annotate(name, (x0, y0), (4, 4), textcoords="offset points", fontsize=7)
             if moving:
                 ax.plot([x0, x1], [y0, y1], ":", color="tab:purple", lw=1)
-                ax.add_patch(Circle((x0, y0), r, fill=False, ls="--", color="tab:purple", lw=0.8))
                 ax.annotate("", (x1, y1), (x1 - 0.3 * math.cos(o["heading"]), y1 - 0.3 * math.sin(o["heading"])),
                             arrowprops=dict(arrowstyle="->", color="tab:purple"))
 
@@ -116,7 +115,7 @@ def legend_proxies(ax, data):
     if False in kinds:
         ax.plot([], [], "o", color="0.3", label="static obstacle")
     if True in kinds:
-        ax.plot([], [], "o", color="tab:purple", label="moving obstacle (track dotted)")
+        ax.plot([], [], "o", color="tab:purple", label="moving obstacle")
 
 
 def plot_trajectory(data, path):
@@ -129,6 +128,7 @@ def plot_trajectory(data, path):
         ax.plot(data.t["x"][slot], data.t["y"][slot], "x", color="k", ms=7)
     ax.plot([], [], "x", color="k", label="moments of avoidance")
     legend_proxies(ax, data)
+    ax.plot([], [], ":", color="tab:purple", label="moving obstacle's track")
     ax.plot(0, 0, "^", color="k", label="beacon (sensor)")
     set_map_limits(ax, data, obstacles=True)
     finish_map(ax, "Trajectory: " + data.title)
@@ -307,7 +307,7 @@ def animate(data, path, frames=150, fps=10):
     reference, path so far."""
     step = max(1, len(data.time) // frames)
     slots = list(range(0, len(data.time), step))
-    fig, ax = plt.subplots(figsize=(5.5, 5.5))
+    fig, ax = plt.subplots(figsize=(5.5, 6.2))
 
     def frame(slot):
         ax.clear()
@@ -318,7 +318,8 @@ def animate(data, path, frames=150, fps=10):
         legend_proxies(ax, data)
         set_map_limits(ax, data)
         finish_map(ax, "%s   t = %5.2f s" % (data.title, data.time[slot]))
-        ax.legend(fontsize=7, loc="upper right")
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.11), ncol=3)
+        fig.subplots_adjust(bottom=0.2)
 
     animation = FuncAnimation(fig, frame, frames=slots)
     animation.save(path, writer=PillowWriter(fps=fps), dpi=GIF_DPI)
