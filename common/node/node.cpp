@@ -129,7 +129,10 @@ void Node::startClock(Clock::time_point deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   clock_.emplace(epoch, config_.ts_s);
-  first_slot_ = std::max<Slot>(0, clock_->slotAt(systemClockNs()) + 1);
+  // Up to kMaxLateSlots into the run a process still starts at slot 0 and
+  // catches up; later it is joining a run under way (a restart).
+  const Slot now = clock_->slotAt(systemClockNs());
+  first_slot_ = now < kMaxLateSlots ? 0 : now + 1;
 }
 
 void Node::beginSlot(Slot k) {

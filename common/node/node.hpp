@@ -60,7 +60,8 @@ class Node {
   bool realtime() const { return config_.run.mode == RunMode::kRealtime; }
   /// Real time only, after start().
   const SlotClock& clock() const { return *clock_; }
-  /// The first slot to run: 0, or in real time the next slot of a run under way.
+  /// The first slot to run: 0, or in real time the next slot of a run under
+  /// way (more than kMaxLateSlots past the epoch).
   Slot firstSlot() const { return first_slot_; }
   RealtimeFigures& figures() { return figures_; }
 
