@@ -53,7 +53,6 @@ class RealtimeFigures {
  public:
   void addLatency(const std::string& hop, std::int64_t sent_ns, std::int64_t received_ns);
   void countMiss() { ++misses_; }
-  long misses() const { return misses_; }
   /// "deadline_misses", "deadline_miss_fraction" (of `slots`), and per hop
   /// "<hop>_latency_ms_{median,p99,max}" and "<hop>_samples".
   std::map<std::string, double> summary(long slots) const;
