@@ -41,6 +41,7 @@ MpcPlanner::MpcPlanner(const MpcOptions& options, const ReferenceTrajectory& ref
       reference_(reference),
       grid_(options.interval_slots.empty() ? defaultShootingGrid(options.horizon_slots)
                                            : options.interval_slots),
+      route_(options.route, reference, options.safety_radius),
       guide_(options.detour) {
   node_offsets_.push_back(0);
   for (int m : grid_) node_offsets_.push_back(node_offsets_.back() + m);
@@ -71,6 +72,15 @@ MpcProblemData MpcPlanner::buildProblem(Slot k, const Pose& estimate,
     previous_raw = raw;
     data.reference_states.push_back(r);
     if (i < intervals) data.reference_inputs.push_back(reference_.inputAt(t));
+  }
+
+  route_.update(k, static_cast<double>(k) * ts, data.initial, obstacles_now);
+  for (int i = 0; i <= intervals; ++i) {
+    const double t = static_cast<double>(k + node_offsets_[i]) * ts;
+    Pose& r = data.reference_states[i];
+    const Pose target = route_.routeTarget(t, r);
+    r.x = target.x;
+    r.y = target.y;
   }
 
   for (int i = intervals; i >= 0; --i) {  // farthest first: it picks the side

@@ -13,8 +13,9 @@
 //   - warm starts from the shifted previous plan (see warm_start.hpp), and an
 //     evaluation cap; a solve that fails or ends infeasible is replaced by the
 //     shifted previous plan (counted as a fallback).
-// When an obstacle stands between the robot and a node's reference, that
-// node's reference is replaced by a detour waypoint (detour_guide.hpp).
+// Node targets follow a space-time route where one is needed
+// (route_planner.hpp); when an obstacle still stands between the robot and a
+// node's target, the target is replaced by a detour waypoint (detour_guide.hpp).
 // Between nodes the robot and an obstacle close in by at most
 // M_i Ts (V_max + v_obs); the config requires half of that to be less than
 // safety_radius - robot_radius, so a plan whose nodes keep the safety radius
@@ -30,6 +31,7 @@
 #include "common/types.hpp"
 #include "controller/detour_guide.hpp"
 #include "controller/mpc_problem.hpp"
+#include "controller/route_planner.hpp"
 #include "controller/slsqp_solver.hpp"
 #include "controller/warm_start.hpp"
 
@@ -69,6 +71,9 @@ struct MpcOptions {
   double heading_relief_distance_m = 0.005;
   /// Waypoints around obstacles that block the way to the reference (see detour_guide.hpp).
   DetourGuideOptions detour;
+  /// A longer, coarser look-ahead that picks the way past obstacles,
+  /// moving ones included (see route_planner.hpp).
+  RoutePlannerOptions route;
 };
 
 enum class MpcStatus {
@@ -105,10 +110,11 @@ class MpcPlanner {
   MpcPlan plan(Slot k, const Pose& estimate, const std::vector<Obstacle>& obstacles_now);
 
   /// Builds the problem plan() would solve (exposed for tests and benchmarks).
-  /// Updates the detour guide's remembered sides.
+  /// Updates the route and the detour guide's remembered sides.
   MpcProblemData buildProblem(Slot k, const Pose& estimate, const std::vector<Obstacle>& obstacles_now);
 
   long fallbacks() const { return fallbacks_; }
+  long routeReplans() const { return route_.replans(); }
   const MpcOptions& options() const { return options_; }
 
  private:
@@ -119,6 +125,7 @@ class MpcPlanner {
   ReferenceTrajectory reference_;
   std::vector<int> grid_;                ///< M_i in use
   std::vector<int> node_offsets_;        ///< slots from k to node i (K+1)
+  RoutePlanner route_;
   DetourGuide guide_;
   std::vector<Input> last_slot_inputs_;  ///< U*_{k-1}, empty before the first plan
   long fallbacks_ = 0;

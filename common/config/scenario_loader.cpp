@@ -97,6 +97,26 @@ std::array<double, N> readWeights(const YamlSection& s, const std::string& key,
   return out;
 }
 
+void readRoute(const YamlSection& s, RoutePlannerOptions& route) {
+  route.enabled = s.boolean("enabled", route.enabled);
+  route.look_ahead_s = s.number("look_ahead_s", route.look_ahead_s, Range::between(0.1, 60.0));
+  route.step_s = s.number("step_s", route.step_s, Range::between(0.01, 10.0));
+  route.grid_m = s.number("grid_m", route.grid_m, Range::between(0.01, 10.0));
+  route.margin_m = s.number("margin_m", route.margin_m, Range::nonNegative());
+  route.terminal_weight_s = s.number("terminal_weight_s", route.terminal_weight_s, Range::nonNegative());
+  route.replan_every_slots =
+      static_cast<int>(s.integer("replan_every_slots", route.replan_every_slots, 1, 100000));
+  route.deviation_m = s.number("deviation_m", route.deviation_m, Range::positive());
+  // Below one cell per step the route's point robot cannot move; beyond
+  // seven, every cell weighs more than 150 moves per step.
+  const double reach = route.speed_mps * route.step_s / route.grid_m;
+  if (reach < 1.0 || reach > 7.0) {
+    throw s.error("step_s", "expected max_speed_mps * step_s / grid_m between 1 and 7 cells, got " +
+                                std::to_string(reach));
+  }
+  s.finish();
+}
+
 void readMpc(const YamlSection& s, MpcOptions& mpc) {
   mpc.horizon_slots = static_cast<int>(s.integer("horizon_slots", mpc.horizon_slots, 1, 2000));
   // One integer: uniform intervals of that many slots; a list: the intervals.
@@ -137,6 +157,8 @@ void readMpc(const YamlSection& s, MpcOptions& mpc) {
   mpc.detour.margin_m = s.number("detour_margin_m", mpc.detour.margin_m, Range::nonNegative());
   mpc.detour.lead_angle_rad =
       degToRad(s.number("detour_lead_angle_deg", radToDeg(mpc.detour.lead_angle_rad), Range::between(1.0, 90.0)));
+  mpc.route.speed_mps = mpc.max_speed;
+  readRoute(s.section("route"), mpc.route);
   s.finish();
 }
 

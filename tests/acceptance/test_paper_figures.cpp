@@ -4,13 +4,14 @@
 //   point stabilisation (Experiment 3): steady-state error <= 1.82 cm and
 //   heading <= 2 deg, no collision;
 //   eight (Experiment 2): no collision. Its 13.48 cm is NOT reached with all
-//   eight obstacles: moving obstacle 4 (from (6.5, 3) heading -180 deg at
-//   0.5 m/s) sweeps the only gap between static obstacle 1's inflated disc
-//   and its own path at t = 5.5 s, when the reference runs through that gap;
-//   a robot on the reference must back off until it has passed (about 4 s)
-//   and then catch up, which costs about 0.45 m of mean error (README,
-//   "Known gaps"). Without that obstacle the paper's figure is reached, which
-//   the second suite checks; the first only guards against regressions.
+//   eight obstacles, and cannot be: moving obstacle 4 (from (6.5, 3) heading
+//   -180 deg at 0.5 m/s) closes the way over static obstacle 1 just when
+//   the reference runs there, and even a holonomic point robot that knows
+//   every obstacle's future cannot track the eight with less than about
+//   14.2 cm of mean error (deploy/experiments/tracking_bound.py; README,
+//   "Known gaps"). The first suite guards our 16.6-18.0 cm against
+//   regressions; without that obstacle the paper's figure is reached, which
+//   the second suite checks.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -54,7 +55,7 @@ TEST_P(PaperFigures, ReachedWithoutCollision) {
   if (name == "circle") {
     EXPECT_LE(m.mean_position_error_m, 0.2238);
   } else if (name == "eight") {
-    EXPECT_LE(m.mean_position_error_m, 0.90);  // regression guard (seeds 1-5 give 0.62-0.78), see above
+    EXPECT_LE(m.mean_position_error_m, 0.20);  // regression guard (seeds 1-5 give 0.166-0.180), see above
   } else {
     EXPECT_LE(m.steady_state_position_error_m, 0.0182);
     EXPECT_LE(m.steady_state_heading_error_deg, 2.0);

@@ -111,6 +111,8 @@ TEST(ScenarioErrors, EachBadInputNamesFileKeyAndExpectation) {
   expectError(circle, {"run.mode=fast"}, "run.mode", "one of {lockstep, realtime}");
   expectError(circle, {"controller.ekf=3"}, "controller.ekf", "expected a mapping");
   expectError(circle, {"seed=-3"}, "seed", "integer in [0");
+  expectError(circle, {"controller.mpc.route.grid_m=0.01"}, "controller.mpc.route.step_s", "between 1 and 7 cells");
+  expectError(circle, {"controller.mpc.route.look_ahead=6"}, "controller.mpc.route.look_ahead", "unknown key");
 }
 
 TEST(ScenarioErrors, MissingAndMalformedFiles) {

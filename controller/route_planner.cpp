@@ -1,0 +1,180 @@
+#include "controller/route_planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "common/obstacle_motion.hpp"
+
+namespace ugv {
+
+namespace {
+
+struct Move {
+  int dx, dy;
+};
+
+// Every grid displacement within `reach` cells: the point robot's moves per step.
+std::vector<Move> movesWithin(double reach) {
+  std::vector<Move> moves;
+  const int r = static_cast<int>(std::floor(reach + 1e-9));
+  for (int dx = -r; dx <= r; ++dx) {
+    for (int dy = -r; dy <= r; ++dy) {
+      if (dx * dx + dy * dy <= reach * reach + 1e-9) moves.push_back({dx, dy});
+    }
+  }
+  return moves;
+}
+
+struct Disc {
+  double x, y, radius;
+};
+
+bool inAnyDisc(double x, double y, const std::vector<Disc>& discs) {
+  for (const Disc& d : discs) {
+    const double dx = x - d.x, dy = y - d.y;
+    if (dx * dx + dy * dy < d.radius * d.radius) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+Pose Route::at(double t) const {
+  if (points.empty()) return Pose{};
+  const double s = (t - start_time_s) / step_s;
+  if (s <= 0.0) return points.front();
+  const size_t i = static_cast<size_t>(std::floor(s));
+  if (i + 1 >= points.size()) return points.back();
+  const double f = s - static_cast<double>(i);
+  return Pose{points[i].x + f * (points[i + 1].x - points[i].x),
+              points[i].y + f * (points[i + 1].y - points[i].y), 0.0};
+}
+
+RoutePlanner::RoutePlanner(const RoutePlannerOptions& options, const ReferenceTrajectory& reference,
+                           double safety_radius)
+    : options_(options), reference_(reference), safety_radius_(safety_radius) {}
+
+const std::optional<Route>& RoutePlanner::update(Slot k, double t_s, const Pose& robot,
+                                                 const std::vector<Obstacle>& obstacles_now) {
+  if (!options_.enabled || !needed(t_s, robot, obstacles_now)) {
+    route_.reset();
+  } else if (!route_ || k - planned_at_ >= options_.replan_every_slots) {
+    route_ = plan(t_s, robot, obstacles_now);
+    planned_at_ = k;
+    ++replans_;
+  }
+  return route_;
+}
+
+Pose RoutePlanner::routeTarget(double t, const Pose& reference) const {
+  if (!route_) return reference;
+  const Pose p = route_->at(t);
+  const double deviation = std::hypot(p.x - reference.x, p.y - reference.y);
+  // Blend in over deviation_m .. 2 deviation_m: a hard switch would make the
+  // target jump by deviation_m as the route drifts across the threshold.
+  const double w = std::clamp(deviation / options_.deviation_m - 1.0, 0.0, 1.0);
+  return Pose{reference.x + w * (p.x - reference.x), reference.y + w * (p.y - reference.y), reference.theta};
+}
+
+bool RoutePlanner::needed(double t_s, const Pose& robot, const std::vector<Obstacle>& obstacles_now) const {
+  // A route plans timing: when to be where as things move. With a goal at
+  // rest among static obstacles there is none to plan, and the detour
+  // guide's tangent waypoints already lead the way round.
+  const Input feed_forward = reference_.inputAt(t_s);
+  const bool world_at_rest =
+      feed_forward.v == 0.0 && feed_forward.omega == 0.0 &&
+      std::all_of(obstacles_now.begin(), obstacles_now.end(), [](const Obstacle& o) { return o.speed == 0.0; });
+  if (world_at_rest) return false;
+  const Pose now = reference_.poseAt(t_s);
+  if (std::hypot(robot.x - now.x, robot.y - now.y) > 2.0 * options_.deviation_m) return true;
+  const int steps = static_cast<int>(std::lround(options_.look_ahead_s / options_.step_s));
+  for (int n = 0; n <= steps; ++n) {
+    const double dt = n * options_.step_s;
+    const Pose r = reference_.poseAt(t_s + dt);
+    for (const Obstacle& o : obstacles_now) {
+      const Obstacle p = predictObstacle(o, dt);
+      if (std::hypot(r.x - p.x, r.y - p.y) < safety_radius_ + o.radius + options_.margin_m) return true;
+    }
+  }
+  return false;
+}
+
+Route RoutePlanner::plan(double t_s, const Pose& robot, const std::vector<Obstacle>& obstacles_now) const {
+  const double h = options_.grid_m;
+  const double reach = options_.speed_mps * options_.step_s / h;
+  const std::vector<Move> moves = movesWithin(reach);
+  const int steps = std::max(1, static_cast<int>(std::lround(options_.look_ahead_s / options_.step_s)));
+  const int pad = static_cast<int>(std::floor(reach + 1e-9));
+  const int half = pad * steps;  // cells from the centre the route can reach
+  // A border of `pad` unreachable cells lets every move read its source
+  // without a bounds check, so the relaxation runs as straight row loops.
+  const int side = 2 * (half + pad) + 1;
+  const int centre = half + pad;
+  const auto index = [side](int i, int j) { return static_cast<size_t>(i) * side + j; };
+  const float inf = std::numeric_limits<float>::infinity();
+
+  // Single precision: costs are sums of at most a few hundred metres, and
+  // twice the cells per vector instruction make the relaxation twice as fast.
+  // Every step's layer is kept, so the way back is found by looking for the
+  // cheapest predecessor instead of storing it, which keeps the relaxation a
+  // plain vectorisable minimum.
+  std::vector<std::vector<float>> layers(steps + 1, std::vector<float>(static_cast<size_t>(side) * side, inf));
+  layers[0][index(centre, centre)] = 0.0f;
+
+  for (int n = 1; n <= steps; ++n) {
+    const double t = t_s + n * options_.step_s;
+    const Pose r = reference_.poseAt(t);
+    std::vector<Disc> discs;
+    for (const Obstacle& o : obstacles_now) {
+      const Obstacle p = predictObstacle(o, n * options_.step_s);
+      discs.push_back({p.x, p.y, safety_radius_ + o.radius + options_.margin_m});
+    }
+    const std::vector<float>& cost = layers[n - 1];
+    std::vector<float>& next = layers[n];
+    const int lo = centre - pad * n, hi = centre + pad * n;  // cells reachable in n steps
+    for (const Move& m : moves) {
+      for (int i = lo; i <= hi; ++i) {
+        const float* __restrict from = &cost[index(i - m.dx, lo - m.dy)];
+        float* __restrict to = &next[index(i, lo)];
+        for (int j = 0; j <= hi - lo; ++j) to[j] = std::min(to[j], from[j]);
+      }
+    }
+    for (int i = lo; i <= hi; ++i) {
+      const double x = robot.x + (i - centre) * h;
+      for (int j = lo; j <= hi; ++j) {
+        float& c = next[index(i, j)];
+        if (c == inf) continue;
+        const double y = robot.y + (j - centre) * h;
+        const double error = std::sqrt((x - r.x) * (x - r.x) + (y - r.y) * (y - r.y));
+        double step_cost = error * options_.step_s;
+        if (inAnyDisc(x, y, discs)) step_cost += options_.margin_penalty_m * options_.step_s;
+        if (n == steps) step_cost += options_.terminal_weight_s * error;
+        c += static_cast<float>(step_cost);
+      }
+    }
+  }
+
+  // Ties go to the first cell in scan order and the first move in move
+  // order, which keeps the route reproducible.
+  const std::vector<float>& last = layers[steps];
+  const size_t end = static_cast<size_t>(std::min_element(last.begin(), last.end()) - last.begin());
+  int i = static_cast<int>(end / side), j = static_cast<int>(end % side);
+  Route route;
+  route.start_time_s = t_s;
+  route.step_s = options_.step_s;
+  route.points.resize(steps + 1);
+  for (int n = steps; n >= 1; --n) {
+    route.points[n] = Pose{robot.x + (i - centre) * h, robot.y + (j - centre) * h, 0.0};
+    const Move* best = &moves.front();
+    for (const Move& m : moves) {
+      if (layers[n - 1][index(i - m.dx, j - m.dy)] < layers[n - 1][index(i - best->dx, j - best->dy)]) best = &m;
+    }
+    i -= best->dx;
+    j -= best->dy;
+  }
+  route.points[0] = Pose{robot.x, robot.y, 0.0};
+  return route;
+}
+
+}  // namespace ugv

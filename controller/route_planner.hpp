@@ -1,0 +1,105 @@
+// Space-time route guidance for the MPC: where to be over the next seconds.
+//
+// A 1 s MPC decides locally. Around a static obstacle it takes the shorter
+// way round, even when a moving obstacle will close that way a few seconds
+// later; then it can only back off and wait (the eight's static obstacle 1
+// and moving obstacle 4: the robot goes over the top, meets the moving
+// obstacle and falls 2 m behind). The route planner looks further ahead with
+// a cheap model instead of a better solver: a point robot that moves at most
+// speed_mps, on a grid of grid_m centred on the robot, in steps of step_s, for
+// look_ahead_s. Dynamic programming over that time-expanded grid finds the
+// path that minimises the summed distance to the reference, plus
+// terminal_weight_s times the distance left at the end, while every point
+// keeps safety_radius + margin_m from each obstacle's predicted disc (a soft
+// penalty, so there is always a route, also from inside a margin).
+//
+// The route is only planned while it matters: something moves (the
+// reference or an obstacle), and an obstacle disc covers the reference
+// within the look-ahead or the robot is off its reference; then every
+// replan_every_slots; otherwise there is none and the MPC tracks
+// the reference itself. The MPC's node targets follow the route only where it
+// leaves the reference by more than deviation_m (routeTarget), so the grid's
+// resolution does not blur ordinary tracking.
+//
+// Deterministic: no clock, no random draws. Owns the last route; copyable.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "common/reference.hpp"
+#include "common/types.hpp"
+
+namespace ugv {
+
+struct RoutePlannerOptions {
+  /// Turn route guidance on. Off leaves the MPC with its reference and the
+  /// detour guide alone.
+  bool enabled = true;
+  /// How far the route looks ahead, seconds.
+  double look_ahead_s = 6.0;
+  /// Time step of the route, seconds. The robot may move speed_mps * step_s
+  /// per step, so with grid_m = 0.1 a step reaches 3 cells in any direction.
+  double step_s = 0.3;
+  /// Grid spacing, metres.
+  double grid_m = 0.1;
+  /// Top speed of the route's point robot, m/s. Default: the paper's V_max.
+  double speed_mps = 1.0;
+  /// Clearance kept beyond safety radius + obstacle radius, metres: room for
+  /// the MPC's unicycle to follow a route drawn for a point.
+  double margin_m = 0.02;
+  /// Weight of the distance to the reference left at the end, seconds (as
+  /// if it persisted that long).
+  double terminal_weight_s = 2.0;
+  /// Cost of one step inside a margin, metres of distance-to-reference.
+  double margin_penalty_m = 1000.0;
+  /// Slots between replans while a route is needed.
+  int replan_every_slots = 10;
+  /// Node targets follow the route where it is more than this far from the
+  /// reference, metres, blending in up to twice this distance; the robot
+  /// counts as off its reference beyond twice this distance. About the grid
+  /// spacing, so a route that runs along the reference does not move them.
+  double deviation_m = 0.1;
+};
+
+/// A planned route: positions at start_time_s + n * step_s, n = 0..steps.
+struct Route {
+  double start_time_s = 0.0;
+  double step_s = 0.3;
+  std::vector<Pose> points;  ///< headings unused (0)
+
+  /// Position at absolute time t, linear between points, held at the ends.
+  Pose at(double t) const;
+};
+
+class RoutePlanner {
+ public:
+  RoutePlanner(const RoutePlannerOptions& options, const ReferenceTrajectory& reference,
+               double safety_radius);
+
+  /// Brings the route up to slot k (time t_s) for the robot at `robot`,
+  /// given the obstacles' states at t_s (predicted at constant velocity).
+  /// Returns the route in force, or nothing when the reference needs none.
+  const std::optional<Route>& update(Slot k, double t_s, const Pose& robot,
+                                     const std::vector<Obstacle>& obstacles_now);
+
+  /// The target for an MPC node at time t: the route's point where it leaves
+  /// the reference's position by more than deviation_m, else `reference`.
+  Pose routeTarget(double t, const Pose& reference) const;
+
+  /// Routes planned so far (for metrics and tests).
+  long replans() const { return replans_; }
+
+ private:
+  bool needed(double t_s, const Pose& robot, const std::vector<Obstacle>& obstacles_now) const;
+  Route plan(double t_s, const Pose& robot, const std::vector<Obstacle>& obstacles_now) const;
+
+  RoutePlannerOptions options_;
+  ReferenceTrajectory reference_;
+  double safety_radius_;
+  std::optional<Route> route_;
+  Slot planned_at_ = 0;
+  long replans_ = 0;
+};
+
+}  // namespace ugv
