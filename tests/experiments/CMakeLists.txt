@@ -12,3 +12,12 @@ foreach(name compare_methods horizon_sweep channel_sweep plot_run)
                        ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
                        PROCESSORS 2 TIMEOUT 300 LABELS experiments)
 endforeach()
+
+# tracking_bound.py: hand-derived synthetic cases, bad input, and the nominal
+# eight run (ugv_sim, then the bound at the default grid; about 30 s, one core).
+add_test(NAME experiments.tracking_bound
+         COMMAND ${UGV_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_tracking_bound.py
+                 ${PROJECT_BINARY_DIR}/experiments/tracking_bound)
+set_tests_properties(experiments.tracking_bound PROPERTIES
+                     ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
+                     TIMEOUT 180 LABELS experiments)
