@@ -30,14 +30,6 @@ struct Disc {
   double x, y, radius;
 };
 
-bool inAnyDisc(double x, double y, const std::vector<Disc>& discs) {
-  for (const Disc& d : discs) {
-    const double dx = x - d.x, dy = y - d.y;
-    if (dx * dx + dy * dy < d.radius * d.radius) return true;
-  }
-  return false;
-}
-
 }  // namespace
 
 Pose Route::at(double t) const {
@@ -140,17 +132,30 @@ Route RoutePlanner::plan(double t_s, const Pose& robot, const std::vector<Obstac
         for (int j = 0; j <= hi - lo; ++j) to[j] = std::min(to[j], from[j]);
       }
     }
+    // Unreached cells stay infinite whatever is added, so the cost loops run
+    // over whole rows without a branch; a disc adds its penalty to the run of
+    // cells of a row that lies inside it.
+    const double error_weight = options_.step_s + (n == steps ? options_.terminal_weight_s : 0.0);
+    const auto penalty = static_cast<float>(options_.margin_penalty_m * options_.step_s);
     for (int i = lo; i <= hi; ++i) {
       const double x = robot.x + (i - centre) * h;
-      for (int j = lo; j <= hi; ++j) {
-        float& c = next[index(i, j)];
-        if (c == inf) continue;
-        const double y = robot.y + (j - centre) * h;
-        const double error = std::sqrt((x - r.x) * (x - r.x) + (y - r.y) * (y - r.y));
-        double step_cost = error * options_.step_s;
-        if (inAnyDisc(x, y, discs)) step_cost += options_.margin_penalty_m * options_.step_s;
-        if (n == steps) step_cost += options_.terminal_weight_s * error;
-        c += static_cast<float>(step_cost);
+      const double dx_sq = (x - r.x) * (x - r.x);
+      float* __restrict row = &next[index(i, lo)];
+      for (int j = 0; j <= hi - lo; ++j) {
+        const double dy = robot.y + (j + lo - centre) * h - r.y;
+        row[j] += static_cast<float>(error_weight * std::sqrt(dx_sq + dy * dy));
+      }
+      for (const Disc& d : discs) {
+        const double chord_sq = d.radius * d.radius - (x - d.x) * (x - d.x);
+        if (chord_sq <= 0.0) continue;
+        const double half_chord = std::sqrt(chord_sq);
+        // Cells strictly inside: |y - d.y| < half_chord.
+        const int first = std::max(lo, static_cast<int>(std::floor((d.y - half_chord - robot.y) / h)) + centre);
+        const int last = std::min(hi, static_cast<int>(std::ceil((d.y + half_chord - robot.y) / h)) + centre);
+        for (int j = first; j <= last; ++j) {
+          const double y = robot.y + (j - centre) * h;
+          if (std::abs(y - d.y) < half_chord) row[j - lo] += penalty;
+        }
       }
     }
   }
