@@ -1,0 +1,53 @@
+// Benchmark of one route plan (controller/route_planner.hpp) along a
+// scenario: every 0.1 s of the run, a robot on its reference with the
+// obstacles where they are then; times each plan the planner decides to make
+// and prints the median, p95 and max. Wall-clock figures are for the README,
+// never for a test.
+//   route_plan_bench SCENARIO.yaml [key=value ...]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "common/config/config_error.hpp"
+#include "common/config/scenario_config.hpp"
+#include "common/obstacle_motion.hpp"
+#include "controller/route_planner.hpp"
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: %s SCENARIO.yaml [key=value ...]\n", argv[0]);
+    return 2;
+  }
+  std::vector<std::string> overrides(argv + 2, argv + argc);
+  ugv::ScenarioConfig config;
+  try {
+    config = ugv::loadScenario(argv[1], overrides);
+  } catch (const ugv::ConfigError& e) {
+    std::fprintf(stderr, "config error: %s\n", e.what());
+    return ugv::kConfigErrorExitCode;
+  }
+  const ugv::ReferenceTrajectory reference(config.reference);
+  const ugv::MpcOptions& mpc = config.controller.mpc;
+  std::vector<double> plan_ms;
+  int instants = 0;
+  for (double t = 0.0; t < config.duration_s; t += 0.1, ++instants) {
+    std::vector<ugv::Obstacle> now;
+    for (const ugv::Obstacle& o : config.obstacles) now.push_back(ugv::predictObstacle(o, t));
+    ugv::RoutePlanner planner(mpc.route, reference, mpc.safety_radius);  // fresh: plans if needed
+    const auto start = std::chrono::steady_clock::now();
+    planner.update(0, t, reference.poseAt(t), now);
+    const auto stop = std::chrono::steady_clock::now();
+    if (planner.replans() > 0) plan_ms.push_back(std::chrono::duration<double, std::milli>(stop - start).count());
+  }
+  if (plan_ms.empty()) {
+    std::printf("no route needed at any of %d instants\n", instants);
+    return 0;
+  }
+  std::sort(plan_ms.begin(), plan_ms.end());
+  const auto at = [&](double q) { return plan_ms[static_cast<size_t>(q * (plan_ms.size() - 1))]; };
+  std::printf("route plans needed at %zu of %d instants; plan ms: median %.3f  p95 %.3f  max %.3f\n",
+              plan_ms.size(), instants, at(0.5), at(0.95), plan_ms.back());
+  return 0;
+}
