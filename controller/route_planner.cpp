@@ -113,6 +113,13 @@ Route RoutePlanner::plan(double t_s, const Pose& robot, const std::vector<Obstac
   // plain vectorisable minimum.
   std::vector<std::vector<float>> layers(steps + 1, std::vector<float>(static_cast<size_t>(side) * side, inf));
   layers[0][index(centre, centre)] = 0.0f;
+  // within[w][i][j]: the least cost within w cells of (i, j) along row i.
+  std::vector<std::vector<float>> within(pad + 1, std::vector<float>(layers[0].size(), inf));
+  // Half-width of the move disc in the row a cells away, a = -pad .. pad.
+  std::vector<int> row_half_width;
+  for (int a = -pad; a <= pad; ++a) {
+    row_half_width.push_back(static_cast<int>(std::floor(std::sqrt(reach * reach - a * a + 1e-9))));
+  }
 
   for (int n = 1; n <= steps; ++n) {
     const double t = t_s + n * options_.step_s;
@@ -122,12 +129,26 @@ Route RoutePlanner::plan(double t_s, const Pose& robot, const std::vector<Obstac
       const Obstacle p = predictObstacle(o, n * options_.step_s);
       discs.push_back({p.x, p.y, safety_radius_ + o.radius + options_.margin_m});
     }
-    const std::vector<float>& cost = layers[n - 1];
     std::vector<float>& next = layers[n];
+    within[0] = layers[n - 1];
     const int lo = centre - pad * n, hi = centre + pad * n;  // cells reachable in n steps
-    for (const Move& m : moves) {
+    // The minimum over the move disc, split in two: first along each row,
+    // within w cells for every half-width w the disc has (within[w], built
+    // from within[w - 1] by one more cell each side), then across the rows
+    // of the disc, each with its own half-width. About 2 pad + 1 + pad row
+    // passes instead of one per move.
+    for (int w = 1; w <= pad; ++w) {
+      const int first = lo - (pad - w), last = hi + (pad - w);
+      for (int i = lo - pad; i <= hi + pad; ++i) {
+        const float* __restrict narrower = &within[w - 1][index(i, 0)];
+        float* __restrict wider = &within[w][index(i, 0)];
+        for (int j = first; j <= last; ++j) wider[j] = std::min({narrower[j - 1], narrower[j], narrower[j + 1]});
+      }
+    }
+    for (int a = -pad; a <= pad; ++a) {
+      const std::vector<float>& source = within[row_half_width[a + pad]];
       for (int i = lo; i <= hi; ++i) {
-        const float* __restrict from = &cost[index(i - m.dx, lo - m.dy)];
+        const float* __restrict from = &source[index(i - a, lo)];
         float* __restrict to = &next[index(i, lo)];
         for (int j = 0; j <= hi - lo; ++j) to[j] = std::min(to[j], from[j]);
       }

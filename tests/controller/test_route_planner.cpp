@@ -4,6 +4,7 @@
 // targets, and bit-for-bit reproducibility.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "controller/route_planner.hpp"
@@ -53,6 +54,22 @@ TEST(RoutePlanner, NoRouteWhenNothingMoves) {
   const ReferenceTrajectory goal({ReferenceKind::kPoint, 5.0, 50.0, {1.5, 1.5, 0.0}});
   RoutePlanner planner({}, goal, kSafetyRadius);
   EXPECT_FALSE(planner.update(0, 0.0, Pose{0.0, 0.0, 0.0}, {Obstacle{0, 0.5, 0.5, 0.0, 0.0, 0.15}}).has_value());
+}
+
+TEST(RoutePlanner, DrivesStraightToAGoalAtFullSpeedAndStaysThere) {
+  // 1.5 m from a goal at rest, nothing in the way (one obstacle far off,
+  // moving, so that a route is planned). At 1 m/s and 0.3 s a step the
+  // nearest reachable point to the goal after n steps is 0.3 n m along the
+  // line, so the best route is the straight line, reached after 5 steps.
+  const ReferenceTrajectory goal({ReferenceKind::kPoint, 5.0, 50.0, {3.0, 0.0, 0.0}});
+  RoutePlanner planner({}, goal, kSafetyRadius);
+  const auto& route = planner.update(0, 0.0, Pose{1.5, 0.0, 0.0}, {Obstacle{0, -20.0, -20.0, 0.0, 0.1, 0.1}});
+  ASSERT_TRUE(route.has_value());
+  ASSERT_EQ(route->points.size(), 21u);
+  for (size_t n = 0; n < route->points.size(); ++n) {
+    EXPECT_NEAR(route->points[n].x, std::min(1.5 + 0.3 * n, 3.0), 1e-9) << "step " << n;
+    EXPECT_NEAR(route->points[n].y, 0.0, 1e-9) << "step " << n;
+  }
 }
 
 TEST(RoutePlanner, KeepsEveryPointClearOfThePredictedDiscs) {
