@@ -17,6 +17,7 @@ const char* toString(MpcStatus status) {
     case MpcStatus::kAcceptedAtCap: return "accepted_at_cap";
     case MpcStatus::kFallbackShifted: return "fallback_shifted";
     case MpcStatus::kFallbackStop: return "fallback_stop";
+    case MpcStatus::kFallbackWarmStart: return "fallback_warm_start";
   }
   return "?";
 }
@@ -159,7 +160,8 @@ MpcPlan MpcPlanner::plan(Slot k, const Pose& estimate, const std::vector<Obstacl
   warm.motion_primitives = options_.motion_primitives;
   warm.max_speed = options_.max_speed;
   warm.max_yaw_rate = options_.max_yaw_rate;
-  std::vector<double> z0 = bestWarmStart(MpcProblem(data), shiftedIntervalInputs(), warm);
+  const WarmStart warm_start = bestWarmStart(MpcProblem(data), shiftedIntervalInputs(), warm);
+  std::vector<double> z0 = warm_start.z;
   relieveHeadingWeights(data, z0, options_.heading_relief_distance_m);
   const MpcProblem problem(std::move(data));
   SlsqpOptions slsqp;
@@ -191,21 +193,33 @@ MpcPlan MpcPlanner::plan(Slot k, const Pose& estimate, const std::vector<Obstacl
   result.max_violation =
       solved.status == SlsqpStatus::kFailed ? HUGE_VAL : problem.maxViolation(solved.z.data());
 
+  const auto intervalsToSlots = [&](const std::vector<double>& z) {
+    std::vector<Input> slots;
+    for (int i = 0; i < problem.data().intervals(); ++i) {
+      slots.insert(slots.end(), grid_[i], Input{z[MpcProblem::inputOffset(i)], z[MpcProblem::inputOffset(i) + 1]});
+    }
+    return slots;
+  };
   if (result.max_violation <= options_.acceptance_tolerance) {
     result.status = solved.status == SlsqpStatus::kConverged ? MpcStatus::kOptimal
                                                              : MpcStatus::kAcceptedAtCap;
     result.cost = solved.cost;
-    for (int i = 0; i < problem.data().intervals(); ++i) {
-      const Input u{solved.z[MpcProblem::inputOffset(i)], solved.z[MpcProblem::inputOffset(i) + 1]};
-      result.slot_inputs.insert(result.slot_inputs.end(), grid_[i], u);
-    }
+    result.slot_inputs = intervalsToSlots(solved.z);
   } else {
-    result.status = last_slot_inputs_.empty() ? MpcStatus::kFallbackStop
-                                              : MpcStatus::kFallbackShifted;
-    result.slot_inputs = shiftedSlotInputs();
+    if (warm_start.scored && !warm_start.is_shifted_plan) {
+      result.status = MpcStatus::kFallbackWarmStart;
+      result.slot_inputs = intervalsToSlots(warm_start.z);
+    } else if (!last_slot_inputs_.empty()) {
+      result.status = MpcStatus::kFallbackShifted;
+      result.slot_inputs = shiftedSlotInputs();
+    } else {
+      result.status = MpcStatus::kFallbackStop;
+      result.slot_inputs = shiftedSlotInputs();
+    }
     ++fallbacks_;
-    spdlog::debug("slot {}: MPC fell back ({}, nlopt {}, max violation {:.3g}, {} evaluations)", k,
-                  toString(solved.status), solved.nlopt_code, result.max_violation, solved.evaluations);
+    spdlog::debug("slot {}: MPC fell back to {} ({}, nlopt {}, max violation {:.3g}, {} evaluations)", k,
+                  toString(result.status), toString(solved.status), solved.nlopt_code, result.max_violation,
+                  solved.evaluations);
   }
 
   Pose s = problem.data().initial;

@@ -12,7 +12,10 @@
 //     dropped per node;
 //   - warm starts from the shifted previous plan (see warm_start.hpp), and an
 //     evaluation cap; a solve that fails or ends infeasible is replaced by the
-//     shifted previous plan (counted as a fallback).
+//     best-scoring warm start, usually the shifted previous plan (counted as
+//     a fallback). When the estimate has moved so that the old plan drives
+//     into an obstacle, a candidate that backs away scores better: keeping
+//     the old plan then would drive on into it.
 // Node targets follow a space-time route where one is needed
 // (route_planner.hpp); when an obstacle still stands between the robot and a
 // node's target, the target is replaced by a detour waypoint (detour_guide.hpp).
@@ -80,7 +83,10 @@ enum class MpcStatus {
   kOptimal,          ///< SLSQP converged to a feasible point
   kAcceptedAtCap,    ///< stopped by a cap or round-off, but feasible: used as is
   kFallbackShifted,  ///< solve failed or infeasible: previous plan shifted by one
-  kFallbackStop      ///< failed with no previous plan: stop
+  kFallbackStop,     ///< failed with no previous plan and no scored warm start: stop
+  /// Failed, and a warm-start candidate scored better than the shifted
+  /// previous plan (lower cost plus obstacle penetration): that candidate.
+  kFallbackWarmStart
 };
 
 const char* toString(MpcStatus status);

@@ -65,11 +65,12 @@ double scoreRollout(const MpcProblem& problem, const std::vector<double>& z,
   return problem.cost(z.data(), nullptr) + options.penetration_penalty * penetration_sq;
 }
 
-std::vector<double> bestWarmStart(const MpcProblem& problem,
-                                  const std::vector<Input>& shifted_plan,
-                                  const WarmStartOptions& options) {
+WarmStart bestWarmStart(const MpcProblem& problem, const std::vector<Input>& shifted_plan,
+                        const WarmStartOptions& options) {
   const auto candidates = warmStartCandidates(problem.data(), shifted_plan, options);
-  std::vector<double> best = problem.rollout(candidates.front());  // kept if every score is NaN
+  WarmStart best;
+  best.z = problem.rollout(candidates.front());
+  best.is_shifted_plan = !shifted_plan.empty();
   double best_score = std::numeric_limits<double>::infinity();
   for (std::size_t c = 0; c < candidates.size(); ++c) {
     std::vector<double> z = problem.rollout(candidates[c]);
@@ -77,7 +78,9 @@ std::vector<double> bestWarmStart(const MpcProblem& problem,
     const double score = scoreRollout(problem, z, options) * (shifted ? 1.0 - options.shifted_plan_preference : 1.0);
     if (score < best_score) {
       best_score = score;
-      best = std::move(z);
+      best.z = std::move(z);
+      best.is_shifted_plan = shifted;
+      best.scored = true;
     }
   }
   return best;

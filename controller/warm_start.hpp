@@ -43,10 +43,16 @@ std::vector<std::vector<Input>> warmStartCandidates(const MpcProblemData& data,
 double scoreRollout(const MpcProblem& problem, const std::vector<double>& z,
                     const WarmStartOptions& options);
 
-/// The rollout of the best-scoring candidate (first one wins ties; the
-/// shifted plan, when given, is favoured by shifted_plan_preference).
-std::vector<double> bestWarmStart(const MpcProblem& problem,
-                                  const std::vector<Input>& shifted_plan,
-                                  const WarmStartOptions& options);
+struct WarmStart {
+  std::vector<double> z;          ///< rollout of the best-scoring candidate
+  bool is_shifted_plan = false;   ///< it is the shifted previous plan
+  bool scored = false;            ///< some candidate had a finite score
+};
+
+/// The best-scoring candidate (first one wins ties; the shifted plan, when
+/// given, is favoured by shifted_plan_preference). If no score is finite (a
+/// non-finite state), the first candidate, unscored.
+WarmStart bestWarmStart(const MpcProblem& problem, const std::vector<Input>& shifted_plan,
+                        const WarmStartOptions& options);
 
 }  // namespace ugv

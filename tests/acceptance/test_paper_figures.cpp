@@ -2,7 +2,7 @@
 // single-process loop, against the figures of the paper's experiments:
 //   circle (Experiment 1): mean Euclidean error <= 22.38 cm, no collision;
 //   point stabilisation (Experiment 3): steady-state error <= 1.82 cm and
-//   heading <= 2 deg, no collision;
+//   heading <= 2 deg, no collision, also over the worst channel of its table;
 //   eight (Experiment 2): no collision. Its 13.48 cm is NOT reached with all
 //   eight obstacles, and cannot be: moving obstacle 4 (from (6.5, 3) heading
 //   -180 deg at 0.5 m/s) closes the way over static obstacle 1 just when
@@ -72,6 +72,23 @@ TEST_P(EightWithoutCrossing, ReachesThePapersFigure) {
 }
 
 INSTANTIATE_TEST_SUITE_P(NominalSeeds, EightWithoutCrossing, ::testing::Range(1, 6));
+
+// The worst row of the paper's channel table (S->C 5 dB, 70 % of the
+// measurements lost, up to 50 ms late), where the paper still avoids the
+// obstacle. Plans then often fail near the start, and a fallback that kept
+// the old plan drove through the obstacle on seeds 2 and 4.
+class WorstChannel : public ::testing::TestWithParam<int> {};
+
+TEST_P(WorstChannel, PointStabilisationStillAvoidsTheObstacle) {
+  const RunMetrics m = runScenario("point_stabilization", GetParam(),
+                                   {"channel.sensor_to_controller.snr_db=5",
+                                    "channel.sensor_to_controller.max_delay_ms=50"});
+  RecordProperty("min_clearance_m", std::to_string(m.min_clearance_m));
+  EXPECT_EQ(m.collisions, 0);
+  EXPECT_LE(m.steady_state_position_error_m, 0.0182);
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, WorstChannel, ::testing::Range(1, 6));
 
 INSTANTIATE_TEST_SUITE_P(NominalSeeds, PaperFigures,
                          ::testing::Combine(::testing::Values("circle", "eight", "point_stabilization"),

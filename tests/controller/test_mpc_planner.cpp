@@ -3,6 +3,7 @@
 // path, and the fallback when SQP cannot deliver a feasible plan.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/angles.hpp"
@@ -97,6 +98,36 @@ TEST(MpcPlanner, PredictedPathKeepsTheSafetyRadiusFromAMovingObstacle) {
     // Every slot, not just the nodes, keeps the body (0.34 m) clear.
     EXPECT_GT(d, 0.34 + 0.15) << "slot " << j;
   }
+}
+
+// How deep, summed over the slots of `inputs` from `start`, the robot gets
+// into the obstacles' inflated discs (safety radius 0.54 m + radius).
+double intrusion(const Pose& start, const std::vector<Input>& inputs, const std::vector<Obstacle>& obstacles) {
+  Pose s = start;
+  double sum = 0.0;
+  for (const Input& u : inputs) {
+    s = stepUnicycle(s, u, 0.01);
+    for (const Obstacle& o : obstacles) sum += std::max(0.0, 0.54 + o.radius - std::hypot(s.x - o.x, s.y - o.y));
+  }
+  return sum;
+}
+
+TEST(MpcPlanner, FallsBackToAWarmStartWhenTheOldPlanDrivesIntoAnObstacle) {
+  MpcPlanner planner(MpcOptions{}, pointGoal());
+  const Pose start{0.0, 0.0, kPi / 4};  // facing the goal
+  const MpcPlan first = planner.plan(0, start, {});
+  ASSERT_EQ(first.status, MpcStatus::kOptimal);
+  ASSERT_GT(first.slot_inputs[1].v, 0.5);  // on its way to the goal
+  // Obstacles now reported 0.35 m ahead on that line and 0.42 m behind: the
+  // robot is inside both inflated discs (0.69 m), no plan can retreat from
+  // both at once as the MPC requires, and SQP fails. The old plan drives on
+  // into the one ahead; the fallback is the warm start that intrudes least.
+  const std::vector<Obstacle> obstacles{{0, 0.25, 0.25, 0.0, 0.0, 0.15}, {1, -0.3, -0.3, 0.0, 0.0, 0.15}};
+  const MpcPlan second = planner.plan(1, start, obstacles);
+  ASSERT_EQ(second.status, MpcStatus::kFallbackWarmStart);
+  EXPECT_EQ(planner.fallbacks(), 1);
+  const std::vector<Input> shifted(first.slot_inputs.begin() + 1, first.slot_inputs.end());
+  EXPECT_LT(intrusion(start, second.slot_inputs, obstacles), intrusion(start, shifted, obstacles));
 }
 
 TEST(MpcPlanner, FallsBackToTheShiftedPreviousPlanAndThenStops) {
