@@ -7,27 +7,18 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <string>
+#include <optional>
 #include <vector>
 
-#include "common/config/config_error.hpp"
-#include "common/config/scenario_config.hpp"
+#include "bench/bench_scenario.hpp"
 #include "common/obstacle_motion.hpp"
 #include "controller/route_planner.hpp"
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fprintf(stderr, "usage: %s SCENARIO.yaml [key=value ...]\n", argv[0]);
-    return 2;
-  }
-  std::vector<std::string> overrides(argv + 2, argv + argc);
-  ugv::ScenarioConfig config;
-  try {
-    config = ugv::loadScenario(argv[1], overrides);
-  } catch (const ugv::ConfigError& e) {
-    std::fprintf(stderr, "config error: %s\n", e.what());
-    return ugv::kConfigErrorExitCode;
-  }
+  int exit_code = 0;
+  const std::optional<ugv::ScenarioConfig> scenario = ugv::benchScenario(argc, argv, exit_code);
+  if (!scenario) return exit_code;
+  const ugv::ScenarioConfig& config = *scenario;
   const ugv::ReferenceTrajectory reference(config.reference);
   const ugv::MpcOptions& mpc = config.controller.mpc;
   std::vector<double> plan_ms;
