@@ -3,7 +3,7 @@
 scenario, next to the error the run's controller reached.
 
   deploy/experiments/tracking_bound.py RUN_DIR [--out DIR] [--safety-radius 0.54]
-      [--max-speed 1.0] [--grid-m 0.025] [--step-s 0.2] [--quiet]
+      [--max-speed 1.0] [--grid-m 0.0125] [--step-s 0.2] [--quiet]
 
 Reads RUN_DIR/trajectory.csv (t_s, x, y, ref_x, ref_y), obstacles.csv (initial
 states, constant-velocity motion) and metrics.yaml (tracking.mean_position_
@@ -14,33 +14,49 @@ error_m), and writes to --out (default RUN_DIR):
   bound_path.csv  t_s,x,y,ref_x,ref_y,error_m of the best path, one row a step
   bound.png       map (reference, run, best path, obstacles) and error vs time
 
-Method: time-expanded dynamic programming. Positions are the nodes of a square
-grid of spacing --grid-m, anchored at the run's initial true position and
-covering the reference's bounding box plus a margin of 2 (safety radius +
-largest obstacle radius), room for a detour around any obstacle near the
+Method: time-expanded dynamic programming over a lattice that moves with the
 reference. Time advances in steps t_k = k --step-s, k = 0 .. K-1, the last
-step no later than the last slot. Between steps the robot may jump to any
-node within --max-speed x --step-s. A node is forbidden at t_k if it lies
-closer than safety radius + obstacle radius to an obstacle's centre at t_k
-(the start, which no controller chooses, is exempt at k = 0). The cost of a
-path is sum_k |p_k - ref(t_k)| dt, the reference interpolated linearly from
-trajectory.csv; the bound is the least cost over K dt, i.e. the mean over the
-steps of the error, the counterpart of the run's mean over slots.
+step no later than the last slot, ref(t_k) interpolated linearly from
+trajectory.csv. At t_0 the only node is the run's initial true position (the
+start); at t_k, k >= 1, the nodes are ref(t_k) + h (i, j), h = --grid-m,
+|i|, |j| <= N, N h the start's distance from ref(t_0) along either axis plus
+a margin of 2 (safety radius + largest obstacle radius), room for a detour
+around any obstacle near the reference. A node's error is its offset h |(i, j)|, so a
+path that follows the reference has none. A move from offset a at t_{k-1} to
+offset b at t_k is allowed iff |ref(t_k) + b - ref(t_{k-1}) - a| <=
+--max-speed x --step-s: the allowed a - b are the cells of a disc of
+R = max_speed dt / h cells around the reference's displacement, which changes
+from step to step, so each step finds them by that distance test. A node is
+forbidden at t_k if it lies closer than safety radius + obstacle radius to an
+obstacle's centre at t_k (the start, which no controller chooses, is exempt).
+The cost of a path is sum_k |p_k - ref(t_k)| dt; the bound is the least cost
+over K dt, i.e. the mean over the steps of the error, the counterpart of the
+run's mean over slots. A warning on stderr tells when the best path touches
+the lattice's edge, where the margin may bind.
 
 This is an estimate from a holonomic relaxation, not a proof. The robot is a
 point with perfect knowledge of every obstacle's future, no noise and no
-heading or yaw-rate limit, which can only lower the error. The grid raises it:
-a node is on average ~0.38 h from a reference it tracks freely, and a move disc
-of only R = max_speed dt / h cells lets the robot reach full speed in few
-directions. Checking collisions at the step times only lowers it slightly. The
-estimate converges as --grid-m shrinks with R growing, so refine the grid
-faster than the step. Eight scenario, all obstacles (grid m / step s: bound m,
-one core): 0.025/0.2: 0.1451 (default, 8 s); 0.025/0.1: 0.1511 (R = 4);
-0.0125/0.2: 0.1369 (1 min); 0.00625/0.1: 0.1347 (8 min, 4 GB). A lattice that
-moves with the reference, free of the free-tracking bias, gave 0.1315 at
-0.00625/0.2: the limit is near 0.13 m, well below the default figure.
+heading or yaw-rate limit, which can only lower the error; checking collisions
+at the step times only lowers it too. The lattice raises it: a robot off the
+reference stands on lattice offsets only, and a disc of R cells offers full
+speed in few directions, so the estimate falls as --grid-m shrinks; at a
+given --grid-m, halving the step (and so R) raised it. Eight scenario, all
+obstacles, bound in m (wall time and peak memory, one core):
 
-Exit status: 0 done, 1 no collision-free path on the grid, 2 bad input.
+  grid m    step 0.2 s                  step 0.1 s
+  0.025     0.1385 (2 s, 0.1 GB)
+  0.0125    0.1335 (11 s, 0.2 GB) [1]   0.1371 (11 s, R = 8)
+  0.01      0.1329 (25 s, 0.25 GB)
+  0.00625   0.1315 (78 s, 0.7 GB)       0.1329 (91 s, 0.7 GB)
+  0.003125  0.1307 (17 min, 3.7 GB)     0.1313 (16 min, 3.2 GB)
+
+  [1] the default; without moving obstacle 4, 0.0750 (0.0738 at 0.00625).
+
+Each halving of --grid-m shrinks the change by ~0.4, so both columns approach
+about 0.130 m, and the default lies 0.003 to 0.004 m above the converged
+figure.
+
+Exit status: 0 done, 1 no collision-free path on the lattice, 2 bad input.
 """
 import argparse
 import csv
@@ -61,7 +77,7 @@ TRAJECTORY_COLUMNS = ("t_s", "x", "y", "ref_x", "ref_y")
 OBSTACLE_COLUMNS = ("x", "y", "heading", "speed", "radius")
 RUN_ERROR_KEY = "tracking.mean_position_error_m"
 # Tolerance of the move-disc test, so that a move of exactly max_speed x dt
-# (a whole number of cells) stays allowed despite rounding in v dt / h.
+# stays allowed despite rounding in v dt / h and the reference's displacement.
 DISC_TOLERANCE = 1e-9
 
 
@@ -70,7 +86,7 @@ class InputError(Exception):
 
 
 class InfeasibleError(Exception):
-    """Every reachable grid node is forbidden at some step; exit status 1."""
+    """Every reachable lattice node is forbidden at some step; exit status 1."""
 
 
 def read_columns(path, names):
@@ -125,103 +141,90 @@ def read_run(folder):
     return trajectory, obstacles, float(value)
 
 
-class Grid:
-    """Nodes xs[i], ys[j] around the reference, and which are free at a time."""
+class Lattice:
+    """Nodes centre_k + h (i, j), |i|, |j| <= N, the centre the reference at
+    t_k, and which nodes are free at a step."""
 
-    def __init__(self, trajectory, obstacles, safety_radius, grid_m):
+    def __init__(self, trajectory, obstacles, safety_radius, grid_m, ref_x, ref_y):
         self.h = grid_m
         self.margin = 2 * (safety_radius + (obstacles[:, 4].max() if len(obstacles) else 0.0))
-        x0, y0 = trajectory["x"][0], trajectory["y"][0]
-        self.xs = self._axis(x0, np.append(trajectory["ref_x"], x0))
-        self.ys = self._axis(y0, np.append(trajectory["ref_y"], y0))
-        self.start = (int(np.argmin(np.abs(self.xs - x0))), int(np.argmin(np.abs(self.ys - y0))))
-        reach = safety_radius + obstacles[:, 4]
-        self.moving = [(o[0], o[1], o[3] * math.cos(o[2]), o[3] * math.sin(o[2]), r)
-                       for o, r in zip(obstacles, reach) if o[3] > 0]
-        self.static_free = np.ones((len(self.xs), len(self.ys)), bool)
-        for o, r in zip(obstacles, reach):
-            if o[3] == 0:
-                self._forbid(self.static_free, o[0], o[1], r)
+        self.start = (float(trajectory["x"][0]), float(trajectory["y"][0]))
+        self.ref_x, self.ref_y = ref_x, ref_y
+        # A robot that starts off the reference first has to close that gap.
+        lead = max(abs(self.start[0] - ref_x[0]), abs(self.start[1] - ref_y[0]))
+        self.N = int(math.ceil((self.margin + lead) / grid_m))
+        self.offsets = grid_m * np.arange(-self.N, self.N + 1)
+        self.error = np.hypot(self.offsets[:, None], self.offsets[None, :])
+        self.obstacles = [(o[0], o[1], o[3] * math.cos(o[2]), o[3] * math.sin(o[2]), safety_radius + o[4])
+                          for o in obstacles]
 
-    def _axis(self, origin, values):
-        low = math.floor((values.min() - self.margin - origin) / self.h)
-        high = math.ceil((values.max() + self.margin - origin) / self.h)
-        return origin + self.h * np.arange(low, high + 1)
-
-    def _forbid(self, free, cx, cy, r):
-        """Clears the nodes closer than r to (cx, cy), looking only at its bounding square."""
-        i = slice(np.searchsorted(self.xs, cx - r), np.searchsorted(self.xs, cx + r, "right"))
-        j = slice(np.searchsorted(self.ys, cy - r), np.searchsorted(self.ys, cy + r, "right"))
-        d2 = (self.xs[i, None] - cx) ** 2 + (self.ys[None, j] - cy) ** 2
-        free[i, j] &= d2 >= r * r
-
-    def free(self, t):
-        free = self.static_free.copy()
-        for x, y, vx, vy, r in self.moving:
-            self._forbid(free, x + vx * t, y + vy * t, r)
+    def free(self, k, t):
+        """Nodes at step k (time t) no closer than the reach to an obstacle's centre."""
+        xs, ys = self.ref_x[k] + self.offsets, self.ref_y[k] + self.offsets
+        free = np.ones((len(xs), len(ys)), bool)
+        for x, y, vx, vy, r in self.obstacles:
+            cx, cy = x + vx * t, y + vy * t
+            # Only the obstacle's bounding square can be forbidden.
+            i = slice(np.searchsorted(xs, cx - r), np.searchsorted(xs, cx + r, "right"))
+            j = slice(np.searchsorted(ys, cy - r), np.searchsorted(ys, cy + r, "right"))
+            free[i, j] &= (xs[i, None] - cx) ** 2 + (ys[None, j] - cy) ** 2 >= r * r
         return free
 
 
-def move_disc(radius_cells):
-    """half[a]: the largest |b| with a^2 + b^2 <= radius^2, for a = 0 .. R."""
-    limit = radius_cells ** 2 * (1 + DISC_TOLERANCE)
-    half = []
-    for a in range(int(math.floor(radius_cells * (1 + DISC_TOLERANCE))) + 1):
-        half.append(int(math.floor(math.sqrt(max(limit - a * a, 0.0)))))
-    return half
+def move_rows(shift_x, shift_y, radius):
+    """The predecessors of a node, (A, B) cells away on the lattice of the step
+    before: rows (A, lo, hi) with lo <= B <= hi, exactly those with
+    |(A, B) - shift| <= radius, shift the reference's displacement in cells."""
+    limit = radius ** 2 * (1 + DISC_TOLERANCE)
+    a = np.arange(math.floor(shift_x - radius), math.ceil(shift_x + radius) + 1)
+    b = np.arange(math.floor(shift_y - radius), math.ceil(shift_y + radius) + 1)
+    inside = (a[:, None] - shift_x) ** 2 + (b[None, :] - shift_y) ** 2 <= limit
+    # A disc meets each row in one run of cells.
+    return [(int(A), int(b[row][0]), int(b[row][-1])) for A, row in zip(a, inside) if row.any()]
 
 
-def solve(grid, times, ref_x, ref_y, max_speed, dt, progress):
-    """Least-cost path over the steps: (list of node indices per step, least cost)."""
-    half = move_disc(max_speed * dt / grid.h)
-    R = len(half) - 1
-    n0, n1 = len(grid.xs), len(grid.ys)
-    # A move (a, b) is stored as one small code per node and step: the
-    # back-pointers dominate the memory (K x cells), so a byte each when the
-    # disc has at most 256 moves (R <= 9).
-    moves = [(a, b) for a in range(-R, R + 1) for b in range(-half[abs(a)], half[abs(a)] + 1)]
-    code = np.zeros((2 * R + 1, 2 * R + 1), np.uint8 if len(moves) <= 256 else np.uint16)
-    for m, (a, b) in enumerate(moves):
-        code[a + R, b + R] = m
-    half_of = np.array(half)[np.abs(np.arange(-R, R + 1))]
-    rows = np.arange(n0)[:, None] + R
-    cols = np.broadcast_to(np.arange(n1)[None, :], (n0, n1))
-
-    def error(k):
-        return np.hypot(grid.xs[:, None] - ref_x[k], grid.ys[None, :] - ref_y[k])
-
-    cost = np.full((n0, n1), np.inf)
-    cost[grid.start] = error(0)[grid.start] * dt
-    padded = np.full((n0 + 2 * R, n1 + 2 * R), np.inf)
+def solve(lattice, times, max_speed, dt, progress):
+    """Least-cost path: (lattice indices (i, j) for steps 1 .. K-1, least cost)."""
+    n, h = len(lattice.offsets), lattice.h
+    step = max_speed * dt
+    sx, sy = lattice.start
+    # The start is the only node at t_0, so step 1 is the disc around it.
+    reach = ((lattice.ref_x[1] + lattice.offsets[:, None] - sx) ** 2 +
+             (lattice.ref_y[1] + lattice.offsets[None, :] - sy) ** 2 <= step ** 2 * (1 + DISC_TOLERANCE))
+    start_cost = math.hypot(sx - lattice.ref_x[0], sy - lattice.ref_y[0]) * dt
+    cost = np.where(reach & lattice.free(1, times[1]), start_cost + lattice.error * dt, np.inf)
+    moves = [move_rows((lattice.ref_x[k] - lattice.ref_x[k - 1]) / h, (lattice.ref_y[k] - lattice.ref_y[k - 1]) / h,
+                       step / h) for k in range(2, len(times))]
+    P = max((max(abs(A), abs(lo), abs(hi)) for rows in moves for A, lo, hi in rows), default=0)
+    padded = np.full((n + 2 * P, n + 2 * P), np.inf)
     back = []
     shown = -1
     for k in range(1, len(times)):
-        # The least cost within the disc, as a row-wise running minimum over
-        # |b| <= w for each width w, then a minimum over the rows a with the
-        # width the disc has there: ~4R array operations instead of ~3R^2.
-        padded[R:R + n0, R:R + n1] = cost
-        row_min, row_arg = [padded[:, R:R + n1].copy()], [np.zeros((n0 + 2 * R, n1), np.int8)]
-        for w in range(1, R + 1):
-            best, arg = row_min[-1].copy(), row_arg[-1].copy()
-            for b in (w, -w):
-                shifted = padded[:, R + b:R + b + n1]
-                better = shifted < best
-                np.copyto(best, shifted, where=better)
-                arg[better] = b
-            row_min.append(best)
-            row_arg.append(arg)
-        best = np.full((n0, n1), np.inf)
-        step_a = np.zeros((n0, n1), np.int8)
-        for a in range(-R, R + 1):
-            shifted = row_min[half[abs(a)]][R + a:R + a + n0]
-            better = shifted < best
-            np.copyto(best, shifted, where=better)
-            step_a[better] = a
-        step_b = np.stack(row_arg)[half_of[step_a + R], rows + step_a, cols]
-        back.append(code[step_a + R, step_b + R])
-        cost = np.where(grid.free(times[k]), best + error(k) * dt, np.inf)
+        if k > 1:
+            rows = moves[k - 2]
+            padded[P:P + n, P:P + n] = cost
+            # window[w - 1][:, j]: the least cost in columns j .. j + w - 1,
+            # at[w - 1] which of them; each row of the disc then costs one
+            # look-up instead of a minimum over its width.
+            window, at = [padded], [np.zeros(padded.shape, np.uint8)]
+            for w in range(2, max(hi - lo for _, lo, hi in rows) + 2):
+                better = padded[:, w - 1:] < window[-1][:, :-1]
+                window.append(np.where(better, padded[:, w - 1:], window[-1][:, :-1]))
+                at.append(np.where(better, np.uint8(w - 1), at[-1][:, :-1]))
+            best = np.full((n, n), np.inf)
+            # Kept for all K steps, so a byte for the disc's row and one for the cell in it.
+            row_of, arg_of = np.zeros((n, n), np.uint8), np.zeros((n, n), np.uint8)
+            for r, (A, lo, hi) in enumerate(rows):
+                i, j = slice(P + A, P + A + n), slice(P + lo, P + lo + n)
+                candidate = window[hi - lo][i, j]
+                better = candidate < best
+                np.copyto(best, candidate, where=better)
+                np.copyto(row_of, r, where=better)
+                np.copyto(arg_of, at[hi - lo][i, j], where=better)
+            back.append((rows, row_of, arg_of))
+            cost = np.where(lattice.free(k, times[k]), best + lattice.error * dt, np.inf)
         if not np.isfinite(cost).any():
-            raise InfeasibleError("no collision-free grid path: every node reachable at t = %.2f s is closer "
+            raise InfeasibleError("no collision-free lattice path: every node reachable at t = %.2f s is closer "
                                   "than the safety radius to an obstacle" % times[k])
         percent = 100 * k // (len(times) - 1)
         if progress and percent != shown:
@@ -232,9 +235,9 @@ def solve(grid, times, ref_x, ref_y, max_speed, dt, progress):
         print(file=sys.stderr)
     node = np.unravel_index(int(np.argmin(cost)), cost.shape)
     path = [node]
-    for pointers in reversed(back):
-        a, b = moves[pointers[node]]
-        node = (node[0] + a, node[1] + b)
+    for rows, row_of, arg_of in reversed(back):
+        A, lo, _ = rows[row_of[node]]
+        node = (node[0] + A, node[1] + lo + int(arg_of[node]))
         path.append(node)
     return path[::-1], float(cost.min())
 
@@ -307,7 +310,7 @@ def parse_args():
     parser.add_argument("--out", type=Path, help="output folder (default RUN_DIR)")
     parser.add_argument("--safety-radius", type=float, default=0.54, help="m (default %(default)s)")
     parser.add_argument("--max-speed", type=float, default=1.0, help="m/s (default %(default)s)")
-    parser.add_argument("--grid-m", type=float, default=0.025, help="grid spacing, m (default %(default)s)")
+    parser.add_argument("--grid-m", type=float, default=0.0125, help="lattice spacing, m (default %(default)s)")
     parser.add_argument("--step-s", type=float, default=0.2, help="time step, s (default %(default)s)")
     parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
     args = parser.parse_args()
@@ -315,7 +318,8 @@ def parse_args():
         value = getattr(args, option)
         if not (math.isfinite(value) and value > 0):
             parser.error("--%s must be a positive number (got %s)" % (option.replace("_", "-"), value))
-    # Moves are stored as int8 cell offsets; below one cell the robot could not move at all.
+    # Back-pointers index the disc's rows and cells in a byte each (up to 2R + 1 of
+    # them); below one cell a robot on a fixed reference could not move at all.
     if not 1 <= args.max_speed * args.step_s / args.grid_m * (1 + DISC_TOLERANCE) < 128:
         parser.error("--max-speed x --step-s must be 1 to 127 grid cells (--grid-m); it is %g" % (
             args.max_speed * args.step_s / args.grid_m))
@@ -336,8 +340,8 @@ def main():
         if len(times) < 2:
             raise InputError("--step-s %g: the run (%.2f s) is shorter than one step" % (args.step_s, t[-1]))
         ref_x, ref_y = np.interp(times, t, trajectory["ref_x"]), np.interp(times, t, trajectory["ref_y"])
-        grid = Grid(trajectory, obstacles, args.safety_radius, args.grid_m)
-        nodes, cost = solve(grid, times, ref_x, ref_y, args.max_speed, args.step_s, not args.quiet)
+        lattice = Lattice(trajectory, obstacles, args.safety_radius, args.grid_m, ref_x, ref_y)
+        nodes, cost = solve(lattice, times, args.max_speed, args.step_s, not args.quiet)
     except InputError as error:
         print("tracking_bound.py: error: %s" % error, file=sys.stderr)
         sys.exit(2)
@@ -345,8 +349,13 @@ def main():
         print("tracking_bound.py: %s" % error, file=sys.stderr)
         sys.exit(1)
     elapsed = time.monotonic() - started
-    x, y = grid.xs[[i for i, _ in nodes]], grid.ys[[j for _, j in nodes]]
-    errors = np.hypot(x - ref_x, y - ref_y)
+    i, j = np.array(nodes).T
+    x = np.append(lattice.start[0], ref_x[1:] + lattice.offsets[i])
+    y = np.append(lattice.start[1], ref_y[1:] + lattice.offsets[j])
+    errors = np.append(math.hypot(x[0] - ref_x[0], y[0] - ref_y[0]), lattice.error[i, j])
+    if np.isin([0, len(lattice.offsets) - 1], np.concatenate([i, j])).any():
+        print("tracking_bound.py: warning: the best path touches the lattice's edge (%.2f m from the reference), "
+              "so a wider lattice might lower the bound" % (lattice.N * args.grid_m), file=sys.stderr)
     bound = dict(x=x, y=y, error=errors, mean=cost / (len(times) * args.step_s))
     try:
         out.mkdir(parents=True, exist_ok=True)
@@ -357,12 +366,12 @@ def main():
         summary = {
             "bound": {"mean_position_error_m": bound["mean"], "max_position_error_m": float(errors.max()),
                       "duration_s": float(len(times) * args.step_s), "steps": len(times),
-                      "grid_nodes": [len(grid.xs), len(grid.ys)], "compute_s": round(elapsed, 2),
-                      "note": "estimate from a holonomic relaxation on a grid, not a proof; the grid biases it "
-                              "upward, and it converges as grid_m shrinks faster than step_s"},
+                      "grid_nodes": [len(lattice.offsets)] * 2, "compute_s": round(elapsed, 2),
+                      "note": "estimate from a holonomic relaxation on a lattice moving with the reference, not "
+                              "a proof; the lattice biases it upward, less as grid_m shrinks"},
             "run": {"mean_position_error_m": run_error, "excess_m": run_error - bound["mean"]},
             "parameters": {"safety_radius_m": args.safety_radius, "max_speed_mps": args.max_speed,
-                           "grid_m": args.grid_m, "step_s": args.step_s, "margin_m": float(grid.margin)},
+                           "grid_m": args.grid_m, "step_s": args.step_s, "margin_m": float(lattice.margin)},
         }
         with open(out / "bound.yaml", "w") as f:
             yaml.safe_dump(summary, f, sort_keys=False)
@@ -372,8 +381,8 @@ def main():
         print("tracking_bound.py: error: cannot write %s (%s)" % (error.filename, error.strerror), file=sys.stderr)
         sys.exit(2)
     print("mean position error: run %.4f m, bound %.4f m, excess %.4f m (%d x %d nodes, %d steps, %.1f s); "
-          "%s" % (run_error, bound["mean"], run_error - bound["mean"], len(grid.xs), len(grid.ys), len(times),
-                  elapsed, out / "bound.yaml"))
+          "%s" % (run_error, bound["mean"], run_error - bound["mean"], len(lattice.offsets), len(lattice.offsets),
+                  len(times), elapsed, out / "bound.yaml"))
 
 
 if __name__ == "__main__":
