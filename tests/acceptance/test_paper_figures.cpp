@@ -4,12 +4,13 @@
 //   point stabilisation (Experiment 3): steady-state error <= 1.82 cm and
 //   heading <= 2 deg, no collision, also over the worst channel of its table;
 //   eight (Experiment 2): no collision. Its 13.48 cm is NOT reached with all
-//   eight obstacles, and cannot be: moving obstacle 4 (from (6.5, 3) heading
-//   -180 deg at 0.5 m/s) closes the way over static obstacle 1 just when
-//   the reference runs there, and even a holonomic point robot that knows
-//   every obstacle's future cannot track the eight with less than about
-//   14.2 cm of mean error (deploy/experiments/tracking_bound.py; README,
-//   "Known gaps"). The first suite guards our 16.6-18.0 cm against
+//   eight obstacles: moving obstacle 4 (from (6.5, 3) heading -180 deg at
+//   0.5 m/s) closes the way over static obstacle 1 just when the reference
+//   runs there, and even a holonomic point robot that knows every
+//   obstacle's future, without noise, tracks the eight with about 13.0 cm
+//   of mean error at best (deploy/experiments/tracking_bound.py; README,
+//   "Known gaps"): the paper's figure leaves no room for noise, turning or
+//   the channel. The first suite guards our 16.6-18.0 cm against
 //   regressions; without that obstacle the paper's figure is reached, which
 //   the second suite checks.
 #include <gtest/gtest.h>
