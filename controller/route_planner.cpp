@@ -77,7 +77,7 @@ bool RoutePlanner::needed(double t_s, const Pose& robot, const std::vector<Obsta
   const bool world_at_rest =
       feed_forward.v == 0.0 && feed_forward.omega == 0.0 &&
       std::all_of(obstacles_now.begin(), obstacles_now.end(), [](const Obstacle& o) { return o.speed == 0.0; });
-  if (world_at_rest) return false;
+  if (world_at_rest || !std::isfinite(robot.x) || !std::isfinite(robot.y)) return false;
   const Pose now = reference_.poseAt(t_s);
   if (std::hypot(robot.x - now.x, robot.y - now.y) > 2.0 * options_.deviation_m) return true;
   const int steps = static_cast<int>(std::lround(options_.look_ahead_s / options_.step_s));

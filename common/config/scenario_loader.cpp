@@ -114,6 +114,17 @@ void readRoute(const YamlSection& s, RoutePlannerOptions& route) {
     throw s.error("step_s", "expected max_speed_mps * step_s / grid_m between 1 and 7 cells, got " +
                                 std::to_string(reach));
   }
+  // Every step keeps a layer of (2 reach steps + 1)^2 cells: bound the memory
+  // (at most about 260 MB) and the time of one plan.
+  const long steps = std::lround(route.look_ahead_s / route.step_s);
+  if (steps > 100) {
+    throw s.error("look_ahead_s", "expected at most 100 steps of step_s, got " + std::to_string(steps));
+  }
+  const long side = 2 * (static_cast<long>(std::floor(reach + 1e-9)) * (steps + 1)) + 1;
+  if (side > 801) {
+    throw s.error("grid_m", "expected a route grid of at most 801 cells a side (2 max_speed_mps look_ahead_s / "
+                            "grid_m), got " + std::to_string(side));
+  }
   s.finish();
 }
 

@@ -113,6 +113,11 @@ TEST(ScenarioErrors, EachBadInputNamesFileKeyAndExpectation) {
   expectError(circle, {"seed=-3"}, "seed", "integer in [0");
   expectError(circle, {"controller.mpc.route.grid_m=0.01"}, "controller.mpc.route.step_s", "between 1 and 7 cells");
   expectError(circle, {"controller.mpc.route.look_ahead=6"}, "controller.mpc.route.look_ahead", "unknown key");
+  expectError(circle, {"controller.mpc.route.look_ahead_s=60"}, "controller.mpc.route.look_ahead_s",
+              "at most 100 steps");
+  expectError(circle, {"controller.mpc.route.look_ahead_s=20", "controller.mpc.route.grid_m=0.05",
+                       "controller.mpc.route.step_s=0.3"},
+              "controller.mpc.route.grid_m", "at most 801 cells");
 }
 
 TEST(ScenarioErrors, MissingAndMalformedFiles) {
