@@ -12,6 +12,7 @@ ControlDecision decisionFromPlan(Slot k, const Pose& estimate, MpcPlan plan) {
   decision.status_code = static_cast<int>(plan.status);
   decision.status = toString(plan.status);
   decision.iterations = plan.evaluations;
+  decision.route = plan.route;
   decision.fallback = plan.status == MpcStatus::kFallbackShifted || plan.status == MpcStatus::kFallbackStop ||
                       plan.status == MpcStatus::kFallbackWarmStart;
   return decision;

@@ -155,7 +155,9 @@ void relieveHeadingWeights(MpcProblemData& data, const std::vector<double>& z, d
 }  // namespace
 
 MpcPlan MpcPlanner::plan(Slot k, const Pose& estimate, const std::vector<Obstacle>& obstacles_now) {
+  const long replans_before = route_.replans();
   MpcProblemData data = buildProblem(k, estimate, obstacles_now);
+  const int route = !route_.active() ? 0 : route_.replans() > replans_before ? 2 : 1;
   WarmStartOptions warm;
   warm.motion_primitives = options_.motion_primitives;
   warm.max_speed = options_.max_speed;
@@ -187,6 +189,7 @@ MpcPlan MpcPlanner::plan(Slot k, const Pose& estimate, const std::vector<Obstacl
   }
 
   MpcPlan result;
+  result.route = route;
   result.solver_status = solved.status;
   result.evaluations = solved.evaluations;
   result.obstacle_constraints = problem.numObstacleConstraints();

@@ -100,6 +100,7 @@ struct MpcPlan {
   int obstacle_constraints = 0;    ///< kept after pruning
   double cost = 0.0;
   double max_violation = 0.0;
+  int route = 0;                   ///< as ControlDecision::route
 };
 
 /// The default intervals for a horizon: 5, 5, 10, then 20s, the last one

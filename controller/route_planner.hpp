@@ -89,6 +89,8 @@ class RoutePlanner {
 
   /// Routes planned so far (for metrics and tests).
   long replans() const { return replans_; }
+  /// A route is in force (the last update kept or planned one).
+  bool active() const { return route_.has_value(); }
 
  private:
   bool needed(double t_s, const Pose& robot, const std::vector<Obstacle>& obstacles_now) const;

@@ -115,6 +115,7 @@ TrajectoryRow rowAt(const Parts& p, std::size_t i) {
   row.controller_status_name = c.status_name;
   row.controller_iterations = c.iterations;
   row.controller_fallback = c.fallback;
+  row.controller_route = c.route;
   row.s2c_dropped = p.s2c[i].dropped;
   row.s2c_delay = p.s2c[i].delay_slots;
   row.c2a_dropped = p.c2a[i].dropped;

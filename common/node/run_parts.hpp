@@ -52,6 +52,7 @@ struct ControllerPart {
   std::string status_name;
   int iterations = 0;
   bool fallback = false;
+  int route = 0;
   double compute_ms = 0.0;  ///< wall clock; informational
 
   template <typename Self, typename F>
@@ -69,6 +70,7 @@ struct ControllerPart {
     f("controller_status_name", p.status_name);
     f("controller_iterations", p.iterations);
     f("controller_fallback", p.fallback);
+    f("controller_route", p.route);
     f("compute_ms", p.compute_ms);
   }
 };

@@ -35,6 +35,7 @@ ControllerPart partOf(Slot k, const StationDecision& station, int delivered) {
   row.status_name = station.decision.status;
   row.iterations = station.decision.iterations;
   row.fallback = station.decision.fallback;
+  row.route = station.decision.route;
   row.compute_ms = station.compute_ms;
   return row;
 }

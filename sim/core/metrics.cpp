@@ -99,6 +99,8 @@ RunMetrics computeMetrics(const std::vector<TrajectoryRow>& rows, const std::vec
 
     iterations.push_back(r.controller_iterations);
     m.solver_fallbacks += r.controller_fallback ? 1 : 0;
+    m.route_slots += r.controller_route > 0 ? 1 : 0;
+    m.route_replans += r.controller_route == 2 ? 1 : 0;
     m.safe_stop_slots += r.buffer_exhausted ? 1 : 0;
     s2c.packets++;
     s2c.dropped += r.s2c_dropped;
@@ -174,6 +176,8 @@ std::string metricsYaml(const RunMetrics& m, const ScenarioConfig& config) {
   emitPercentiles(out, "solve_ms", m.solve_ms);
   emitPercentiles(out, "iterations", m.iterations);
   out << YAML::Key << "solver_fallbacks" << YAML::Value << m.solver_fallbacks;
+  out << YAML::Key << "route_slots" << YAML::Value << m.route_slots;
+  out << YAML::Key << "route_replans" << YAML::Value << m.route_replans;
   out << YAML::EndMap;
   out << YAML::Key << "channel" << YAML::Value << YAML::BeginMap;
   emitLink(out, "sensor_to_controller", m.sensor_to_controller);

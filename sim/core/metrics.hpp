@@ -47,6 +47,8 @@ struct RunMetrics {
   Percentiles solve_ms;
   Percentiles iterations;
   long solver_fallbacks = 0;
+  long route_slots = 0;    ///< slots whose MPC targets followed a route
+  long route_replans = 0;  ///< routes planned
   LinkMetrics sensor_to_controller;
   LinkMetrics controller_to_actuator;
   long safe_stop_slots = 0;

@@ -36,6 +36,7 @@ TrajectoryRow Simulation::step() {
   row.controller_status_name = station.decision.status;
   row.controller_iterations = station.decision.iterations;
   row.controller_fallback = station.decision.fallback;
+  row.controller_route = station.decision.route;
 
   const PacketFate control_fate = controller_to_actuator_.send(station.decision.sequence, k);
   row.c2a_dropped = control_fate.dropped;

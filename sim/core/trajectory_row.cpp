@@ -13,7 +13,7 @@ const char* const kColumns[] = {
     "slot", "t_s", "x", "y", "theta", "ref_x", "ref_y", "ref_theta", "est_x", "est_y", "est_theta",
     "v", "omega", "meas_slot", "meas_range", "meas_bearing", "aoi_sc", "aoi_ca", "s2c_dropped",
     "s2c_delay", "c2a_dropped", "c2a_delay", "controller_status", "controller_status_name",
-    "controller_iterations", "controller_fallback", "buffer_exhausted"};
+    "controller_iterations", "controller_fallback", "controller_route", "buffer_exhausted"};
 constexpr std::size_t kColumnCount = sizeof(kColumns) / sizeof(kColumns[0]);
 
 std::string optionalSlot(const std::optional<Slot>& s) { return s ? std::to_string(*s) : ""; }
@@ -31,13 +31,14 @@ std::string toCsvLine(const TrajectoryRow& r) {
   const std::string meas_slot = r.measurement ? std::to_string(r.measurement->generation_slot) : "";
   const std::string meas_range = r.measurement ? fmt::format("{}", r.measurement->measurement.range) : "";
   const std::string meas_bearing = r.measurement ? fmt::format("{}", r.measurement->measurement.bearing) : "";
-  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                      r.slot, r.time_s, r.truth.x, r.truth.y, r.truth.theta, r.reference.x, r.reference.y,
                      r.reference.theta, r.estimate.x, r.estimate.y, r.estimate.theta, r.applied.v,
                      r.applied.omega, meas_slot, meas_range, meas_bearing, optionalSlot(r.sensor_age),
                      optionalSlot(r.control_age), r.s2c_dropped ? 1 : 0, r.s2c_delay,
                      r.c2a_dropped ? 1 : 0, r.c2a_delay, r.controller_status, r.controller_status_name,
-                     r.controller_iterations, r.controller_fallback ? 1 : 0, r.buffer_exhausted ? 1 : 0);
+                     r.controller_iterations, r.controller_fallback ? 1 : 0, r.controller_route,
+                     r.buffer_exhausted ? 1 : 0);
 }
 
 std::optional<TrajectoryRow> parseCsvLine(const std::string& line) {
@@ -72,7 +73,8 @@ std::optional<TrajectoryRow> parseCsvLine(const std::string& line) {
     r.controller_status_name = f[23];
     r.controller_iterations = std::stoi(f[24]);
     r.controller_fallback = f[25] == "1";
-    r.buffer_exhausted = f[26] == "1";
+    r.controller_route = std::stoi(f[26]);
+    r.buffer_exhausted = f[27] == "1";
     return r;
   } catch (const std::exception&) {
     return std::nullopt;

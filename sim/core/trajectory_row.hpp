@@ -33,6 +33,7 @@ struct TrajectoryRow {
   std::string controller_status_name;
   int controller_iterations = 0;
   bool controller_fallback = false;
+  int controller_route = 0;  ///< as ControlDecision::route
   bool buffer_exhausted = false;
 };
 

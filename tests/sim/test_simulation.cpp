@@ -82,6 +82,7 @@ TEST(TrajectoryCsv, LinesRoundTripExactly) {
   row.controller_status = 1;
   row.controller_status_name = "accepted_at_cap";
   row.controller_iterations = 23;
+  row.controller_route = 2;
   row.buffer_exhausted = true;
   const auto parsed = parseCsvLine(toCsvLine(row));
   ASSERT_TRUE(parsed.has_value());
@@ -89,6 +90,8 @@ TEST(TrajectoryCsv, LinesRoundTripExactly) {
   EXPECT_EQ(parsed->truth.x, row.truth.x);  // bit for bit
   EXPECT_EQ(parsed->estimate.y, row.estimate.y);
   EXPECT_EQ(parsed->measurement->generation_slot, 15);
+  EXPECT_EQ(parsed->controller_route, 2);
+  EXPECT_TRUE(parsed->buffer_exhausted);
   EXPECT_FALSE(parseCsvLine("1,2,3").has_value());
   EXPECT_FALSE(parseCsvLine(std::string(trajectoryCsvHeader())).has_value());
 }
@@ -108,6 +111,8 @@ TEST(Metrics, HandComputedFigures) {
   rows[1].s2c_delay = 3;
   rows[2].s2c_delay = 1;
   rows[3].controller_fallback = true;
+  rows[1].controller_route = 2;  // planned at 1, followed at 2
+  rows[2].controller_route = 1;
   for (auto& r : rows) r.estimate = r.truth;
   rows[0].estimate.x += 0.3;  // estimation error only in slot 0
   config.ts_s = 1.0;          // last 2 s = the last 2 rows
@@ -124,6 +129,8 @@ TEST(Metrics, HandComputedFigures) {
   EXPECT_DOUBLE_EQ(m.sensor_to_controller.packet_error_rate, 0.25);
   EXPECT_DOUBLE_EQ(m.sensor_to_controller.mean_delay_slots, 4.0 / 3.0);
   EXPECT_EQ(m.solver_fallbacks, 1);
+  EXPECT_EQ(m.route_slots, 2);
+  EXPECT_EQ(m.route_replans, 1);
   EXPECT_DOUBLE_EQ(m.solve_ms.median, 2.0);
   EXPECT_DOUBLE_EQ(m.solve_ms.max, 4.0);
   EXPECT_DOUBLE_EQ(m.solve_ms.mean, 2.5);
