@@ -121,7 +121,6 @@ class MpcPlanner {
   MpcProblemData buildProblem(Slot k, const Pose& estimate, const std::vector<Obstacle>& obstacles_now);
 
   long fallbacks() const { return fallbacks_; }
-  long routeReplans() const { return route_.replans(); }
   const MpcOptions& options() const { return options_; }
 
  private:

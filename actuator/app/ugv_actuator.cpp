@@ -57,17 +57,13 @@ void runActuator(Node& node) {
       row.sequences_delivered += static_cast<int>(frame.packets().size());
     }
     const ActuationResult result = actuator.actuate(k);
-    if (!out.write(appliedPacket(result, stamper.next(k)))) {
-      throw std::runtime_error("could not publish the applied input of slot " + std::to_string(k));
-    }
+    out.writeOrThrow(appliedPacket(result, stamper.next(k)), "the applied input of slot " + std::to_string(k));
     if (node.realtime() && systemClockNs() > node.clock().at(k + 1)) node.figures().countMiss();
     row.applied = result.input;
     row.control_age = result.sequence_age;
     row.buffer_exhausted = result.buffer_exhausted;
     part.write(row);
-    node.setCounter("invalid_sequences", actuator.invalidSequences());
-    node.setCounter("stale_sequences", actuator.receiver().stale());
-    node.setCounter("duplicate_sequences", actuator.receiver().duplicates());
+    node.setReceiverCounters("sequences", actuator.invalidSequences(), actuator.receiver());
     node.endSlot(k);
   }
   node.finish({sink});

@@ -69,10 +69,7 @@ class LinkRelay {
     if (frame.packets().size() > ugv_msgs::MAX_FRAME_PACKETS) {
       throw std::length_error("more packets due at slot " + std::to_string(k) + " than a frame holds");
     }
-    if (!out_.write(frame)) {
-      throw std::runtime_error("could not publish the frame of slot " + std::to_string(k) + " on " +
-                               out_.topicName());
-    }
+    out_.writeOrThrow(frame, "the frame of slot " + std::to_string(k) + " on " + out_.topicName());
     row.delivered = static_cast<int>(frame.packets().size());
     part_.write(row);
   }

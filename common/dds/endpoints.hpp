@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -169,6 +170,12 @@ class Writer : public detail::WriterBase {
   /// sequence bounds (with dynamic sample memory a longer sequence is sent
   /// as is); build samples with the converters, which do.
   bool write(const T& sample) { return writeSample(&sample); }
+
+  /// write(), throwing std::runtime_error("could not publish <what>") if the
+  /// sample could not be queued: a slot loop cannot go on without its packet.
+  void writeOrThrow(const T& sample, const std::string& what) {
+    if (!write(sample)) throw std::runtime_error("could not publish " + what);
+  }
 };
 
 /// Receives packets of type T from one topic, in the order each writer sent

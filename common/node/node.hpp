@@ -87,6 +87,14 @@ class Node {
   long slotsDone() const { return slots_done_; }
   /// A role's own figure for the stats file (e.g. invalid readings).
   void setCounter(const std::string& name, long value) { counters_[name] = value; }
+  /// The counters of a smart receiver of `packets` (e.g. "readings"):
+  /// invalid_<packets> (refused by the checks), stale_ and duplicate_.
+  template <typename Receiver>
+  void setReceiverCounters(const std::string& packets, long invalid, const Receiver& receiver) {
+    setCounter("invalid_" + packets, invalid);
+    setCounter("stale_" + packets, receiver.stale());
+    setCounter("duplicate_" + packets, receiver.duplicates());
+  }
   const std::map<std::string, long>& counters() const { return counters_; }
 
  private:

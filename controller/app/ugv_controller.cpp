@@ -90,14 +90,11 @@ void runController(Node& node) {
     const int delivered = static_cast<int>(readings.size());
     const StationDecision decision = station.onSlot(k, std::move(readings));
     const SolverInfo solver{decision.compute_ms, decision.decision.status_code, decision.decision.iterations};
-    if (!out.write(toMsg(decision.decision.sequence, stamper.next(k), solver))) {
-      throw std::runtime_error("could not publish the control packet of slot " + std::to_string(k));
-    }
+    out.writeOrThrow(toMsg(decision.decision.sequence, stamper.next(k), solver),
+                     "the control packet of slot " + std::to_string(k));
     if (node.realtime() && systemClockNs() > node.clock().at(k, kActuationPoint)) node.figures().countMiss();
     part.write(partOf(k, decision, delivered));
-    node.setCounter("invalid_readings", station.invalidReadings());
-    node.setCounter("stale_readings", station.receiver().stale());
-    node.setCounter("duplicate_readings", station.receiver().duplicates());
+    node.setReceiverCounters("readings", station.invalidReadings(), station.receiver());
     node.endSlot(k);
   }
   node.finish({sink});

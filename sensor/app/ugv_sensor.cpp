@@ -50,9 +50,7 @@ void runSensor(Node& node) {
     row.time_s = static_cast<double>(k) * c.ts_s;
     row.truth = station.plant().pose();
     row.reference = reference.poseAt(row.time_s);
-    if (!out.write(toMsg(station.sense(), stamper.next(k)))) {
-      throw std::runtime_error("could not publish the sensor packet of slot " + std::to_string(k));
-    }
+    out.writeOrThrow(toMsg(station.sense(), stamper.next(k)), "the sensor packet of slot " + std::to_string(k));
     const std::optional<ugv_msgs::AppliedInputPacket> input =
         node.realtime() ? appliedInTime(node, applied, k) : applied.await(k).packet;
     // A refused (or, in real time, missing) applied input stops the vehicle
