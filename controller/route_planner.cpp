@@ -14,10 +14,14 @@ struct Move {
   int dx, dy;
 };
 
+// Whole cells of a reach: a move of exactly `reach` cells stays allowed
+// despite rounding.
+int wholeCells(double reach) { return static_cast<int>(std::floor(reach + 1e-9)); }
+
 // Every grid displacement within `reach` cells: the point robot's moves per step.
 std::vector<Move> movesWithin(double reach) {
   std::vector<Move> moves;
-  const int r = static_cast<int>(std::floor(reach + 1e-9));
+  const int r = wholeCells(reach);
   for (int dx = -r; dx <= r; ++dx) {
     for (int dy = -r; dy <= r; ++dy) {
       if (dx * dx + dy * dy <= reach * reach + 1e-9) moves.push_back({dx, dy});
@@ -31,6 +35,12 @@ struct Disc {
 };
 
 }  // namespace
+
+int RoutePlannerOptions::steps() const {
+  return std::max(1, static_cast<int>(std::lround(look_ahead_s / step_s)));
+}
+
+long RoutePlannerOptions::gridSide() const { return 2L * wholeCells(reachCells()) * (steps() + 1) + 1; }
 
 Pose Route::at(double t) const {
   if (points.empty()) return Pose{};
@@ -80,8 +90,7 @@ bool RoutePlanner::needed(double t_s, const Pose& robot, const std::vector<Obsta
   if (world_at_rest || !std::isfinite(robot.x) || !std::isfinite(robot.y)) return false;
   const Pose now = reference_.poseAt(t_s);
   if (std::hypot(robot.x - now.x, robot.y - now.y) > 2.0 * options_.deviation_m) return true;
-  const int steps = static_cast<int>(std::lround(options_.look_ahead_s / options_.step_s));
-  for (int n = 0; n <= steps; ++n) {
+  for (int n = 0; n <= options_.steps(); ++n) {
     const double dt = n * options_.step_s;
     const Pose r = reference_.poseAt(t_s + dt);
     for (const Obstacle& o : obstacles_now) {
@@ -94,15 +103,15 @@ bool RoutePlanner::needed(double t_s, const Pose& robot, const std::vector<Obsta
 
 Route RoutePlanner::plan(double t_s, const Pose& robot, const std::vector<Obstacle>& obstacles_now) const {
   const double h = options_.grid_m;
-  const double reach = options_.speed_mps * options_.step_s / h;
+  const double reach = options_.reachCells();
   const std::vector<Move> moves = movesWithin(reach);
-  const int steps = std::max(1, static_cast<int>(std::lround(options_.look_ahead_s / options_.step_s)));
-  const int pad = static_cast<int>(std::floor(reach + 1e-9));
-  const int half = pad * steps;  // cells from the centre the route can reach
-  // A border of `pad` unreachable cells lets every move read its source
-  // without a bounds check, so the relaxation runs as straight row loops.
-  const int side = 2 * (half + pad) + 1;
-  const int centre = half + pad;
+  const int steps = options_.steps();
+  const int pad = wholeCells(reach);
+  // A border of `pad` unreachable cells around the reachable square lets
+  // every move read its source without a bounds check, so the relaxation
+  // runs as straight row loops.
+  const int side = static_cast<int>(options_.gridSide());
+  const int centre = pad * (steps + 1);
   const auto index = [side](int i, int j) { return static_cast<size_t>(i) * side + j; };
   const float inf = std::numeric_limits<float>::infinity();
 

@@ -60,6 +60,14 @@ struct RoutePlannerOptions {
   /// counts as off its reference beyond twice this distance. About the grid
   /// spacing, so a route that runs along the reference does not move them.
   double deviation_m = 0.1;
+
+  /// How far the point robot moves in one step, in cells.
+  double reachCells() const { return speed_mps * step_s / grid_m; }
+  /// Steps of the look-ahead, at least 1.
+  int steps() const;
+  /// Cells a side of the square one plan works on: every cell the robot can
+  /// reach within the look-ahead, plus a border of one step.
+  long gridSide() const;
 };
 
 /// A planned route: positions at start_time_s + n * step_s, n = 0..steps.

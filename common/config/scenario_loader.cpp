@@ -109,18 +109,17 @@ void readRoute(const YamlSection& s, RoutePlannerOptions& route) {
   route.deviation_m = s.number("deviation_m", route.deviation_m, Range::positive());
   // Below one cell per step the route's point robot cannot move; beyond
   // seven, every cell weighs more than 150 moves per step.
-  const double reach = route.speed_mps * route.step_s / route.grid_m;
+  const double reach = route.reachCells();
   if (reach < 1.0 || reach > 7.0) {
     throw s.error("step_s", "expected max_speed_mps * step_s / grid_m between 1 and 7 cells, got " +
                                 std::to_string(reach));
   }
   // Every step keeps a layer of (2 reach steps + 1)^2 cells: bound the memory
   // (at most about 260 MB) and the time of one plan.
-  const long steps = std::lround(route.look_ahead_s / route.step_s);
-  if (steps > 100) {
-    throw s.error("look_ahead_s", "expected at most 100 steps of step_s, got " + std::to_string(steps));
+  if (route.steps() > 100) {
+    throw s.error("look_ahead_s", "expected at most 100 steps of step_s, got " + std::to_string(route.steps()));
   }
-  const long side = 2 * (static_cast<long>(std::floor(reach + 1e-9)) * (steps + 1)) + 1;
+  const long side = route.gridSide();
   if (side > 801) {
     throw s.error("grid_m", "expected a route grid of at most 801 cells a side (2 max_speed_mps look_ahead_s / "
                             "grid_m), got " + std::to_string(side));
