@@ -60,8 +60,11 @@ class RunData:
             moving = o["speed"] > 0
             counts[moving] += 1
             self.names.append("%s%d" % ("MO" if moving else "SO", counts[moving]))
-        self.title = "%s, %s, seed %s" % (self.metrics["run"]["scenario"], self.metrics["controller"]["algorithm"],
-                                          self.metrics["run"]["seed"])
+
+    @property
+    def title(self):
+        return "%s, %s, seed %s" % (self.metrics["run"]["scenario"], self.metrics["controller"]["algorithm"],
+                                    self.metrics["run"]["seed"])
 
     def obstacles_at(self, time_s):
         """(x, y, radius, moving) of every obstacle at time_s."""

@@ -73,6 +73,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import plot_run  # noqa: E402  (the run plots' obstacle and reference drawing)
+
 TRAJECTORY_COLUMNS = ("t_s", "x", "y", "ref_x", "ref_y")
 OBSTACLE_COLUMNS = ("x", "y", "heading", "speed", "radius")
 RUN_ERROR_KEY = "tracking.mean_position_error_m"
@@ -242,7 +245,8 @@ def solve(lattice, times, max_speed, dt, progress):
     return path[::-1], float(cost.min())
 
 
-def plot(path, run_name, trajectory, obstacles, safety_radius, bound, times, run_error):
+def plot(path, run_dir, trajectory, obstacles, safety_radius, bound, times, run_error):
+    run_name = Path(run_dir).resolve().name
     t, x, y = trajectory["t_s"], trajectory["x"], trajectory["y"]
     span_x = np.concatenate([x, trajectory["ref_x"], bound["x"], obstacles[:, 0]])
     span_y = np.concatenate([y, trajectory["ref_y"], bound["y"], obstacles[:, 1]])
@@ -251,34 +255,22 @@ def plot(path, run_name, trajectory, obstacles, safety_radius, bound, times, run
     map_height = min(max(8 * (ylim[1] - ylim[0]) / (xlim[1] - xlim[0]), 3.0), 10.0)
     fig, (ax, ax_error) = plt.subplots(2, 1, figsize=(11, map_height + 3.6), layout="constrained",
                                        gridspec_kw=dict(height_ratios=[map_height, 2.8]))
-    if np.ptp(trajectory["ref_x"]) == 0 and np.ptp(trajectory["ref_y"]) == 0:
-        ax.plot(trajectory["ref_x"][0], trajectory["ref_y"][0], "*", color="k", ms=10, zorder=4,
-                label="reference (fixed)")
-    else:
-        ax.plot(trajectory["ref_x"], trajectory["ref_y"], "--", color="0.45", lw=1, label="reference")
+    data = plot_run.RunData(run_dir)
+    plot_run.draw_reference(ax, data)
     ax.plot(x, y, color="tab:blue", lw=1.2, label="run (true)")
     ax.plot(bound["x"], bound["y"], color="tab:red", lw=1.2, label="bound path")
     k = int(np.argmax(bound["error"]))
     ax.plot(bound["x"][k], bound["y"][k], "x", color="tab:red", ms=8,
             label="bound's largest error: %.3f m, %.1f s" % (bound["error"][k], times[k]))
-    counts = {True: 0, False: 0}
-    for ox, oy, heading, speed, radius in obstacles:
-        moving = speed > 0
-        counts[moving] += 1
-        name = "%s%d" % ("MO" if moving else "SO", counts[moving])
-        if moving:
-            ex, ey = ox + speed * t[-1] * math.cos(heading), oy + speed * t[-1] * math.sin(heading)
-            ax.plot([ox, ex], [oy, ey], color="tab:purple", lw=1, alpha=0.8)
-            ax.plot(ox, oy, "o", color="tab:purple", ms=5)
-        else:
-            ax.add_patch(Circle((ox, oy), radius, color="0.3", alpha=0.8, zorder=3))
-            ax.add_patch(Circle((ox, oy), radius + safety_radius, fill=False, ls="--", color="0.3", lw=0.8))
-        ax.annotate(name, (ox, oy), (4, 4), textcoords="offset points", fontsize=8)
-    if counts[False]:
-        ax.plot([], [], "o", color="0.3", label="static obstacle")
+    plot_run.draw_obstacles(ax, data, 0.0)
+    # The margin the bound keeps: what makes a static obstacle on the
+    # reference cost error even to an ideal robot.
+    static = [(ox, oy, radius) for ox, oy, _, speed, radius in obstacles if speed == 0]
+    for ox, oy, radius in static:
+        ax.add_patch(Circle((ox, oy), radius + safety_radius, fill=False, ls="--", color="0.3", lw=0.8))
+    plot_run.legend_proxies(ax, data)
+    if static:
         ax.plot([], [], "--", color="0.3", lw=0.8, label="+ safety radius %.2f m" % safety_radius)
-    if counts[True]:
-        ax.plot([], [], "o-", color="tab:purple", ms=5, lw=1, label="moving obstacle: start, track")
     ax.set_xlim(*xlim)
     ax.set_ylim(*ylim)
     ax.set_aspect("equal")
@@ -375,7 +367,7 @@ def main():
         }
         with open(out / "bound.yaml", "w") as f:
             yaml.safe_dump(summary, f, sort_keys=False)
-        plot(out / "bound.png", Path(args.run_dir).resolve().name, trajectory, obstacles, args.safety_radius,
+        plot(out / "bound.png", args.run_dir, trajectory, obstacles, args.safety_radius,
              bound, times, run_error)
     except OSError as error:
         print("tracking_bound.py: error: cannot write %s (%s)" % (error.filename, error.strerror), file=sys.stderr)
