@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "actuator/sequence_check.hpp"
+#include "common/angles.hpp"
 #include "common/unicycle.hpp"
 #include "sensor/beacon_model.hpp"
 
@@ -135,7 +136,14 @@ RangeBearing StateEstimator::compensate(const RangeBearing& z, Slot measured_at)
         i < at_measurement.plan.size() ? at_measurement.plan[i] : record(t).believed_input;
     rolled = stepUnicycle(rolled, u, options_.ekf.ts_s);
   }
-  return beaconRangeBearing(rolled);
+  const RangeBearing reading = beaconRangeBearing(rolled);
+  // A negative noisy range (within a few sigma_r of the beacon) inverts to the
+  // point mirrored through the beacon. Written back with a positive range, that
+  // point's bearing is off by pi from the measured one, and the EKF, which
+  // trusts a bearing to sigma_alpha, would fuse an innovation of some 90 sigma.
+  // (-r, alpha + pi) is the same point and keeps the bearing on the measured ray.
+  if (z.range < 0.0) return RangeBearing{-reading.range, wrapAngle(reading.bearing + kPi)};
+  return reading;
 }
 
 UpdateStatus StateEstimator::replay(const RangeBearing& z, Slot measured_at) {

@@ -19,7 +19,11 @@
 //           s~ is rolled forward k - j Euler steps with the buffered plan
 //           U*_j (elements 0 .. k-j-1; the believed inputs where U*_j is
 //           missing or too short); z_{k|j} = h(s~_k) is fused at slot k
-//           (for j = k, z_k itself).
+//           (for j = k, z_k itself). A reading with a negative range (noise
+//           near the beacon) inverts to the point mirrored through the
+//           beacon; its z_{k|j} keeps a negative range, (-r, alpha + pi), so
+//           that its bearing stays on the measured ray instead of turning by
+//           pi.
 //           Its noise is still modelled as R although the roll-forward adds
 //           heading and input error to it.
 //   kReplay a second filter stays anchored at the slot of the last fused

@@ -106,6 +106,36 @@ TEST(StateEstimator, PaperCompensationReproducesTrueCurrentPosition) {
   }
 }
 
+// Near the beacon a noisy range can be negative. z_40 below reads -0.1 m on
+// the true bearing 0 (the robot is at (0.25, 0), so the range noise is -0.35 m).
+// Inverted literally it is (-0.1, 0); rolled 5 slots at 0.5 m/s along
+// heading 0 it is (-0.075, 0). Written as (0.075, pi) its bearing would be pi
+// off the measured ray; the compensator writes it as (-0.075, 0).
+TEST(StateEstimator, PaperCompensationKeepsTheBearingOfANegativeRange) {
+  const auto straight = [](Slot) { return Input{0.5, 0.0}; };
+  const testing::TruthRun run =
+      testing::simulateTruth(Pose{0.05, 0.0, 0.0}, straight, 60, kTs, testing::TruthNoise{}, 1);
+  StateEstimatorOptions o = options(CompensationMode::kPaper);
+  o.ekf.initial_pose = run.poses[0];
+  StateEstimator est(o);
+  for (Slot k = 0; k < 45; ++k) {
+    ControlSequence p;
+    p.generation_slot = k;
+    p.inputs.assign(10, straight(k));
+    ASSERT_EQ(est.commitPlan(k, p), PlanStatus::kCommitted);
+  }
+  ASSERT_NEAR(run.poses[40].x, 0.25, 1e-12);
+  const RangeBearing negative_range{-0.1, 0.0};
+  const FuseResult r = est.fuseMeasurement(negative_range, 40, 45);
+  ASSERT_EQ(r.status, FuseStatus::kApplied);
+  EXPECT_NEAR(r.fused_measurement.range, -0.075, 1e-12);
+  EXPECT_NEAR(r.fused_measurement.bearing, 0.0, 1e-12);
+  // The bearing agrees with the estimate, so only the range pulls it, along
+  // the ray: y stays 0.
+  EXPECT_NEAR(est.estimate().y, 0.0, 1e-12);
+  EXPECT_LT(est.estimate().x, run.poses[45].x);
+}
+
 TEST(StateEstimator, NoneFusesDelayedMeasurementAsIs) {
   const testing::TruthRun run = noiselessTruth(60);
   StateEstimatorOptions o = options(CompensationMode::kNone);
