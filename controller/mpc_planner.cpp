@@ -22,6 +22,29 @@ const char* toString(MpcStatus status) {
   return "?";
 }
 
+namespace {
+
+// How far a unicycle at `s` can move away from obstacle `o` within t seconds:
+// it turns at full yaw rate until its forward or backward axis points away
+// from the obstacle (psi radians to go), driving at full speed all the while:
+//   P(t) = V/W (sin psi - sin(psi - W t))   for t <= psi / W,
+//   P(t) = V/W sin psi + V (t - psi / W)     after.
+// With the axis already pointing away (psi = 0) that is V t; side-on
+// (psi = pi/2) it is only about V W t^2 / 2 at first, since a unicycle cannot
+// back away before it has turned.
+double reachableRetreat(const Pose& s, const Obstacle& o, double t, const MpcOptions& options) {
+  const double away = std::atan2(s.y - o.y, s.x - o.x);
+  const double off_axis = std::abs(wrapAngle(away - s.theta));  // forward axis, [0, pi]
+  const double psi = std::min(off_axis, kPi - off_axis);         // or the backward one
+  const double v = options.max_speed;
+  const double w = options.max_yaw_rate;
+  const double aligned_s = psi / w;
+  if (t <= aligned_s) return v / w * (std::sin(psi) - std::sin(psi - w * t));
+  return v / w * std::sin(psi) + v * (t - aligned_s);
+}
+
+}  // namespace
+
 std::vector<int> defaultShootingGrid(int horizon_slots) {
   std::vector<int> grid;
   int covered = 0;
@@ -106,11 +129,12 @@ MpcProblemData MpcPlanner::buildProblem(Slot k, const Pose& estimate,
       const double gap = std::hypot(predicted.x - estimate.x, predicted.y - estimate.y) - min_distance;
       if (gap > options_.max_speed * t + options_.obstacle_prune_margin) continue;
       // Already inside the margin (noise, a delayed obstacle report): ask
-      // only for a steady retreat, which stays feasible, instead of an
-      // instant jump out, which would make every solve fail.
+      // only for a quarter of the retreat the robot can make, which stays
+      // feasible, instead of an instant jump out, which would make every
+      // solve fail.
       const double required =
           distance_now < min_distance
-              ? std::min(min_distance, distance_now + 0.25 * options_.max_speed * t)
+              ? std::min(min_distance, distance_now + 0.25 * reachableRetreat(estimate, o, t, options_))
               : min_distance;
       data.obstacles.push_back(NodeObstacleConstraint{i, predicted.x, predicted.y, required});
     }

@@ -80,6 +80,35 @@ TEST(MpcPlanner, PointStabilisationDoesNotDeadlockAndKeepsClear) {
   EXPECT_EQ(planner.fallbacks(), 0);
 }
 
+// Noise has put the estimate 0.9 cm inside the inflated disc, side-on to the
+// obstacle (heading -38 deg, the way out at -128 deg), as in a short-horizon
+// point run (N = 20, seed 1). The retreat used to be asked at 0.25 V_max
+// from the first node on: 12.5 mm by t = 0.05 s, where a side-on unicycle,
+// which must turn first, reaches at most V W t^2 / 2 = 3 mm. Every solve
+// failed and the robot stayed stopped there. The retreat asked of it now
+// grows with what it can reach from its heading.
+TEST(MpcPlanner, RetreatsFromInsideTheMarginWhenSideOnWithAShortHorizon) {
+  MpcOptions options;
+  options.horizon_slots = 20;
+  options.interval_slots = {5, 5, 10};
+  MpcPlanner planner(options, pointGoal());
+  Pose s{0.078, -0.035, degToRad(-38.0)};
+  const double inflated = 0.54 + 0.15;
+  const double start_distance = std::hypot(s.x - 0.5, s.y - 0.5);
+  ASSERT_LT(start_distance, inflated - 0.008);
+  double closest = start_distance;
+  for (Slot k = 0; k < 200; ++k) {
+    const MpcPlan plan = planner.plan(k, s, {kObstacleOnTheLine});
+    ASSERT_NE(plan.status, MpcStatus::kFallbackShifted) << "slot " << k;
+    ASSERT_NE(plan.status, MpcStatus::kFallbackStop) << "slot " << k;
+    s = stepUnicycle(s, plan.slot_inputs[0], options.ts_s);
+    closest = std::min(closest, std::hypot(s.x - 0.5, s.y - 0.5));
+  }
+  EXPECT_GE(closest, start_distance - 2e-3);  // never closer, to solver tolerance
+  EXPECT_GE(std::hypot(s.x - 0.5, s.y - 0.5), inflated - 2e-3);  // out of the margin within 2 s
+  EXPECT_EQ(planner.fallbacks(), 0);
+}
+
 TEST(MpcPlanner, PredictedPathKeepsTheSafetyRadiusFromAMovingObstacle) {
   // An obstacle crossing the circle ahead of the robot, as moving obstacle 2
   // of Experiment 1 does.
