@@ -1,5 +1,6 @@
 #include "controller/ekf.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -93,7 +94,7 @@ UpdateStatus Ekf::update(const RangeBearing& z) {
     return UpdateStatus::kRejectedNonFinite;
   }
   const RangeBearing predicted = beaconRangeBearing(estimate_);
-  if (predicted.range < options_.min_range_m) return UpdateStatus::kSkippedNearBeacon;
+  if (predicted.range < options_.min_range_m) return fusePositionFix(z, predicted.range);
 
   const Eigen::Matrix<double, 2, 3> c = beaconJacobian(estimate_);
   const double var_r = options_.range_std * options_.range_std;
@@ -109,6 +110,25 @@ UpdateStatus Ekf::update(const RangeBearing& z) {
   const Eigen::Matrix2d r =
       Eigen::Vector2d(var_r, options_.bearing_std * options_.bearing_std).asDiagonal();
   return josephUpdate<2>(nu, c, r, &estimate_, &covariance_) ? UpdateStatus::kFused
+                                                             : UpdateStatus::kRejectedNonFinite;
+}
+
+UpdateStatus Ekf::fusePositionFix(const RangeBearing& z, double predicted_range) {
+  const Eigen::Vector2d along(std::cos(z.bearing), std::sin(z.bearing));
+  const Eigen::Vector2d across(-along.y(), along.x());
+  // A negative range reads as the point mirrored through the beacon, which is
+  // off by the range noise alone, like any other.
+  const Eigen::Vector2d fix = z.range * along;
+  // Off by the range noise along the ray and by r times the bearing noise
+  // across it, r bounded by the larger of read and predicted range + 2 sigma_r.
+  const double r_bound = std::max(std::abs(z.range), predicted_range) + 2.0 * options_.range_std;
+  const Eigen::Matrix2d r = std::pow(options_.range_std, 2) * along * along.transpose() +
+                            std::pow(r_bound * options_.bearing_std, 2) * across * across.transpose();
+  Eigen::Matrix<double, 2, 3> c = Eigen::Matrix<double, 2, 3>::Zero();
+  c(0, 0) = 1.0;
+  c(1, 1) = 1.0;
+  const Eigen::Vector2d nu(fix.x() - estimate_.x, fix.y() - estimate_.y);
+  return josephUpdate<2>(nu, c, r, &estimate_, &covariance_) ? UpdateStatus::kPositionFix
                                                              : UpdateStatus::kRejectedNonFinite;
 }
 

@@ -18,7 +18,16 @@
 // update is therefore gated on the predicted range r_hat:
 //   r_hat >= min_bearing_range_m:               range and bearing (kFused)
 //   min_range_m <= r_hat < min_bearing_range_m: range only (kRangeOnly)
-//   r_hat < min_range_m:                        no update (kSkippedNearBeacon)
+//   r_hat < min_range_m:                        position fix (kPositionFix)
+// where even the range's Jacobian, the unit vector towards the estimate, is
+// meaningless. The position fix is linear in the state and has no
+// singularity, at r = 0 or for a negative noisy range:
+//   p_z = r (cos alpha, sin alpha),  C = [I 0],
+//   R_p = sigma_r^2 a a^T + (r_b sigma_alpha)^2 b b^T
+// with a the unit vector along alpha, b across it and r_b = max(|r|, r_hat) +
+// 2 sigma_r a bound on the true range. Skipping the update there instead would
+// freeze an estimate parked next to the beacon for good: nothing it reads
+// could move it.
 // Non-finite measurements, and any update that would produce a non-finite
 // state, are rejected and leave the filter unchanged, so the filter never
 // holds NaN.
@@ -62,8 +71,8 @@ struct EkfOptions {
   double bearing_std = 0.0349;
   /// Below this predicted range only the range is fused, metres.
   double min_bearing_range_m = 0.2;
-  /// Below this predicted range nothing is fused, metres; must be > 0 and
-  /// <= min_bearing_range_m.
+  /// Below this predicted range the reading is fused as a position fix,
+  /// metres; must be > 0 and <= min_bearing_range_m.
   double min_range_m = 0.02;
 };
 
@@ -75,7 +84,7 @@ enum class PredictStatus {
 enum class UpdateStatus {
   kFused,              ///< range and bearing fused
   kRangeOnly,          ///< too close to the beacon for the bearing; range fused
-  kSkippedNearBeacon,  ///< too close to the beacon for either; filter unchanged
+  kPositionFix,        ///< at the beacon: fused as a position fix
   kRejectedNonFinite   ///< measurement or result not finite; filter unchanged
 };
 
@@ -98,6 +107,8 @@ class Ekf {
   EkfOptions options_;
   Pose estimate_;
   Eigen::Matrix3d covariance_;
+  UpdateStatus fusePositionFix(const RangeBearing& z, double predicted_range);
+
   Eigen::Matrix2d process_noise_;  // Q
 };
 

@@ -167,8 +167,8 @@ void StateEstimator::countUpdate(UpdateStatus status) {
     case UpdateStatus::kRangeOnly:
       ++counters_.range_only;
       break;
-    case UpdateStatus::kSkippedNearBeacon:
-      ++counters_.skipped_near_beacon;
+    case UpdateStatus::kPositionFix:
+      ++counters_.position_fix;
       break;
     case UpdateStatus::kRejectedNonFinite:
       ++counters_.rejected_non_finite;

@@ -113,7 +113,7 @@ enum class PlanStatus {
 struct StateEstimatorCounters {
   long fused = 0;                ///< kApplied with UpdateStatus::kFused
   long range_only = 0;           ///< kApplied with UpdateStatus::kRangeOnly
-  long skipped_near_beacon = 0;  ///< kApplied with UpdateStatus::kSkippedNearBeacon
+  long position_fix = 0;         ///< kApplied with UpdateStatus::kPositionFix
   long rejected_non_finite = 0;  ///< kApplied with UpdateStatus::kRejectedNonFinite
   long too_old = 0;
   long not_fresher = 0;

@@ -97,15 +97,55 @@ TEST(Ekf, RangeOnlyNearBeacon) {
   EXPECT_NEAR(ekf.covariance()(1, 1), 0.01, 1e-15);
 }
 
-TEST(Ekf, SkipsAtAndNextToBeaconWithoutNaN) {
-  for (const Pose& p : {Pose{0.01, 0.0, 0.0}, Pose{0.0, 0.0, 0.0}}) {
-    EkfOptions o = handOptions();
-    o.initial_pose = p;
-    Ekf ekf(o);
-    EXPECT_EQ(ekf.update(RangeBearing{0.5, 0.5}), UpdateStatus::kSkippedNearBeacon);
-    EXPECT_EQ(ekf.estimate().x, p.x);
-    EXPECT_TRUE(ekf.covariance().allFinite());
-  }
+// At the beacon (r_hat < min_range_m = 0.02) the reading (0.5, 0.5) is fused
+// as the position fix 0.5 a, a = (cos 0.5, sin 0.5), b across it. R_p is
+// 0.01 along a and (0.7 * 0.1)^2 = 0.0049 across (r_b = 0.5 + 2 * 0.1);
+// P0 = 0.01 I, so K = 0.5 along a and 0.01 / 0.0149 across. From the beacon
+// itself the innovation lies along a: the estimate moves to 0.25 a, the
+// variance along a halves, across it falls to 0.01 * 0.0049 / 0.0149, and the
+// heading is untouched.
+TEST(Ekf, PositionFixAtTheBeaconByHand) {
+  EkfOptions o = handOptions();
+  o.initial_pose = Pose{0.0, 0.0, 0.0};
+  Ekf ekf(o);
+  EXPECT_EQ(ekf.update(RangeBearing{0.5, 0.5}), UpdateStatus::kPositionFix);
+  const Eigen::Vector2d a(std::cos(0.5), std::sin(0.5));
+  const Eigen::Vector2d b(-a.y(), a.x());
+  EXPECT_NEAR(ekf.estimate().x, 0.25 * a.x(), 1e-15);
+  EXPECT_NEAR(ekf.estimate().y, 0.25 * a.y(), 1e-15);
+  EXPECT_EQ(ekf.estimate().theta, 0.0);
+  const Eigen::Matrix2d p = ekf.covariance().topLeftCorner<2, 2>();
+  EXPECT_NEAR(a.dot(p * a), 0.005, 1e-15);
+  EXPECT_NEAR(b.dot(p * b), 0.01 * 0.0049 / 0.0149, 1e-15);
+  EXPECT_NEAR(a.dot(p * b), 0.0, 1e-15);
+  EXPECT_NEAR(ekf.covariance()(2, 2), 0.01, 1e-15);
+}
+
+// A negative noisy range reads as the point mirrored through the beacon; next
+// to it, with a reading of (-0.2, 0.3), the estimate moves half-way to
+// -0.2 (cos 0.3, sin 0.3), without NaN.
+TEST(Ekf, PositionFixNextToTheBeaconTakesANegativeRangeLiterally) {
+  EkfOptions o = handOptions();
+  o.initial_pose = Pose{0.0, 0.0, 0.0};
+  Ekf ekf(o);
+  EXPECT_EQ(ekf.update(RangeBearing{-0.2, 0.3}), UpdateStatus::kPositionFix);
+  EXPECT_NEAR(ekf.estimate().x, -0.1 * std::cos(0.3), 1e-15);
+  EXPECT_NEAR(ekf.estimate().y, -0.1 * std::sin(0.3), 1e-15);
+  EXPECT_TRUE(ekf.covariance().allFinite());
+}
+
+// An estimate parked 1.9 cm from the beacon while the robot stands 11 cm away
+// on the other side used to skip every reading and stay there for good (a
+// point run with N = 20, seed 4). Each reading now pulls it at least half-way.
+TEST(Ekf, AnEstimateParkedAtTheBeaconIsNotFrozen) {
+  EkfOptions o = handOptions();
+  o.initial_pose = Pose{0.006, 0.018, 0.0};
+  Ekf ekf(o);
+  const Pose truth{-0.11, -0.01, 0.0};
+  const double before = std::hypot(truth.x - ekf.estimate().x, truth.y - ekf.estimate().y);
+  EXPECT_EQ(ekf.update(beaconRangeBearing(truth)), UpdateStatus::kPositionFix);
+  const double after = std::hypot(truth.x - ekf.estimate().x, truth.y - ekf.estimate().y);
+  EXPECT_LE(after, 0.5 * before + 1e-12);
 }
 
 TEST(Ekf, RejectsNonFiniteInputs) {
