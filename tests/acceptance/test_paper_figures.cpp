@@ -11,7 +11,7 @@
 //   obstacle's future, without noise, tracks the eight with about 13.0 cm
 //   of mean error at best (deploy/experiments/tracking_bound.py; README,
 //   "Known gaps"): the paper's figure leaves no room for noise, turning or
-//   the channel. The first suite guards our 16.2-17.8 cm against
+//   the channel. The first suite guards our 16.6-18.0 cm against
 //   regressions; without that obstacle the paper's figure is reached, which
 //   the second suite checks.
 #include <gtest/gtest.h>
@@ -57,7 +57,7 @@ TEST_P(PaperFigures, ReachedWithoutCollision) {
   if (name == "circle") {
     EXPECT_LE(m.mean_position_error_m, 0.2238);
   } else if (name == "eight") {
-    EXPECT_LE(m.mean_position_error_m, 0.20);  // regression guard (seeds 1-5 give 0.162-0.178), see above
+    EXPECT_LE(m.mean_position_error_m, 0.20);  // regression guard (seeds 1-5 give 0.166-0.180), see above
   } else {
     EXPECT_LE(m.steady_state_position_error_m, 0.0182);
     EXPECT_LE(m.steady_state_heading_error_deg, 2.0);
