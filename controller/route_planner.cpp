@@ -79,6 +79,10 @@ Pose RoutePlanner::routeTarget(double t, const Pose& reference) const {
   return Pose{reference.x + w * (p.x - reference.x), reference.y + w * (p.y - reference.y), reference.theta};
 }
 
+double RoutePlanner::keepOutRadius(const Obstacle& o) const {
+  return safety_radius_ + o.radius + options_.margin_m;
+}
+
 bool RoutePlanner::needed(double t_s, const Pose& robot, const std::vector<Obstacle>& obstacles_now) const {
   // A route plans timing: when to be where as things move. With a goal at
   // rest among static obstacles there is none to plan, and the detour
@@ -95,7 +99,7 @@ bool RoutePlanner::needed(double t_s, const Pose& robot, const std::vector<Obsta
     const Pose r = reference_.poseAt(t_s + dt);
     for (const Obstacle& o : obstacles_now) {
       const Obstacle p = predictObstacle(o, dt);
-      if (std::hypot(r.x - p.x, r.y - p.y) < safety_radius_ + o.radius + options_.margin_m) return true;
+      if (std::hypot(r.x - p.x, r.y - p.y) < keepOutRadius(o)) return true;
     }
   }
   return false;
@@ -136,7 +140,7 @@ Route RoutePlanner::plan(double t_s, const Pose& robot, const std::vector<Obstac
     std::vector<Disc> discs;
     for (const Obstacle& o : obstacles_now) {
       const Obstacle p = predictObstacle(o, n * options_.step_s);
-      discs.push_back({p.x, p.y, safety_radius_ + o.radius + options_.margin_m});
+      discs.push_back({p.x, p.y, keepOutRadius(o)});
     }
     std::vector<float>& next = layers[n];
     within[0] = layers[n - 1];

@@ -101,6 +101,8 @@ class RoutePlanner {
   bool active() const { return route_.has_value(); }
 
  private:
+  /// The route keeps its points this far from the obstacle's centre.
+  double keepOutRadius(const Obstacle& o) const;
   bool needed(double t_s, const Pose& robot, const std::vector<Obstacle>& obstacles_now) const;
   Route plan(double t_s, const Pose& robot, const std::vector<Obstacle>& obstacles_now) const;
 

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/obstacle_motion.hpp"
 #include "controller/route_planner.hpp"
 
 namespace ugv {
@@ -20,13 +21,6 @@ const ReferenceTrajectory kEight({ReferenceKind::kEight, 5.0, 50.0, {}});
 // The eight's static obstacle 1 and moving obstacle 4 at t = 0 (paper, Experiment 2).
 const Obstacle kStaticObstacle1{0, 2.7, 1.7, 0.0, 0.0, 0.5};
 const Obstacle kMovingObstacle4{7, 6.5, 3.0, -3.141592653589793, 0.5, 0.15};
-
-Obstacle at(const Obstacle& o, double t) {
-  Obstacle moved = o;
-  moved.x += t * o.speed * std::cos(o.heading);
-  moved.y += t * o.speed * std::sin(o.heading);
-  return moved;
-}
 
 TEST(Route, InterpolatesBetweenPointsAndHoldsTheEnds) {
   Route route;
@@ -83,7 +77,7 @@ TEST(RoutePlanner, KeepsEveryPointClearOfThePredictedDiscs) {
   ASSERT_EQ(route->points.size(), 21u);
   for (size_t n = 1; n < route->points.size(); ++n) {
     for (const Obstacle& o : obstacles) {
-      const Obstacle p = at(o, n * options.step_s);
+      const Obstacle p = predictObstacle(o, n * options.step_s);
       EXPECT_GE(std::hypot(route->points[n].x - p.x, route->points[n].y - p.y),
                 kSafetyRadius + o.radius + options.margin_m)
           << "step " << n << " obstacle " << o.id;
@@ -150,7 +144,7 @@ TEST(RoutePlanner, TargetsBlendInBetweenOneAndTwoDeviations) {
 
 TEST(RoutePlanner, ReplansOnlyEveryConfiguredSlotsAndReproducesBitForBit) {
   RoutePlanner a({}, kEight, kSafetyRadius), b({}, kEight, kSafetyRadius);
-  const std::vector<Obstacle> obstacles{at(kStaticObstacle1, 2.0), at(kMovingObstacle4, 2.0)};
+  const std::vector<Obstacle> obstacles{predictObstacle(kStaticObstacle1, 2.0), predictObstacle(kMovingObstacle4, 2.0)};
   for (Slot k = 200; k < 230; ++k) {
     const double t = k * 0.01;
     const auto& ra = a.update(k, t, kEight.poseAt(t), obstacles);
