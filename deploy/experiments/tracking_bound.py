@@ -273,26 +273,21 @@ def plot(path, run_dir, trajectory, obstacles, safety_radius, bound, times, run_
         ax.plot([], [], "--", color="0.3", lw=0.8, label="+ safety radius %.2f m" % safety_radius)
     ax.set_xlim(*xlim)
     ax.set_ylim(*ylim)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.grid(alpha=0.3)
+    plot_run.finish_map(ax, "map")
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1))
     fig.suptitle("%s: mean position error, run %.4f m; best achievable (bound) %.4f m" % (
         run_name, run_error, bound["mean"]))
-    ax.set_title("map", fontsize=10)
     ax_error.plot(t, np.hypot(x - trajectory["ref_x"], y - trajectory["ref_y"]), color="tab:blue", lw=1,
                   label="run, mean %.4f m" % run_error)
     ax_error.plot(times, bound["error"], color="tab:red", lw=1, label="bound, mean %.4f m" % bound["mean"])
-    ax_error.set_xlabel("t [s]")
-    ax_error.set_ylabel("position error [m]")
+    ax_error.set_xlabel("t (s)")
+    ax_error.set_ylabel("position error (m)")
     ax_error.set_xlim(0, t[-1])
     ax_error.set_ylim(bottom=0)
     ax_error.grid(alpha=0.3)
     ax_error.set_title("position error against time", fontsize=10)
     ax_error.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1))
-    fig.savefig(path, dpi=100, bbox_inches="tight")  # takes in the legends beside the axes
-    plt.close(fig)
+    plot_run.save(fig, path)  # bbox "tight" takes in the legends beside the axes
 
 
 def parse_args():
