@@ -25,29 +25,41 @@ find_package(spdlog REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 
-# Algorithm libraries: plain C++, no transport, no wall clock.
-# Each directory is one library; its sources are every .cpp in it.
+# One library per directory: every .cpp below it, sub-folders included, so a
+# new sub-folder can never drop out of its target. Folders that are libraries
+# (or executables) of their own are named after EXCLUDE; an `app/` folder
+# (a role's executable) is always left out.
+#   ugv_library(name dir [EXCLUDE subdir...] DEPS dep...)
 function(ugv_library name dir)
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  cmake_parse_arguments(arg "" "" "EXCLUDE;DEPS" ${ARGN})
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  list(FILTER sources EXCLUDE REGEX "^${CMAKE_CURRENT_SOURCE_DIR}/${dir}/(.*/)?app/")
+  foreach(sub ${arg_EXCLUDE})
+    list(FILTER sources EXCLUDE REGEX "^${CMAKE_CURRENT_SOURCE_DIR}/${dir}/${sub}/")
+  endforeach()
   if(sources)
     add_library(${name} STATIC ${sources})
     target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(${name} PUBLIC ${ARGN})
+    target_link_libraries(${name} PUBLIC ${arg_DEPS})
   else()  # header-only
     add_library(${name} INTERFACE)
     target_include_directories(${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(${name} INTERFACE ${ARGN})
+    target_link_libraries(${name} INTERFACE ${arg_DEPS})
   endif()
 endfunction()
 
-ugv_library(ugv_common common Eigen3::Eigen yaml-cpp spdlog::spdlog)
-ugv_library(ugv_sensor sensor ugv_common)
-ugv_library(ugv_channel channel ugv_common)
-ugv_library(ugv_controller controller ugv_common ${UGV_NLOPT_TARGET})
-ugv_library(ugv_actuator actuator ugv_common)
+# The layers, bottom up (README "Architecture"; tests/layering_check.py
+# enforces them): common/ -> the four roles -> scenario/ -> sim/core/ and
+# node/ -> the executables. Algorithm libraries are plain C++: no transport,
+# no wall clock.
+ugv_library(ugv_common common EXCLUDE dds DEPS Eigen3::Eigen spdlog::spdlog)
+ugv_library(ugv_sensor sensor DEPS ugv_common)
+ugv_library(ugv_channel channel DEPS ugv_common)
+ugv_library(ugv_controller controller DEPS ugv_common ${UGV_NLOPT_TARGET})
+ugv_library(ugv_actuator actuator DEPS ugv_common)
 # Scenario YAML -> every component's Options; shared by all executables.
-ugv_library(ugv_config common/config ugv_sensor ugv_channel ugv_controller ugv_actuator)
-ugv_library(ugv_simcore sim/core ugv_config)
+ugv_library(ugv_scenario scenario DEPS ugv_sensor ugv_channel ugv_controller ugv_actuator yaml-cpp)
+ugv_library(ugv_simcore sim/core DEPS ugv_scenario)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/ugv_sim.cpp)
   add_executable(ugv_sim sim/ugv_sim.cpp)
@@ -56,15 +68,15 @@ endif()
 
 if(UGV_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/idl/CMakeLists.txt)
   add_subdirectory(idl)
-  ugv_library(ugv_dds common/dds ugv_idl fastrtps)
+  ugv_library(ugv_dds common/dds DEPS ugv_common ugv_idl fastrtps)
   # Shell of the distributed processes: CLI, peers, start-up, liveness,
   # packet checks, per-slot parts. The default profile is also looked up in
   # this source tree.
-  ugv_library(ugv_node common/node ugv_dds ugv_config CLI11::CLI11)
+  ugv_library(ugv_node node DEPS ugv_dds ugv_scenario CLI11::CLI11)
   target_compile_definitions(ugv_node PRIVATE UGV_REPO_ROOT="${CMAKE_CURRENT_SOURCE_DIR}")
   # One executable per role, ugv_<role> (target ugv_<role>_app: the library
-  # has the plain name); the mains live in <role>/app/, outside the
-  # algorithm libraries' globs.
+  # has the plain name); the mains live in <role>/app/, which the algorithm
+  # libraries leave out.
   foreach(role sensor channel controller actuator)
     add_executable(ugv_${role}_app ${role}/app/ugv_${role}.cpp)
     set_target_properties(ugv_${role}_app PROPERTIES OUTPUT_NAME ugv_${role})

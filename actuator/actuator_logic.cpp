@@ -2,7 +2,7 @@
 
 #include <utility>
 
-#include "actuator/sequence_check.hpp"
+#include "common/validity.hpp"
 
 namespace ugv {
 

@@ -1,4 +1,4 @@
-# Benchmarks: built always, run by hand (see README). Never part of ctest,
+# Benchmarks: built always, run by hand (see docs/results.md). Never part of ctest,
 # because wall-clock figures on a shared machine are not assertions.
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 foreach(src ${bench_sources})

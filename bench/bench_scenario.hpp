@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "common/config/config_error.hpp"
-#include "common/config/scenario_config.hpp"
+#include "scenario/config_error.hpp"
+#include "scenario/scenario_config.hpp"
 
 namespace ugv {
 

@@ -1,6 +1,6 @@
 // Benchmark of the MPC's per-slot solve on a whole scenario run: prints the
 // median, p95, p99 and max of the controller's compute time and the evaluation
-// counts. Wall-clock figures are for the README, never for a test.
+// counts. Wall-clock figures are for docs/results.md, never for a test.
 //   mpc_solve_bench SCENARIO.yaml [key=value ...]
 #include <cstdio>
 #include <optional>

@@ -1,7 +1,7 @@
-// Benchmark of one route plan (controller/route_planner.hpp) along a
+// Benchmark of one route plan (controller/mpc/guidance/route_planner.hpp) along a
 // scenario: every 0.1 s of the run, a robot on its reference with the
 // obstacles where they are then; times each plan the planner decides to make
-// and prints the median, p95 and max. Wall-clock figures are for the README,
+// and prints the median, p95 and max. Wall-clock figures are for docs/results.md,
 // never for a test.
 //   route_plan_bench SCENARIO.yaml [key=value ...]
 #include <algorithm>
@@ -12,7 +12,7 @@
 
 #include "bench/bench_scenario.hpp"
 #include "common/obstacle_motion.hpp"
-#include "controller/route_planner.hpp"
+#include "controller/mpc/guidance/route_planner.hpp"
 
 int main(int argc, char** argv) {
   int exit_code = 0;

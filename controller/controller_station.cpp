@@ -1,24 +1,13 @@
 #include "controller/controller_station.hpp"
 
 #include <chrono>
-#include <cmath>
+
+#include "common/validity.hpp"
 
 namespace ugv {
 
 ControllerStation::ControllerStation(std::unique_ptr<Controller> controller)
     : controller_(std::move(controller)) {}
-
-bool isValidReading(const SensorReading& reading) {
-  const auto finite = [](double v) { return std::isfinite(v); };
-  if (!finite(reading.measurement.range) || !finite(reading.measurement.bearing)) return false;
-  for (const Obstacle& o : reading.obstacles) {
-    if (!finite(o.x) || !finite(o.y) || !finite(o.heading) || !finite(o.speed) || !finite(o.radius) ||
-        o.radius <= 0.0 || o.speed < 0.0) {
-      return false;
-    }
-  }
-  return true;
-}
 
 StationDecision ControllerStation::onSlot(Slot k, std::vector<SensorReading> delivered) {
   bool fresher = false;

@@ -42,7 +42,4 @@ class ControllerStation {
   long invalid_readings_ = 0;
 };
 
-/// True when every value is finite and every obstacle has radius > 0 and speed >= 0.
-bool isValidReading(const SensorReading& reading);
-
 }  // namespace ugv

@@ -2,7 +2,7 @@
 // z_k = h(s_k) + n with n_r ~ N(0, sigma_r^2), n_alpha ~ N(0, sigma_alpha^2).
 //
 // The noiseless model h, its Jacobian and its inverse live in
-// sensor/beacon_model.hpp (included here) so the EKF shares them.
+// common/beacon_model.hpp (included here) so the EKF shares them.
 //
 // Randomness comes only from the stream "sensor.noise" of the run seed; both
 // components are drawn every call even when a sigma is zero.
@@ -14,7 +14,7 @@
 
 #include "common/random_streams.hpp"
 #include "common/types.hpp"
-#include "sensor/beacon_model.hpp"
+#include "common/beacon_model.hpp"
 
 namespace ugv {
 

@@ -1,6 +1,6 @@
 // ugv_merge: joins the per-slot parts a distributed run left in one folder
 // (sensor.csv, controller.csv, channel_s2c.csv, channel_c2a.csv,
-// actuator.csv; see common/node/run_parts.hpp) by slot into the outputs of
+// actuator.csv; see node/run_parts.hpp) by slot into the outputs of
 // ugv_sim, written by the same code (TrajectoryRow, RunOutputs,
 // computeMetrics): trajectory.csv, timing.csv, obstacles.csv, metrics.yaml.
 // metrics.yaml gets a `dds:` section from the processes' <role>.stats.yaml,
@@ -24,12 +24,12 @@
 #include <string>
 #include <vector>
 
-#include "common/config/config_error.hpp"
-#include "common/node/csv_part.hpp"
-#include "common/node/node_options.hpp"
-#include "common/node/node_stats.hpp"
-#include "common/node/peers.hpp"
-#include "common/node/run_parts.hpp"
+#include "scenario/config_error.hpp"
+#include "node/csv_part.hpp"
+#include "node/node_options.hpp"
+#include "node/node_stats.hpp"
+#include "node/peers.hpp"
+#include "node/run_parts.hpp"
 #include "sim/core/metrics.hpp"
 #include "sim/core/run_outputs.hpp"
 

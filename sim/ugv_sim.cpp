@@ -8,8 +8,8 @@
 #include <csignal>
 #include <vector>
 
-#include "common/config/config_error.hpp"
-#include "common/config/scenario_config.hpp"
+#include "scenario/config_error.hpp"
+#include "scenario/scenario_config.hpp"
 #include "sim/core/metrics.hpp"
 #include "sim/core/run_outputs.hpp"
 #include "sim/core/simulation.hpp"

@@ -1,37 +1,61 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One test executable per area; every .cpp in tests/<area>/ belongs to it.
-function(ugv_test_area area)
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp)
+# Tests mirror the sources: tests/<dir>/.../<name>_test.cpp tests <dir>/.../<name>.
+# One test executable per area, test_<area>, built from every .cpp below
+# tests/<dir> (sub-folders included), except sub-folders that are areas of
+# their own (EXCLUDE).
+# Tests whose names match SERIAL (a gtest filter, e.g. "Realtime*") run with
+# nothing else beside them (RUN_SERIAL): they measure wall-clock deadlines.
+#   ugv_test_area(area dir [EXCLUDE subdir...] [SERIAL filter] DEPS lib...)
+function(ugv_test_area area dir)
+  cmake_parse_arguments(arg "" "SERIAL" "EXCLUDE;DEPS" ${ARGN})
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  foreach(sub ${arg_EXCLUDE})
+    list(FILTER sources EXCLUDE REGEX "^${CMAKE_CURRENT_SOURCE_DIR}/${dir}/${sub}/")
+  endforeach()
   if(NOT sources)
     return()
   endif()
   add_executable(test_${area} ${sources})
-  target_link_libraries(test_${area} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+  target_link_libraries(test_${area} PRIVATE ${arg_DEPS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(test_${area} PRIVATE
     UGV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" UGV_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60)
+  if(arg_SERIAL)
+    gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${arg_SERIAL}")
+    gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60 TEST_FILTER "${arg_SERIAL}"
+                         PROPERTIES RUN_SERIAL TRUE LABELS serial)
+  else()
+    gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
-ugv_test_area(common ugv_common)
-ugv_test_area(sensor ugv_sensor)
-ugv_test_area(channel ugv_channel)
-ugv_test_area(controller ugv_controller)
-ugv_test_area(actuator ugv_actuator)
-ugv_test_area(config ugv_config)
-ugv_test_area(sim ugv_simcore)
-ugv_test_area(acceptance ugv_simcore)
+ugv_test_area(common common EXCLUDE dds DEPS ugv_common)
+ugv_test_area(sensor sensor DEPS ugv_sensor)
+ugv_test_area(channel channel DEPS ugv_channel)
+ugv_test_area(controller controller DEPS ugv_controller)
+ugv_test_area(actuator actuator DEPS ugv_actuator)
+ugv_test_area(scenario scenario DEPS ugv_scenario)
+ugv_test_area(sim sim DEPS ugv_simcore)
+ugv_test_area(acceptance acceptance DEPS ugv_simcore)
 if(TARGET ugv_dds)
-  ugv_test_area(dds ugv_dds)
+  ugv_test_area(dds common/dds DEPS ugv_dds)
   add_subdirectory(netns)
 endif()
 if(TARGET ugv_node)
-  # Unit tests of the distributed shell, and tests that launch the built
-  # processes (each test in its own DDS domain, loopback only).
-  ugv_test_area(distributed ugv_node ugv_simcore)
+  # Unit tests of the distributed shell.
+  ugv_test_area(node node DEPS ugv_node)
+  # Tests that launch the built processes (each test in its own DDS domain,
+  # loopback only).
+  ugv_test_area(distributed distributed SERIAL "Realtime*" DEPS ugv_node ugv_simcore)
   add_dependencies(test_distributed ugv_sim ugv_merge ugv_sensor_app ugv_channel_app ugv_controller_app
                    ugv_actuator_app)
 endif()
 # The paper's experiments (deploy/experiments/ with --quick).
 add_subdirectory(experiments)
+
+# Dependencies point down (README "Architecture"): any #include that points
+# up or sideways fails this test.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME architecture.layering
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layering_check.py ${PROJECT_SOURCE_DIR})

@@ -5,12 +5,12 @@
 // the actuation point of slot k (0.8 Ts; later ones count for k + 1, which
 // shows as C->A age), actuates then and publishes; one published after the
 // slot's end is a deadline miss. Writes actuator.csv. Options and exit
-// statuses: common/node/node.hpp, node_error.hpp; --help.
+// statuses: node/node.hpp, node_error.hpp; --help.
 #include "actuator/actuator_logic.hpp"
 #include "common/dds/converters.hpp"
-#include "common/node/csv_part.hpp"
-#include "common/node/inbox.hpp"
-#include "common/node/run_parts.hpp"
+#include "node/csv_part.hpp"
+#include "node/inbox.hpp"
+#include "node/run_parts.hpp"
 
 namespace ugv {
 namespace {

@@ -10,16 +10,16 @@
 // (a deadline miss; the packet enters the link late, at the slot it arrives
 // in, if at most kMaxLateSlots late). Writes
 // channel_s2c.csv / channel_c2a.csv. Options and exit statuses:
-// common/node/node.hpp, node_error.hpp; --help.
+// node/node.hpp, node_error.hpp; --help.
 #include <optional>
 #include <vector>
 #include <type_traits>
 #include <utility>
 
 #include "channel/channel_link.hpp"
-#include "common/node/csv_part.hpp"
-#include "common/node/inbox.hpp"
-#include "common/node/run_parts.hpp"
+#include "node/csv_part.hpp"
+#include "node/inbox.hpp"
+#include "node/run_parts.hpp"
 
 namespace ugv {
 namespace {

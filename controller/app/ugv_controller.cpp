@@ -8,13 +8,13 @@
 // is a deadline miss (a controller behind the clock catches up: its frames
 // are already in). A restarted controller joining a run under way starts its
 // MPC at the next slot from the EKF prior (controller.ekf.*) and appends to
-// controller.csv. Options and exit statuses: common/node/node.hpp,
+// controller.csv. Options and exit statuses: node/node.hpp,
 // node_error.hpp; --help.
-#include "common/config/controller_factory.hpp"
+#include "scenario/controller_factory.hpp"
 #include "common/dds/converters.hpp"
-#include "common/node/csv_part.hpp"
-#include "common/node/inbox.hpp"
-#include "common/node/run_parts.hpp"
+#include "node/csv_part.hpp"
+#include "node/inbox.hpp"
+#include "node/run_parts.hpp"
 #include "controller/controller_station.hpp"
 
 namespace ugv {

@@ -84,7 +84,7 @@ def tables(args, values):
     notes = ["Ours: mean ± std over seeds 1–%d; `ugv_sim`%s; the C→A link stays at 20 dB, 10 ms." % (
                  args.seeds, " via deploy/run_scenario.sh" if args.distributed else ""),
              "Empirical PER: dropped / sent S→C packets of the run (one per slot). Analytical: the paper's "
-             "P_e at the mean SNR (README, Channel). A seed draws the same fading at every latency, so the "
+             "P_e at the mean SNR (docs/design.md, Channel). A seed draws the same fading at every latency, so the "
              "empirical PER of one SNR is the same in its three rows.",
              "Steady state: mean over the last 2 s; collision avoidance ✓ = no slot with negative clearance "
              "on any seed."]

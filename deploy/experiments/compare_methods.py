@@ -83,7 +83,7 @@ def tables(args, runs, folders):
                  " via deploy/run_scenario.sh" if args.distributed else ""),
              "Time per step: the controller's compute per slot (one thread, wall clock) — per-run median and mean.",
              "Heading: the paper's 'step heading error' compares with the mean absolute wrapped heading error "
-             "(see README, Results); the heading-increment error |Δθ − Δθ_ref| is bounded by ω_max·Ts ≈ 1.4° "
+             "(see docs/results.md); the heading-increment error |Δθ − Δθ_ref| is bounded by ω_max·Ts ≈ 1.4° "
              "per step and cannot reach the paper's 2–4.8°.",
              "Collision avoidance: ✓ = no slot with negative clearance on any seed; PID and LQR do not avoid "
              "obstacles (paper: NA)."]

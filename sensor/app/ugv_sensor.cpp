@@ -5,11 +5,11 @@
 // end with the input of slot k received by then; if none came it applies the
 // actuator's safe stop (v = omega = 0) and counts a deadline miss. Writes
 // sensor.csv (truth and reference per slot). Options and exit statuses:
-// common/node/node.hpp, node_error.hpp; --help.
+// node/node.hpp, node_error.hpp; --help.
 #include "common/dds/converters.hpp"
-#include "common/node/csv_part.hpp"
-#include "common/node/inbox.hpp"
-#include "common/node/run_parts.hpp"
+#include "node/csv_part.hpp"
+#include "node/inbox.hpp"
+#include "node/run_parts.hpp"
 #include "common/reference.hpp"
 #include "sensor/sensor_station.hpp"
 

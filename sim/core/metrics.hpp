@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "common/config/scenario_config.hpp"
+#include "scenario/scenario_config.hpp"
 #include "sim/core/trajectory_row.hpp"
 
 namespace ugv {
@@ -62,7 +62,7 @@ struct MetricsOptions {
 RunMetrics computeMetrics(const std::vector<TrajectoryRow>& rows, const std::vector<double>& compute_ms,
                           const ScenarioConfig& config, const MetricsOptions& options = {});
 
-/// metrics.yaml text (keys as documented in README.md, "Outputs").
+/// metrics.yaml text (keys as documented in docs/configuration.md, "Outputs").
 std::string metricsYaml(const RunMetrics& metrics, const ScenarioConfig& config);
 
 }  // namespace ugv

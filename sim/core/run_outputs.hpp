@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "common/config/scenario_config.hpp"
+#include "scenario/scenario_config.hpp"
 #include "sim/core/trajectory_row.hpp"
 
 namespace ugv {

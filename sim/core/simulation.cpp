@@ -2,7 +2,7 @@
 
 #include <utility>
 
-#include "common/config/controller_factory.hpp"
+#include "scenario/controller_factory.hpp"
 
 namespace ugv {
 

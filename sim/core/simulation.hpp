@@ -16,7 +16,7 @@
 
 #include "actuator/actuator_logic.hpp"
 #include "channel/channel_link.hpp"
-#include "common/config/scenario_config.hpp"
+#include "scenario/scenario_config.hpp"
 #include "controller/controller_station.hpp"
 #include "sensor/sensor_station.hpp"
 #include "sim/core/trajectory_row.hpp"

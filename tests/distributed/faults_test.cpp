@@ -5,10 +5,10 @@
 
 #include <signal.h>
 
-#include "common/node/csv_part.hpp"
-#include "common/node/node_stats.hpp"
-#include "common/node/run_parts.hpp"
-#include "harness.hpp"
+#include "node/csv_part.hpp"
+#include "node/node_stats.hpp"
+#include "node/run_parts.hpp"
+#include "tests/distributed/harness.hpp"
 
 namespace ugv {
 namespace {

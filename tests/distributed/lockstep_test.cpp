@@ -4,8 +4,8 @@
 
 #include <algorithm>
 
-#include "common/node/node_stats.hpp"
-#include "harness.hpp"
+#include "node/node_stats.hpp"
+#include "tests/distributed/harness.hpp"
 
 namespace ugv {
 namespace {

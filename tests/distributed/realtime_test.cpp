@@ -3,7 +3,7 @@
 // restarted is re-bound: the actuator exhausts its buffer (safe stop) about
 // 1 s into the outage and applies inputs again once the new controller is
 // in. Wall-clock figures are only bounded loosely (the tests share 2 cores
-// with each other); the measured ones are in the README.
+// with each other); the measured ones are in docs/distributed.md.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -11,8 +11,8 @@
 
 #include <algorithm>
 
-#include "common/node/csv_part.hpp"
-#include "harness.hpp"
+#include "node/csv_part.hpp"
+#include "tests/distributed/harness.hpp"
 
 namespace ugv {
 namespace {

@@ -12,9 +12,9 @@
 #include <set>
 
 #include "common/dds/endpoints.hpp"
-#include "common/node/node_options.hpp"
-#include "common/node/node_stats.hpp"
-#include "harness.hpp"
+#include "node/node_options.hpp"
+#include "node/node_stats.hpp"
+#include "tests/distributed/harness.hpp"
 
 namespace ugv {
 namespace {

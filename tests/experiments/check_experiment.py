@@ -80,7 +80,7 @@ def behaviour(experiment, rows):
                 scenario, group["mpc"]["collision_slots"]))
             # The issue asks for mpc to have the lowest mean error of all. It
             # does not: PID and LQR ignore obstacles and track through them
-            # (README, Results). What holds, and is checked, is that mpc is
+            # (docs/results.md). What holds, and is checked, is that mpc is
             # the most accurate method that avoids the obstacles: every
             # method with a lower mean error collides.
             for method, error in errors.items():

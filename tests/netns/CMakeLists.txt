@@ -7,4 +7,5 @@ add_test(NAME netns.lockstep_circle_four_hosts
 set_tests_properties(netns.lockstep_circle_four_hosts PROPERTIES
                      ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
                      SKIP_RETURN_CODE 77
+                     RUN_SERIAL TRUE LABELS "netns;serial"
                      TIMEOUT 180)

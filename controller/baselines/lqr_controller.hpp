@@ -1,0 +1,98 @@
+// The LQR baseline of [nguyen2015packet]: time-varying LQR on the tracking
+// error, with a predictive compensator for lost and delayed packets.
+//
+// Error dynamics: linearising s_{i+1} = f(s_i, u_i) (common/unicycle.hpp) at
+// the reference pose r_i and feed-forward input ur_i of slot k + i gives
+//   e_{i+1} = A_i e_i + B_i (u_i - ur_i),   e_i = s_i - r_i (heading wrapped),
+//   A_i = df/ds(r_i, ur_i),  B_i = df/du(r_i).
+// Each slot k the Riccati recursion (lqr_gains.hpp) runs backward over the
+// horizon of N slots with weights Q, R and terminal Q_N, giving K_0 .. K_{N-1}.
+// The reference moves, so the gains are recomputed every slot (receding
+// horizon); the cost is O(N) small matrix products, well under a millisecond.
+//
+// Compensation:
+//   measurements: RawLocalizer in kPredict mode. A reading z_j arriving at k
+//     is inverted at slot j and rolled forward with the commands sent since;
+//     a slot without one predicts with the last command. No filtering: the
+//     reading's noise goes straight into the state.
+//   commands: from the predicted state s_0 the closed loop is simulated over
+//     the horizon with the nonlinear model, u_i = sat(ur_i - K_i e_i),
+//     s_{i+1} = f(s_i, u_i), and the whole sequence u_0 .. u_{N-1} is sent;
+//     when C-A packets are lost the actuator plays the inputs this predicted
+//     for the slots that follow.
+// Inputs are clamped to |v| <= V_max, |omega| <= W_max after the feedback
+// (the LQR itself is unconstrained). No obstacle avoidance.
+// Defaults: Q_N is the MPC's terminal weight; Q and R were tuned by grid
+// search on circle and eight, seeds 2-5 (seed 1 kept for reporting), like the
+// PID's gains: the lowest mean position error among the weights whose closed
+// loop, noise-free, settles a 0.3 m / 0.2 rad start offset to < 1 cm within
+// about 5 s. The MPC's own per-slot weights (Q = diag(10, 10, 0.05),
+// R = diag(0.5, 0.05)) settle in under 1 s but chase the raw readings' noise
+// (about four times the mean error); still softer weights gain a few
+// millimetres more but leave a weakly damped loop that takes over 15 s to
+// settle.
+//
+// Owns its localizer; copyable, but held by pointer as a Controller.
+#pragma once
+
+#include <array>
+
+#include <Eigen/Core>
+
+#include "common/reference.hpp"
+#include "controller/controller.hpp"
+#include "controller/baselines/lqr_gains.hpp"
+#include "controller/estimation/raw_localizer.hpp"
+
+namespace ugv {
+
+/// du = -K e for the unicycle: (v, omega) from (x, y, theta) errors.
+using UnicycleGain = Eigen::Matrix<double, 2, 3>;
+
+struct LqrOptions {
+  /// Sampling time, seconds; > 0.
+  double ts_s = 0.01;
+  /// N: Riccati horizon and length of the sequence sent, slots; >= 1. The
+  /// config defaults it to the MPC horizon.
+  int horizon_slots = 100;
+  /// diag(Q) on (x, y, theta) errors, per slot; >= 0.
+  std::array<double, 3> state_weights{2.0, 2.0, 0.5};
+  /// diag(R) on (v, omega) deviations from the feed-forward, per slot; > 0.
+  std::array<double, 2> input_weights{2.0, 1.0};
+  /// diag(Q_N) on the error at the end of the horizon; >= 0.
+  std::array<double, 3> terminal_weights{50.0, 50.0, 5.0};
+  /// |v| and |omega| limits: the robot's V_max (m/s) and W_max (rad/s).
+  double max_speed = 1.0;
+  double max_yaw_rate = 2.443460952792061;
+  /// Commands kept for rolling delayed readings forward (RawLocalizerOptions).
+  int history_slots = 256;
+};
+
+enum class LqrStatus {
+  kMeasured,  ///< a fresh reading, rolled forward, defines the state
+  kPredicted  ///< no usable reading this slot: the state is the model's prediction
+};
+
+const char* toString(LqrStatus status);
+
+class LqrController final : public Controller {
+ public:
+  /// Throws std::invalid_argument for options out of their documented range.
+  LqrController(const LqrOptions& options, const Pose& initial_pose, const ReferenceTrajectory& reference);
+
+  ControlDecision step(Slot k, const SensorReading* fresh) override;
+
+  /// K_0 .. K_{N-1} of the last step (empty before the first).
+  const AlignedVector<UnicycleGain>& gains() const { return gains_; }
+
+ private:
+  LqrOptions options_;
+  ReferenceTrajectory reference_;
+  RawLocalizer localizer_;
+  Eigen::Matrix3d q_;
+  Eigen::Matrix2d r_;
+  Eigen::Matrix3d q_terminal_;
+  AlignedVector<UnicycleGain> gains_;
+};
+
+}  // namespace ugv

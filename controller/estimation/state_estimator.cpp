@@ -1,0 +1,179 @@
+#include "controller/estimation/state_estimator.hpp"
+
+#include <stdexcept>
+#include <utility>
+
+#include "common/validity.hpp"
+#include "common/angles.hpp"
+#include "common/unicycle.hpp"
+#include "common/beacon_model.hpp"
+
+namespace ugv {
+
+std::optional<CompensationMode> parseCompensationMode(std::string_view name) {
+  for (CompensationMode mode :
+       {CompensationMode::kPaper, CompensationMode::kNone, CompensationMode::kReplay}) {
+    if (name == toString(mode)) return mode;
+  }
+  return std::nullopt;
+}
+
+std::string_view toString(CompensationMode mode) {
+  switch (mode) {
+    case CompensationMode::kPaper:
+      return "paper";
+    case CompensationMode::kNone:
+      return "none";
+    case CompensationMode::kReplay:
+      return "replay";
+  }
+  return "unknown";
+}
+
+StateEstimator::StateEstimator(const StateEstimatorOptions& options)
+    : options_(options), filter_(options.ekf), anchor_slot_(options.first_slot), slot_(options.first_slot) {
+  if (options_.history_slots < 1) {
+    throw std::invalid_argument("StateEstimatorOptions: history_slots must be >= 1");
+  }
+  if (options_.compensation == CompensationMode::kReplay) anchor_ = filter_;
+}
+
+FuseResult StateEstimator::fuseMeasurement(const RangeBearing& z, Slot measured_at, Slot now) {
+  FuseResult result;
+  if (now != slot_) {
+    result.status = FuseStatus::kWrongSlot;
+    ++counters_.wrong_slot;
+    return result;
+  }
+  if (measured_at > now) {
+    result.status = FuseStatus::kFromFuture;
+    ++counters_.from_future;
+    return result;
+  }
+  if (last_fused_ && measured_at <= *last_fused_) {
+    result.status = FuseStatus::kNotFresher;
+    ++counters_.not_fresher;
+    return result;
+  }
+  // In kReplay the anchor is at max(last fused, oldest recorded) <= measured_at
+  // once both checks pass, so it can always be predicted forward to measured_at.
+  if (measured_at < oldestRecordedSlot()) {
+    result.status = FuseStatus::kTooOld;
+    ++counters_.too_old;
+    return result;
+  }
+
+  result.status = FuseStatus::kApplied;
+  switch (options_.compensation) {
+    case CompensationMode::kNone:
+      result.fused_measurement = z;
+      result.update = filter_.update(z);
+      break;
+    case CompensationMode::kPaper:
+      result.fused_measurement = compensate(z, measured_at);
+      result.update = filter_.update(result.fused_measurement);
+      break;
+    case CompensationMode::kReplay:
+      result.fused_measurement = z;
+      result.update = replay(z, measured_at);
+      break;
+  }
+  last_fused_ = measured_at;
+  countUpdate(*result.update);
+  return result;
+}
+
+PlanStatus StateEstimator::commitPlan(Slot k, const ControlSequence& plan) {
+  if (k != slot_ || plan.generation_slot != k) {
+    ++counters_.wrong_slot;
+    return PlanStatus::kWrongSlot;
+  }
+  const bool valid = isValidControlSequence(plan);
+  SlotRecord record{
+      valid ? plan.inputs.front() : believedInputWithoutPlan(k), filter_.estimate().theta, {}};
+  if (valid) {
+    record.plan = plan.inputs;
+    last_plan_ = plan;
+    ++counters_.plans_committed;
+  } else {
+    ++counters_.plans_rejected;
+  }
+  filter_.predict(record.believed_input);  // finite by construction
+  history_.push_back(std::move(record));
+  ++slot_;
+
+  while (history_.size() > static_cast<std::size_t>(options_.history_slots)) {
+    if (anchor_ && anchor_slot_ == oldestRecordedSlot()) {
+      anchor_->predict(history_.front().believed_input);
+      ++anchor_slot_;
+    }
+    history_.pop_front();
+  }
+  return valid ? PlanStatus::kCommitted : PlanStatus::kRejectedInvalid;
+}
+
+const StateEstimator::SlotRecord& StateEstimator::record(Slot s) const {
+  return history_[static_cast<std::size_t>(s - oldestRecordedSlot())];
+}
+
+// Mirrors the actuator's safe-stop logic with a zero-delay link: keep applying
+// the last committed plan while it covers slot k, then stop.
+Input StateEstimator::believedInputWithoutPlan(Slot k) const {
+  const Slot index = k - last_plan_.generation_slot;
+  if (last_plan_.inputs.empty() || index >= static_cast<Slot>(last_plan_.inputs.size())) {
+    return Input{};
+  }
+  return last_plan_.inputs[static_cast<std::size_t>(index)];
+}
+
+RangeBearing StateEstimator::compensate(const RangeBearing& z, Slot measured_at) const {
+  if (measured_at == slot_) return z;  // nothing to roll forward
+  const SlotRecord& at_measurement = record(measured_at);
+  Pose rolled = poseFromRangeBearing(z, at_measurement.reported_heading);
+  for (Slot t = measured_at; t < slot_; ++t) {
+    const auto i = static_cast<std::size_t>(t - measured_at);
+    const Input& u =
+        i < at_measurement.plan.size() ? at_measurement.plan[i] : record(t).believed_input;
+    rolled = stepUnicycle(rolled, u, options_.ekf.ts_s);
+  }
+  const RangeBearing reading = beaconRangeBearing(rolled);
+  // A negative noisy range (within a few sigma_r of the beacon) inverts to the
+  // point mirrored through the beacon. Written back with a positive range, that
+  // point's bearing is off by pi from the measured one, and the EKF, which
+  // trusts a bearing to sigma_alpha, would fuse an innovation of some 90 sigma.
+  // (-r, alpha + pi) is the same point and keeps the bearing on the measured ray.
+  if (z.range < 0.0) return RangeBearing{-reading.range, wrapAngle(reading.bearing + kPi)};
+  return reading;
+}
+
+UpdateStatus StateEstimator::replay(const RangeBearing& z, Slot measured_at) {
+  predictOver(&*anchor_, anchor_slot_, measured_at);
+  anchor_slot_ = measured_at;
+  const UpdateStatus status = anchor_->update(z);
+  filter_ = *anchor_;
+  predictOver(&filter_, measured_at, slot_);
+  return status;
+}
+
+void StateEstimator::predictOver(Ekf* filter, Slot from, Slot to) const {
+  for (Slot t = from; t < to; ++t) filter->predict(record(t).believed_input);
+}
+
+void StateEstimator::countUpdate(UpdateStatus status) {
+  switch (status) {
+    case UpdateStatus::kFused:
+      ++counters_.fused;
+      break;
+    case UpdateStatus::kRangeOnly:
+      ++counters_.range_only;
+      break;
+    case UpdateStatus::kPositionFix:
+      ++counters_.position_fix;
+      break;
+    case UpdateStatus::kRejectedNonFinite:
+      ++counters_.rejected_non_finite;
+      break;
+  }
+}
+
+}  // namespace ugv

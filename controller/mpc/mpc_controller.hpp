@@ -1,0 +1,36 @@
+// The paper's scheme (Algorithm 1, controller side): compensator + EKF feeding
+// the multiple-shooting MPC, which sends its whole optimal sequence.
+//
+// Obstacles come from the freshest sensor reading; they are extrapolated at
+// constant velocity from the slot they were observed in to the current slot,
+// and further over the horizon by the planner.
+//
+// Owns its estimator and planner; not copyable (held by pointer as a Controller).
+#pragma once
+
+#include <vector>
+
+#include "controller/controller.hpp"
+#include "controller/mpc/mpc_planner.hpp"
+#include "controller/estimation/state_estimator.hpp"
+
+namespace ugv {
+
+class MpcController final : public Controller {
+ public:
+  MpcController(const StateEstimatorOptions& estimator, const MpcOptions& mpc,
+                const ReferenceTrajectory& reference);
+
+  ControlDecision step(Slot k, const SensorReading* fresh) override;
+
+  const StateEstimator& estimator() const { return estimator_; }
+  const MpcPlanner& planner() const { return planner_; }
+
+ private:
+  StateEstimator estimator_;
+  MpcPlanner planner_;
+  std::vector<Obstacle> observed_obstacles_;
+  Slot obstacles_observed_at_ = 0;
+};
+
+}  // namespace ugv

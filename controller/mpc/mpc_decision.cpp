@@ -1,0 +1,21 @@
+#include "controller/mpc/mpc_decision.hpp"
+
+#include <utility>
+
+namespace ugv {
+
+ControlDecision decisionFromPlan(Slot k, const Pose& estimate, MpcPlan plan) {
+  ControlDecision decision;
+  decision.estimate = estimate;
+  decision.sequence = ControlSequence{k, std::move(plan.slot_inputs)};
+  decision.predicted_path = std::move(plan.node_states);
+  decision.status_code = static_cast<int>(plan.status);
+  decision.status = toString(plan.status);
+  decision.iterations = plan.evaluations;
+  decision.route = plan.route;
+  decision.fallback = plan.status == MpcStatus::kFallbackShifted || plan.status == MpcStatus::kFallbackStop ||
+                      plan.status == MpcStatus::kFallbackWarmStart;
+  return decision;
+}
+
+}  // namespace ugv

@@ -1,0 +1,108 @@
+#include "controller/mpc/slsqp_solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <nlopt.hpp>
+
+namespace ugv {
+
+const char* toString(SlsqpStatus status) {
+  switch (status) {
+    case SlsqpStatus::kConverged: return "converged";
+    case SlsqpStatus::kEvaluationCap: return "evaluation_cap";
+    case SlsqpStatus::kTimeCap: return "time_cap";
+    case SlsqpStatus::kRoundoffLimited: return "roundoff_limited";
+    case SlsqpStatus::kFailed: return "failed";
+  }
+  return "?";
+}
+
+namespace {
+
+struct CallbackContext {
+  const MpcProblem* problem;
+  int evaluations = 0;
+};
+
+double objective(unsigned /*n*/, const double* z, double* grad, void* data) {
+  auto* ctx = static_cast<CallbackContext*>(data);
+  ++ctx->evaluations;
+  return ctx->problem->cost(z, grad);
+}
+
+void dynamics(unsigned /*m*/, double* c, unsigned /*n*/, const double* z, double* jac,
+              void* data) {
+  static_cast<CallbackContext*>(data)->problem->dynamicsConstraints(z, c, jac);
+}
+
+void obstacles(unsigned /*m*/, double* g, unsigned /*n*/, const double* z, double* jac,
+               void* data) {
+  static_cast<CallbackContext*>(data)->problem->obstacleConstraints(z, g, jac);
+}
+
+}  // namespace
+
+SlsqpResult solveSlsqp(const MpcProblem& problem, std::vector<double> z0,
+                       const SlsqpOptions& options) {
+  const int n = problem.numVariables();
+  const int intervals = problem.data().intervals();
+  std::vector<double> lower(n, -HUGE_VAL), upper(n, HUGE_VAL);
+  for (int i = 0; i < intervals; ++i) {
+    lower[MpcProblem::inputOffset(i)] = -options.max_speed;
+    upper[MpcProblem::inputOffset(i)] = options.max_speed;
+    lower[MpcProblem::inputOffset(i) + 1] = -options.max_yaw_rate;
+    upper[MpcProblem::inputOffset(i) + 1] = options.max_yaw_rate;
+  }
+  for (int j = 0; j < n; ++j) z0[j] = std::clamp(z0[j], lower[j], upper[j]);
+
+  CallbackContext ctx{&problem};
+  SlsqpResult result;
+  try {
+    nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(n));
+    opt.set_lower_bounds(lower);
+    opt.set_upper_bounds(upper);
+    opt.set_min_objective(objective, &ctx);
+    opt.add_equality_mconstraint(
+        dynamics, &ctx,
+        std::vector<double>(problem.numDynamicsConstraints(), options.constraint_tolerance));
+    if (problem.numObstacleConstraints() > 0) {
+      opt.add_inequality_mconstraint(
+          obstacles, &ctx,
+          std::vector<double>(problem.numObstacleConstraints(), options.constraint_tolerance));
+    }
+    opt.set_ftol_rel(options.relative_tolerance);
+    opt.set_maxeval(options.max_evaluations);
+    if (options.max_time_ms > 0.0) opt.set_maxtime(options.max_time_ms * 1e-3);
+
+    double cost = 0.0;
+    const nlopt::result code = opt.optimize(z0, cost);
+    result.nlopt_code = static_cast<int>(code);
+    result.cost = cost;
+    result.z = std::move(z0);
+    switch (code) {
+      case nlopt::MAXEVAL_REACHED: result.status = SlsqpStatus::kEvaluationCap; break;
+      case nlopt::MAXTIME_REACHED: result.status = SlsqpStatus::kTimeCap; break;
+      default: result.status = code > 0 ? SlsqpStatus::kConverged : SlsqpStatus::kFailed;
+    }
+  } catch (const nlopt::roundoff_limited&) {
+    // optimize() has already written its last iterate into z0; it is often
+    // usable, so it goes through the same feasibility check as any result.
+    result.status = SlsqpStatus::kRoundoffLimited;
+    result.nlopt_code = static_cast<int>(nlopt::ROUNDOFF_LIMITED);
+    result.cost = problem.cost(z0.data(), nullptr);
+    result.z = std::move(z0);
+  } catch (const std::exception&) {
+    // nlopt::roundoff_limited, forced_stop, std::invalid_argument, ...:
+    // the caller falls back to its previous plan.
+    result.status = SlsqpStatus::kFailed;
+    result.nlopt_code = static_cast<int>(nlopt::FAILURE);
+  }
+  result.evaluations = ctx.evaluations;
+  const bool finite = result.z.size() == static_cast<size_t>(n) && std::isfinite(result.cost) &&
+                      std::all_of(result.z.begin(), result.z.end(),
+                                  [](double v) { return std::isfinite(v); });
+  if (!finite) result.status = SlsqpStatus::kFailed;
+  return result;
+}
+
+}  // namespace ugv

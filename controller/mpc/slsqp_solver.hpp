@@ -1,0 +1,54 @@
+// Solves an MpcProblem with NLopt's SLSQP, using the problem's analytic
+// gradients and Jacobians.
+//
+// Only deterministic caps (function evaluations) are used unless a time cap is
+// set explicitly: a wall-clock cap would make results depend on machine load,
+// so ugv_sim and lockstep runs leave it at 0. NLopt has been reported to return
+// NaN iterates when MAXTIME_REACHED fires, so every result is checked for
+// finiteness and feasibility here rather than trusted.
+#pragma once
+
+#include <vector>
+
+#include "controller/mpc/mpc_problem.hpp"
+
+namespace ugv {
+
+struct SlsqpOptions {
+  /// Evaluation cap (objective evaluations, NLopt's maxeval). Deterministic.
+  int max_evaluations = 100;
+  /// Wall-clock cap in ms; 0 disables it. For real-time mode only.
+  double max_time_ms = 0.0;
+  /// Relative cost change at which SLSQP stops (NLopt ftol_rel).
+  double relative_tolerance = 1e-6;
+  /// Tolerance NLopt applies to each constraint.
+  double constraint_tolerance = 1e-6;
+  /// Input bounds: |v| <= max_speed, |omega| <= max_yaw_rate.
+  double max_speed = 1.0;
+  double max_yaw_rate = 2.443460952792061;  // 140 deg/s
+};
+
+enum class SlsqpStatus {
+  kConverged,     ///< NLopt reported success (a tolerance was met)
+  kEvaluationCap, ///< stopped by max_evaluations
+  kTimeCap,       ///< stopped by max_time_ms
+  kRoundoffLimited, ///< NLopt stopped on round-off; the iterate may still be usable
+  kFailed         ///< NLopt error, exception or non-finite iterate
+};
+
+const char* toString(SlsqpStatus status);
+
+struct SlsqpResult {
+  SlsqpStatus status = SlsqpStatus::kFailed;
+  std::vector<double> z;  ///< final iterate (size n); meaningful unless kFailed
+  double cost = 0.0;
+  int evaluations = 0;    ///< objective evaluations
+  int nlopt_code = 0;     ///< raw nlopt_result, for logs
+};
+
+/// Runs SLSQP from z0 (size problem.numVariables()). Thread-compatible: no
+/// shared state; each call builds its own NLopt object.
+SlsqpResult solveSlsqp(const MpcProblem& problem, std::vector<double> z0,
+                       const SlsqpOptions& options);
+
+}  // namespace ugv

@@ -1,0 +1,89 @@
+#include "controller/mpc/warm_start.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace ugv {
+
+std::vector<std::vector<Input>> warmStartCandidates(const MpcProblemData& data,
+                                                    const std::vector<Input>& shifted_plan,
+                                                    const WarmStartOptions& options) {
+  std::vector<std::vector<Input>> candidates;
+  if (!shifted_plan.empty()) candidates.push_back(shifted_plan);
+  candidates.push_back(data.reference_inputs);
+  if (!options.motion_primitives) return candidates;
+
+  const int k = data.intervals();
+  // Face the last node's reference (or its opposite, to back up), turning in
+  // place, then drive to it: the way out of a parked-beside-the-goal state,
+  // from which no smooth small change of the plan reduces the cost.
+  const Pose& goal = data.reference_states.back();
+  const double dx = goal.x - data.initial.x, dy = goal.y - data.initial.y;
+  for (double direction : {1.0, -1.0}) {
+    const double facing = std::atan2(direction * dy, direction * dx);
+    double turn = std::remainder(facing - data.initial.theta, 2.0 * 3.14159265358979323846);
+    std::vector<Input> face_and_drive(k, Input{});
+    int i = 0;
+    for (; i < k && std::abs(turn) > 1e-9; ++i) {
+      const double interval_s = data.interval_slots[i] * data.ts_s;
+      const double omega = std::clamp(turn / interval_s, -options.max_yaw_rate, options.max_yaw_rate);
+      face_and_drive[i].omega = omega;
+      turn -= omega * interval_s;
+    }
+    double drive_s = 0.0;
+    for (int j = i; j < k; ++j) drive_s += data.interval_slots[j] * data.ts_s;
+    const double speed = drive_s > 0.0 ? std::min(options.max_speed, std::hypot(dx, dy) / drive_s) : 0.0;
+    for (; i < k; ++i) face_and_drive[i].v = direction * speed;
+    candidates.push_back(std::move(face_and_drive));
+  }
+  const double speeds[] = {options.max_speed, 0.5 * options.max_speed, -0.5 * options.max_speed};
+  const double turn_fractions[] = {-1.0, -0.5, 0.0, 0.5, 1.0};
+  for (double v : speeds) {
+    for (double fraction : turn_fractions) {
+      std::vector<Input> primitive(k, Input{v, 0.0});
+      // Turn over the first half of the horizon (by time), then straight on.
+      int half_slots = 0, slots = 0;
+      for (int m : data.interval_slots) half_slots += m;
+      for (int i = 0; i < k && 2 * slots < half_slots; slots += data.interval_slots[i], ++i) {
+        primitive[i].omega = fraction * options.max_yaw_rate;
+      }
+      candidates.push_back(std::move(primitive));
+    }
+  }
+  return candidates;
+}
+
+double scoreRollout(const MpcProblem& problem, const std::vector<double>& z,
+                    const WarmStartOptions& options) {
+  double penetration_sq = 0.0;
+  for (const NodeObstacleConstraint& o : problem.data().obstacles) {
+    const double* s = z.data() + MpcProblem::stateOffset(o.node);
+    const double depth = o.min_distance - std::hypot(s[0] - o.x, s[1] - o.y);
+    if (depth > 0.0) penetration_sq += depth * depth;
+  }
+  return problem.cost(z.data(), nullptr) + options.penetration_penalty * penetration_sq;
+}
+
+WarmStart bestWarmStart(const MpcProblem& problem, const std::vector<Input>& shifted_plan,
+                        const WarmStartOptions& options) {
+  const auto candidates = warmStartCandidates(problem.data(), shifted_plan, options);
+  WarmStart best;
+  best.z = problem.rollout(candidates.front());
+  best.is_shifted_plan = !shifted_plan.empty();
+  double best_score = std::numeric_limits<double>::infinity();
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    std::vector<double> z = problem.rollout(candidates[c]);
+    const bool shifted = c == 0 && !shifted_plan.empty();
+    const double score = scoreRollout(problem, z, options) * (shifted ? 1.0 - options.shifted_plan_preference : 1.0);
+    if (score < best_score) {
+      best_score = score;
+      best.z = std::move(z);
+      best.is_shifted_plan = shifted;
+      best.scored = true;
+    }
+  }
+  return best;
+}
+
+}  // namespace ugv

@@ -1,0 +1,136 @@
+// The receiving end of one topic of the ring: a Reader<T>, the header checks
+// of its producer (PacketGate) and a content check. Lock-step: await(k)
+// returns the producer's packet for slot k. Real time: collect(k, deadline)
+// returns what arrives before a wall-clock deadline. Every other packet is
+// refused, counted and logged (RejectionLog), never handed out. When the
+// producer's duty is bound to a new participant (a restarted peer, real
+// time), the sequence-number check starts afresh for it.
+//
+// T is one of the packets of idl/ugv_packets.idl. Not copyable.
+#pragma once
+
+#include <chrono>
+#include <deque>
+#include <functional>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "node/node.hpp"
+
+namespace ugv {
+
+/// The producer's input for one slot.
+template <typename T>
+struct SlotInput {
+  Slot slot = 0;
+  /// Empty when the producer's packet for the slot failed its content check:
+  /// the slot goes on as if nothing had arrived.
+  std::optional<T> packet;
+};
+
+template <typename T>
+class Inbox {
+ public:
+  /// Refuses the packet as a whole (a Finding) or accepts it, possibly after
+  /// removing bad inner packets, each passed to the InnerReport.
+  using ContentCheck = std::function<std::optional<Finding>(T& packet, Slot k, const InnerReport& report)>;
+
+  Inbox(Node& node, Duty producer, ContentCheck check)
+      : node_(node), producer_(producer), check_(std::move(check)), reader_(node.participant()),
+        gate_(node.runId()) {}
+
+  /// For Node::start: the reader and the duty that writes to it.
+  ReaderFrom source() const { return {&reader_, producer_}; }
+
+  /// Lock-step: waits for the producer's packet for slot k, calling
+  /// node.pulse() between waits (which throws NodeAbort on a stop signal or
+  /// a lost peer).
+  SlotInput<T> await(Slot k) {
+    for (;;) {
+      while (!pending_.empty()) {
+        Arrival arrival = std::move(pending_.front());
+        pending_.pop_front();
+        if (std::optional<SlotInput<T>> input = admit(std::move(arrival.received), k)) return std::move(*input);
+      }
+      take(std::chrono::milliseconds(50));
+    }
+  }
+
+  /// Real time: the valid packets for slots up to k that arrive before
+  /// `deadline_ns` (system clock), in arrival order; returns at once when
+  /// the one for slot k is in if `until_k`. Packets for later slots wait for
+  /// a later call. Each accepted packet's hop latency goes to the node's
+  /// figures.
+  std::vector<T> collect(Slot k, std::int64_t deadline_ns, bool until_k) {
+    std::vector<T> out;
+    for (;;) {
+      while (!pending_.empty() && pending_.front().received.sample.header().generation_slot() <= k) {
+        Arrival arrival = std::move(pending_.front());
+        pending_.pop_front();
+        const Slot slot = arrival.received.sample.header().generation_slot();
+        const std::int64_t sent_ns = arrival.received.sample.header().sender_stamp_ns();
+        std::optional<SlotInput<T>> input = admit(std::move(arrival.received), slot);
+        if (!input || !input->packet) continue;
+        node_.figures().addLatency(hopFrom(producer_), sent_ns, arrival.at_ns);
+        out.push_back(std::move(*input->packet));
+        if (until_k && slot == k) return out;
+      }
+      const std::chrono::nanoseconds left(deadline_ns - systemClockNs());
+      if (left.count() <= 0) return out;
+      if (left < std::chrono::milliseconds(1)) {  // waitForData counts whole milliseconds
+        SlotClock::sleepUntil(deadline_ns);
+        take(std::chrono::milliseconds(0));
+      } else {
+        take(std::min(std::chrono::milliseconds(50), std::chrono::duration_cast<std::chrono::milliseconds>(left)));
+      }
+    }
+  }
+
+ private:
+  struct Arrival {
+    Received<T> received;
+    std::int64_t at_ns;  ///< system clock when taken from the reader
+  };
+
+  /// Calls node.pulse(), then waits up to `timeout` for packets.
+  void take(std::chrono::milliseconds timeout) {
+    node_.pulse();
+    if (reader_.waitForData(timeout)) {
+      const std::int64_t now = systemClockNs();
+      for (Received<T>& received : reader_.takeAllWithSenders()) pending_.push_back({std::move(received), now});
+    }
+  }
+
+  std::optional<SlotInput<T>> admit(Received<T> received, Slot k) {
+    const InnerReport report = [this](const Finding& finding) { node_.rejections().reject(reader_.topicName(), finding); };
+    if (const SenderId* producer = node_.peers().participantOf(producer_)) {
+      if (!gate_sender_ || !gate_sender_->sameParticipant(*producer)) {
+        gate_ = PacketGate(node_.runId());
+        gate_sender_ = *producer;
+      }
+    }
+    const bool from_producer = node_.peers().isFrom(producer_, received.sender);
+    if (std::optional<Finding> finding = gate_.check(received.sample.header(), from_producer, k)) {
+      report(*finding);
+      return std::nullopt;
+    }
+    SlotInput<T> input{k, std::move(received.sample)};
+    if (std::optional<Finding> finding = check_(*input.packet, k, report)) {
+      report(*finding);
+      input.packet.reset();
+    }
+    return input;
+  }
+
+  Node& node_;
+  Duty producer_;
+  ContentCheck check_;
+  Reader<T> reader_;
+  PacketGate gate_;
+  std::optional<SenderId> gate_sender_;  ///< the participant gate_ checks sequence numbers of
+  std::deque<Arrival> pending_;
+};
+
+}  // namespace ugv

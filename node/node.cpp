@@ -1,0 +1,228 @@
+#include "node/node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <thread>
+
+#include "scenario/config_error.hpp"
+#include "node/node_error.hpp"
+#include "node/node_stats.hpp"
+#include "node/stop_signal.hpp"
+
+namespace ugv {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string join(const std::vector<std::string>& items) {
+  std::string text;
+  for (const std::string& item : items) text += (text.empty() ? "" : "; ") + item;
+  return text;
+}
+
+template <typename Endpoint>
+void addUnmatched(const std::pair<const Endpoint*, Duty>& endpoint, const PeerSet& peers,
+                  std::vector<std::string>& missing) {
+  const SenderId* peer = peers.participantOf(endpoint.second);
+  if (peer == nullptr || !endpoint.first->matchedWith(*peer)) {
+    missing.push_back("'" + endpoint.first->topicName() + "' not matched with the " +
+                      toString(endpoint.second) + " yet");
+  }
+}
+
+std::vector<std::string> unmatched(const std::vector<WriterTo>& writers, const std::vector<ReaderFrom>& readers,
+                                   const PeerSet& peers) {
+  std::vector<std::string> missing;
+  for (const WriterTo& w : writers) addUnmatched(w, peers, missing);
+  for (const ReaderFrom& r : readers) addUnmatched(r, peers, missing);
+  return missing;
+}
+
+NodeAbort stopped(int signal_number, const std::string& when) {
+  return NodeAbort(kExitSignalBase + signal_number,
+                   "stopped by signal " + std::to_string(signal_number) + " (" + strsignal(signal_number) + ") " + when);
+}
+
+ParticipantOptions participantOptions(const NodeOptions& options) {
+  ParticipantOptions dds;
+  const std::optional<std::string> profile = resolveProfile(options.profile);
+  if (!profile) {
+    throw ConfigError(options.profile, "--profile",
+                      "an existing Fast DDS profiles file (looked in the working directory and in " +
+                          std::string(UGV_REPO_ROOT) + ")");
+  }
+  dds.profile_file = *profile;
+  dds.profile_name = options.profile_name.empty() ? firstParticipantProfile(*profile) : options.profile_name;
+  if (dds.profile_name.empty()) throw ConfigError(*profile, "--profile", "a file with a <participant> profile");
+  dds.domain_id = options.domain;
+  return dds;
+}
+
+}  // namespace
+
+Node::Node(const NodeOptions& options, const ScenarioConfig& config, Role role, std::uint64_t run_id,
+           const ParticipantOptions& participant)
+    : config_(config),
+      run_id_(run_id),
+      limits_(packetLimits(config, run_id)),
+      out_dir_(options.out_dir),
+      plant_(std::find(role.duties.begin(), role.duties.end(), Duty::kSensor) != role.duties.end()),
+      participant_(participant),
+      peers_(std::make_unique<PeerSet>(participant_, std::move(role), run_id, rejections_, realtime())) {}
+
+void Node::start(const std::vector<WriterTo>& writers, const std::vector<ReaderFrom>& readers) {
+  const auto begin = Clock::now();
+  const auto deadline =
+      begin + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(config_.run.startup_timeout_s));
+  spdlog::info("run {} in DDS domain {}: waiting up to {} s for: {}", runIdText(run_id_), participant_.domainId(),
+               config_.run.startup_timeout_s, join(peers_->notReady()));
+  bool ready = false;
+  auto next_report = begin + std::chrono::seconds(5);
+  for (;;) {
+    peers_->poll();
+    const std::vector<std::string> own = unmatched(writers, readers, *peers_);
+    if (own.empty() && !ready) {
+      peers_->announce(ugv_msgs::READY);
+      ready = true;
+      spdlog::debug("endpoints matched after {:.2f} s", std::chrono::duration<double>(Clock::now() - begin).count());
+    }
+    std::vector<std::string> missing = peers_->notReady();
+    if (own.empty() && missing.empty()) break;
+    // Own endpoints tell more only once every peer is there.
+    if (missing.empty()) missing = own;
+    if (const int signal_number = stopSignal()) throw stopped(signal_number, "while waiting for peers");
+    const auto now = Clock::now();
+    if (now >= deadline) {
+      throw NodeAbort(kExitStartupTimeout, fmt::format("start-up timeout after {} s (run.startup_timeout_s); missing: {}",
+                                                       config_.run.startup_timeout_s, join(missing)));
+    }
+    if (now >= next_report) {
+      spdlog::info("still waiting for: {}", join(missing));
+      next_report += std::chrono::seconds(5);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (realtime()) startClock(deadline);
+  peers_->announce(ugv_msgs::RUNNING);
+  spdlog::info("all peers ready after {:.2f} s; running slots {}..{} {}",
+               std::chrono::duration<double>(Clock::now() - begin).count(), first_slot_, config_.totalSlots() - 1,
+               realtime() ? fmt::format("in real time from epoch {} ns", clock_->epochNs()) : "in lock-step");
+}
+
+void Node::startClock(Clock::time_point deadline) {
+  std::int64_t epoch = 0;
+  if (plant_) {
+    epoch = systemClockNs() + std::chrono::nanoseconds(kStartDelay).count();
+    peers_->setStartEpoch(epoch);
+  }
+  while (epoch == 0) {
+    peers_->poll();
+    epoch = peers_->startEpochNs();
+    if (const int signal_number = stopSignal()) throw stopped(signal_number, "while waiting for the start epoch");
+    if (epoch == 0 && Clock::now() >= deadline) {
+      throw NodeAbort(kExitStartupTimeout, "start-up timeout: the plant announced no start epoch");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  clock_.emplace(epoch, config_.ts_s);
+  // Up to kMaxLateSlots into the run a process still starts at slot 0 and
+  // catches up; later it is joining a run under way (a restart).
+  const Slot now = clock_->slotAt(systemClockNs());
+  first_slot_ = now < kMaxLateSlots ? 0 : now + 1;
+}
+
+void Node::beginSlot(Slot k) {
+  slot_ = k;
+  peers_->setSlot(k);
+  pulse();
+}
+
+void Node::pulse() {
+  if (const int signal_number = stopSignal()) throw stopped(signal_number, "at slot " + std::to_string(slot_));
+  peers_->poll();
+  if (realtime()) {
+    for (const std::string& lost : peers_->newlyLost()) spdlog::warn("lost peer {} at slot {}; going on", lost, slot_);
+  } else if (const std::optional<std::string> lost = peers_->lostPeer()) {
+    throw NodeAbort(kExitPeerLost, "lost peer " + *lost + " at slot " + std::to_string(slot_));
+  }
+}
+
+void Node::finish(const std::vector<WriterTo>& writers) {
+  for (const WriterTo& w : writers) {
+    if (!w.first->waitForAcknowledgments(std::chrono::seconds(5))) {
+      spdlog::warn("not every reader acknowledged '{}' within 5 s", w.first->topicName());
+    }
+  }
+  peers_->announce(ugv_msgs::DONE);
+}
+
+int nodeMain(int argc, char** argv, const NodeSpec& spec) {
+  CLI::App app{spec.description};
+  NodeOptions options;
+  addNodeOptions(app, options);
+  if (spec.add_options) spec.add_options(app);
+  CLI11_PARSE(app, argc, argv);
+  const Role role = spec.role();
+  spdlog::set_level(spdlog::level::from_str(options.log_level));
+  spdlog::set_pattern("[%Y-%m-%d %H:%M:%S.%e] [" + role.name + "] [%^%l%$] %v");
+
+  ScenarioConfig config;
+  std::uint64_t run_id = 0;
+  ParticipantOptions dds;
+  try {
+    config = loadScenario(options.scenario);
+    run_id = scenarioRunId(options.scenario, config.seed);
+    dds = participantOptions(options);
+  } catch (const ConfigError& e) {
+    spdlog::error("config error: {}", e.what());
+    return kConfigErrorExitCode;
+  }
+  std::error_code error;
+  std::filesystem::create_directories(options.out_dir, error);
+  if (error) {
+    spdlog::error("cannot create output folder {}: {}", options.out_dir, error.message());
+    return kExitRuntimeFailure;
+  }
+
+  installStopHandlers();
+  NodeStats stats;
+  stats.role = role.name;
+  stats.run_id = runIdText(run_id);
+  std::unique_ptr<Node> node;
+  try {
+    node = std::make_unique<Node>(options, config, role, run_id, dds);
+    spec.run(*node);
+    stats.outcome = "finished " + std::to_string(node->slotsDone()) + " slots";
+    spdlog::info("{}", stats.outcome);
+  } catch (const NodeAbort& e) {
+    stats.exit_code = e.exitCode();
+    stats.outcome = e.what();
+    spdlog::error("{} (exit {})", stats.outcome, stats.exit_code);
+  } catch (const std::exception& e) {
+    stats.exit_code = kExitRuntimeFailure;
+    stats.outcome = e.what();
+    spdlog::error("run failed: {}", stats.outcome);
+  }
+  if (node) {
+    stats.slots = node->slotsDone();
+    stats.rejected = node->rejections().counts();
+    stats.counters = node->counters();
+    if (node->realtime()) stats.figures = node->figures().summary(node->slotsDone() - node->firstSlot());
+    if (node->rejections().total() > 0) {
+      spdlog::warn("refused {} packets in all (see {})", node->rejections().total(), statsFileName(role.name));
+    }
+  }
+  try {
+    writeNodeStats(options.out_dir, stats);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    if (stats.exit_code == 0) stats.exit_code = kExitRuntimeFailure;
+  }
+  return stats.exit_code;
+}
+
+}  // namespace ugv

@@ -1,0 +1,133 @@
+// The process shell shared by ugv_sensor, ugv_channel, ugv_controller and
+// ugv_actuator: command line, scenario, DDS participant, peers, start-up,
+// liveness, signals, stats. A role's main() only says what the process is
+// (NodeSpec) and runs its slot loop with the Node it is given:
+//
+//   node.start({{writer, consumer duty}...}, {inbox.source()...});
+//   for (Slot k = node.firstSlot(); k < total; ++k) {
+//     node.beginSlot(k);
+//     ... inbox.await(k) ...   // polls node.pulse() between waits
+//     node.endSlot(k);
+//   }
+//   node.finish({{writer, consumer duty}...});   // acknowledged, then DONE
+//
+// nodeMain() maps how the run ended to the exit status (node_error.hpp) and
+// always writes <out>/<role>.stats.yaml.
+//
+// Lock-step (run.mode lockstep): slot k starts when its input arrives.
+// Real time (run.mode realtime): once all peers are ready the plant announces
+// a start epoch kStartDelay ahead (PeerStatus::start_epoch_ns) and slot k
+// starts at epoch + k Ts (clock()); a process joining a run under way starts
+// at the next slot (firstSlot()); a lost peer is only logged, and a restarted
+// one of the same role takes its place (peers.hpp).
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "scenario/scenario_config.hpp"
+#include "common/dds/endpoints.hpp"
+#include "node/node_options.hpp"
+#include "node/packet_checks.hpp"
+#include "node/peers.hpp"
+#include "node/rejections.hpp"
+#include "node/slot_clock.hpp"
+
+namespace ugv {
+
+/// An endpoint of this process and the duty of the peer at its other end.
+using WriterTo = std::pair<const detail::WriterBase*, Duty>;
+using ReaderFrom = std::pair<const detail::ReaderBase*, Duty>;
+
+class Node {
+ public:
+  Node(const NodeOptions& options, const ScenarioConfig& config, Role role, std::uint64_t run_id,
+       const ParticipantOptions& participant);
+
+  const ScenarioConfig& config() const { return config_; }
+  std::uint64_t runId() const { return run_id_; }
+  const PacketLimits& limits() const { return limits_; }
+  const DdsParticipant& participant() const { return participant_; }
+  const std::string& outDir() const { return out_dir_; }
+  PeerSet& peers() { return *peers_; }
+  RejectionLog& rejections() { return rejections_; }
+  bool realtime() const { return config_.run.mode == RunMode::kRealtime; }
+  /// Real time only, after start().
+  const SlotClock& clock() const { return *clock_; }
+  /// The first slot to run: 0, or in real time the next slot of a run under
+  /// way (more than kMaxLateSlots past the epoch).
+  Slot firstSlot() const { return first_slot_; }
+  RealtimeFigures& figures() { return figures_; }
+
+  /// Waits until each given endpoint is matched with the participant bound
+  /// to its duty (then this process is READY) and every other duty is
+  /// served by a READY peer, logging whom it waits for; then RUNNING. So no
+  /// packet is written before its reader can get it, even with strangers on
+  /// the topics. Throws NodeAbort(kExitStartupTimeout) naming what is
+  /// missing after run.startup_timeout_s, or NodeAbort on a stop signal.
+  void start(const std::vector<WriterTo>& writers, const std::vector<ReaderFrom>& readers);
+  /// How far ahead of the moment all peers are ready the plant puts slot 0.
+  static constexpr std::chrono::milliseconds kStartDelay{500};
+  void beginSlot(Slot k);
+  /// Slot k is finished and its rows written.
+  void endSlot(Slot k) { slots_done_ = k + 1; }
+  /// Called between waits: throws NodeAbort on a stop signal
+  /// (128 + signal) or a lost peer (kExitPeerLost).
+  void pulse();
+  /// Waits (up to 5 s each) until the peers acknowledged everything the
+  /// writers sent, then announces DONE.
+  void finish(const std::vector<WriterTo>& writers);
+
+  long slotsDone() const { return slots_done_; }
+  /// A role's own figure for the stats file (e.g. invalid readings).
+  void setCounter(const std::string& name, long value) { counters_[name] = value; }
+  /// The counters of a smart receiver of `packets` (e.g. "readings"):
+  /// invalid_<packets> (refused by the checks), stale_ and duplicate_.
+  template <typename Receiver>
+  void setReceiverCounters(const std::string& packets, long invalid, const Receiver& receiver) {
+    setCounter("invalid_" + packets, invalid);
+    setCounter("stale_" + packets, receiver.stale());
+    setCounter("duplicate_" + packets, receiver.duplicates());
+  }
+  const std::map<std::string, long>& counters() const { return counters_; }
+
+ private:
+  ScenarioConfig config_;
+  std::uint64_t run_id_;
+  PacketLimits limits_;
+  std::string out_dir_;
+  bool plant_;  ///< serves the sensor duty: announces the start epoch
+  RejectionLog rejections_;
+  DdsParticipant participant_;
+  std::unique_ptr<PeerSet> peers_;
+  /// Real time: waits for (or, as the plant, sets) the start epoch.
+  void startClock(std::chrono::steady_clock::time_point deadline);
+
+  long slots_done_ = 0;
+  Slot slot_ = 0;
+  Slot first_slot_ = 0;
+  std::optional<SlotClock> clock_;
+  RealtimeFigures figures_;
+  std::map<std::string, long> counters_;
+};
+
+struct NodeSpec {
+  std::string description;  ///< --help text
+  /// Adds the role's own options; may be empty.
+  std::function<void(CLI::App&)> add_options;
+  /// The role, once the command line is parsed.
+  std::function<Role()> role;
+  /// The run: start, the slot loop, finish.
+  std::function<void(Node&)> run;
+};
+
+/// The whole process; returns its exit status.
+int nodeMain(int argc, char** argv, const NodeSpec& spec);
+
+}  // namespace ugv

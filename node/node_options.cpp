@@ -1,0 +1,77 @@
+#include "node/node_options.hpp"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <regex>
+
+#include "scenario/config_error.hpp"
+#include "common/dds/packet_header.hpp"
+
+namespace ugv {
+
+namespace {
+
+std::string readText(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) return {};
+  return {std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+}
+
+}  // namespace
+
+void addScenarioOptions(CLI::App& app, ScenarioArgs& args) {
+  app.add_option("--config", args.config_file, "Scenario YAML")->required();
+  app.add_option("--set", args.overrides, "Override a key: --set key.path=value (repeatable)");
+  app.add_option("--seed", args.seed, "Replace the scenario's seed");
+}
+
+void addNodeOptions(CLI::App& app, NodeOptions& options) {
+  addScenarioOptions(app, options.scenario);
+  app.add_option("--domain", options.domain, "DDS domain of the run, 0..232")
+      ->check(CLI::Range(0, 232))
+      ->capture_default_str();
+  app.add_option("--profile", options.profile,
+                 "Fast DDS XML profiles file; looked up in the working directory, then in the source tree")
+      ->capture_default_str();
+  app.add_option("--profile-name", options.profile_name,
+                 "Participant profile in that file (default: the file's first)");
+  app.add_option("--out", options.out_dir, "Folder for this process's per-slot CSV and stats")->required();
+  app.add_option("--log-level", options.log_level, "trace, debug, info, warn, error, off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
+      ->capture_default_str();
+}
+
+ScenarioConfig loadScenario(const ScenarioArgs& args) {
+  return loadScenario(args.config_file, args.overrides, args.seed);
+}
+
+std::uint64_t scenarioRunId(const ScenarioArgs& args, std::uint64_t seed) {
+  std::string text = readText(args.config_file);
+  if (text.empty()) throw ConfigError(args.config_file, "", "cannot read the scenario file");
+  for (const std::string& override_text : args.overrides) text += "\n--set " + override_text;
+  return runId(text, seed);
+}
+
+std::string runIdText(std::uint64_t run_id) { return fmt::format("{:016x}", run_id); }
+
+std::optional<std::string> resolveProfile(const std::string& path) {
+  namespace fs = std::filesystem;
+  if (fs::is_regular_file(path)) return path;
+  const fs::path in_tree = fs::path(UGV_REPO_ROOT) / path;
+  if (fs::path(path).is_relative() && fs::is_regular_file(in_tree)) return in_tree.string();
+  return std::nullopt;
+}
+
+std::string firstParticipantProfile(const std::string& profile_file) {
+  const std::string text = readText(profile_file);
+  std::smatch match;
+  if (std::regex_search(text, match, std::regex(R"re(<participant\s+profile_name\s*=\s*"([^"]+)")re"))) {
+    return match[1].str();
+  }
+  return {};
+}
+
+}  // namespace ugv

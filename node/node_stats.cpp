@@ -1,0 +1,76 @@
+#include "node/node_stats.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <fstream>
+#include <stdexcept>
+
+namespace ugv {
+
+std::string statsFileName(const std::string& role) { return role + ".stats.yaml"; }
+
+void writeNodeStats(const std::string& directory, const NodeStats& stats) {
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  out << YAML::Key << "role" << YAML::Value << stats.role;
+  out << YAML::Key << "run_id" << YAML::Value << YAML::DoubleQuoted << stats.run_id;
+  out << YAML::Key << "exit_code" << YAML::Value << stats.exit_code;
+  out << YAML::Key << "outcome" << YAML::Value << YAML::DoubleQuoted << stats.outcome;
+  out << YAML::Key << "slots" << YAML::Value << stats.slots;
+  out << YAML::Key << "rejected" << YAML::Value << YAML::BeginMap;
+  for (const auto& [topic, reasons] : stats.rejected) {
+    out << YAML::Key << topic << YAML::Value << YAML::BeginMap;
+    for (const auto& [reason, count] : reasons) out << YAML::Key << reason << YAML::Value << count;
+    out << YAML::EndMap;
+  }
+  out << YAML::EndMap;
+  out << YAML::Key << "counters" << YAML::Value << YAML::BeginMap;
+  for (const auto& [name, count] : stats.counters) out << YAML::Key << name << YAML::Value << count;
+  out << YAML::EndMap;
+  if (!stats.figures.empty()) {
+    out << YAML::Key << "realtime" << YAML::Value << YAML::BeginMap;
+    for (const auto& [name, value] : stats.figures) out << YAML::Key << name << YAML::Value << value;
+    out << YAML::EndMap;
+  }
+  out << YAML::EndMap;
+  const std::string path = directory + "/" + statsFileName(stats.role);
+  std::ofstream file(path);
+  file << out.c_str() << "\n";
+  if (!file.flush()) throw std::runtime_error("cannot write " + path);
+}
+
+NodeStats readNodeStats(const std::string& path) {
+  try {
+    const YAML::Node root = YAML::LoadFile(path);
+    NodeStats stats;
+    stats.role = root["role"].as<std::string>();
+    stats.run_id = root["run_id"].as<std::string>();
+    stats.exit_code = root["exit_code"].as<int>();
+    stats.outcome = root["outcome"].as<std::string>();
+    stats.slots = root["slots"].as<long>();
+    for (const auto& topic : root["rejected"]) {
+      for (const auto& reason : topic.second) {
+        stats.rejected[topic.first.as<std::string>()][reason.first.as<std::string>()] = reason.second.as<long>();
+      }
+    }
+    for (const auto& counter : root["counters"]) {
+      stats.counters[counter.first.as<std::string>()] = counter.second.as<long>();
+    }
+    if (const YAML::Node figures = root["realtime"]) {
+      for (const auto& figure : figures) stats.figures[figure.first.as<std::string>()] = figure.second.as<double>();
+    }
+    return stats;
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path + ": malformed stats file (" + e.what() + ")");
+  }
+}
+
+long totalRejected(const NodeStats& stats) {
+  long total = 0;
+  for (const auto& [topic, reasons] : stats.rejected) {
+    for (const auto& [reason, count] : reasons) total += count;
+  }
+  return total;
+}
+
+}  // namespace ugv

@@ -1,0 +1,36 @@
+// <role>.stats.yaml: what a distributed process reports about its run when it
+// ends, however it ends: its exit status and why, the slots it finished, the
+// packets it refused (topic -> reason -> count) and its role's own counters.
+// ugv_merge collects these into the `dds:` (and `realtime:`) sections of
+// metrics.yaml.
+#pragma once
+
+#include <map>
+#include <string>
+
+#include "node/rejections.hpp"
+
+namespace ugv {
+
+struct NodeStats {
+  std::string role;
+  std::string run_id;  ///< hex, as runIdText()
+  int exit_code = 0;
+  std::string outcome;
+  long slots = 0;  ///< slots finished (rows in the process's parts)
+  RejectionLog::Counts rejected;
+  std::map<std::string, long> counters;
+  /// Real-time figures (slot_clock.hpp: RealtimeFigures::summary); empty in lock-step.
+  std::map<std::string, double> figures;
+};
+
+/// "<role>.stats.yaml".
+std::string statsFileName(const std::string& role);
+/// Writes `directory`/statsFileName(stats.role); throws std::runtime_error.
+void writeNodeStats(const std::string& directory, const NodeStats& stats);
+/// Reads a stats file; throws std::runtime_error naming it if malformed.
+NodeStats readNodeStats(const std::string& path);
+/// Sum of all rejection counts.
+long totalRejected(const NodeStats& stats);
+
+}  // namespace ugv

@@ -1,0 +1,231 @@
+#include "node/peers.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+
+namespace ugv {
+
+namespace {
+
+constexpr Duty kAllDuties[] = {Duty::kSensor, Duty::kS2cLink, Duty::kController, Duty::kC2aLink,
+                               Duty::kActuator};
+
+bool covers(const Role& role, Duty duty) {
+  return std::find(role.duties.begin(), role.duties.end(), duty) != role.duties.end();
+}
+
+}  // namespace
+
+const char* toString(Duty duty) {
+  switch (duty) {
+    case Duty::kSensor: return "sensor";
+    case Duty::kS2cLink: return "channel (s2c link)";
+    case Duty::kController: return "controller";
+    case Duty::kC2aLink: return "channel (c2a link)";
+    case Duty::kActuator: return "actuator";
+  }
+  return "unknown";
+}
+
+const char* hopFrom(Duty producer) {
+  switch (producer) {
+    case Duty::kSensor: return "sensor_to_channel";
+    case Duty::kS2cLink: return "channel_to_controller";
+    case Duty::kController: return "controller_to_channel";
+    case Duty::kC2aLink: return "channel_to_actuator";
+    case Duty::kActuator: return "actuator_to_plant";
+  }
+  return "unknown";
+}
+
+std::optional<Role> knownRole(const std::string& name) {
+  static const Role roles[] = {{"sensor", {Duty::kSensor}},
+                               {"channel", {Duty::kS2cLink, Duty::kC2aLink}},
+                               {"channel-s2c", {Duty::kS2cLink}},
+                               {"channel-c2a", {Duty::kC2aLink}},
+                               {"controller", {Duty::kController}},
+                               {"actuator", {Duty::kActuator}}};
+  for (const Role& role : roles) {
+    if (role.name == name) return role;
+  }
+  return std::nullopt;
+}
+
+PeerSet::PeerSet(const DdsParticipant& participant, Role self, std::uint64_t run_id, RejectionLog& rejections,
+                 bool allow_rebind)
+    : self_(std::move(self)),
+      own_id_(participant.id()),
+      run_id_(run_id),
+      rejections_(rejections),
+      allow_rebind_(allow_rebind),
+      writer_(participant),
+      reader_(participant),
+      stamper_(run_id) {
+  publish();
+  heartbeat_ = std::thread([this] { heartbeatLoop(); });
+}
+
+PeerSet::~PeerSet() {
+  {
+    const std::lock_guard<std::mutex> lock(stop_mutex_);
+    stopping_ = true;
+  }
+  stop_cv_.notify_all();
+  heartbeat_.join();
+}
+
+void PeerSet::publish() {
+  const std::lock_guard<std::mutex> lock(publish_mutex_);
+  ugv_msgs::PeerStatus status;
+  status.header(stamper_.next(slot_));
+  status.role(self_.name);
+  status.state(state_);
+  status.start_epoch_ns(start_epoch_ns_);  // 0 in lock-step: slots are not tied to a clock
+  if (!writer_.write(status)) spdlog::warn("could not publish this process's status in time");
+}
+
+void PeerSet::heartbeatLoop() {
+  std::unique_lock<std::mutex> lock(stop_mutex_);
+  while (!stop_cv_.wait_for(lock, kHeartbeatPeriod, [this] { return stopping_; })) {
+    lock.unlock();
+    publish();
+    lock.lock();
+  }
+}
+
+void PeerSet::announce(ugv_msgs::PeerState state) {
+  {
+    const std::lock_guard<std::mutex> lock(publish_mutex_);
+    state_ = state;
+  }
+  publish();
+  if (state == ugv_msgs::DONE && !writer_.waitForAcknowledgments(std::chrono::seconds(1))) {
+    spdlog::debug("not every peer acknowledged the DONE status");
+  }
+}
+
+void PeerSet::poll() {
+  for (const Received<ugv_msgs::PeerStatus>& status : reader_.takeAllWithSenders()) accept(status);
+}
+
+void PeerSet::accept(const Received<ugv_msgs::PeerStatus>& received) {
+  const ugv_msgs::PeerStatus& status = received.sample;
+  if (received.sender.sameParticipant(own_id_)) return;
+  const std::string& topic = reader_.topicName();
+  const std::string role_name = status.role().to_string();
+  if (status.header().run_id() != run_id_) {
+    rejections_.reject(topic, {Rejection::kWrongRun, "status of a '" + role_name + "' of another run"});
+    return;
+  }
+  const std::optional<Role> role = knownRole(role_name);
+  if (!role) {
+    spdlog::debug("ignoring the status of a participant with role '{}'", role_name);
+    return;
+  }
+  auto peer = std::find_if(peers_.begin(), peers_.end(),
+                           [&](const Peer& p) { return p.sender.sameParticipant(received.sender); });
+  const std::optional<std::size_t> replaced = peer == peers_.end() ? replaceable(*role, role_name) : std::nullopt;
+  if (replaced) {
+    spdlog::warn("a new {} takes over from the lost one", role_name);
+    peers_[*replaced] = Peer{role_name, received.sender, HeaderValidator(run_id_), ugv_msgs::STARTING, Clock::now()};
+    peer = peers_.begin() + static_cast<std::ptrdiff_t>(*replaced);
+  } else if (peer == peers_.end()) {
+    for (Duty duty : role->duties) {
+      if (covers(self_, duty) || bound_.count(duty) != 0) {
+        rejections_.reject(topic, {Rejection::kForeignSender, "a second participant claims to be the " +
+                                                                  std::string(toString(duty))});
+        return;
+      }
+    }
+    peers_.push_back(Peer{role_name, received.sender, HeaderValidator(run_id_), ugv_msgs::STARTING, Clock::now()});
+    for (Duty duty : role->duties) bound_[duty] = peers_.size() - 1;
+    spdlog::info("found the {}", role_name);
+    peer = std::prev(peers_.end());
+  } else if (peer->role != role_name) {
+    rejections_.reject(topic, {Rejection::kForeignSender, "the " + peer->role + " now claims to be a " +
+                                                              role_name});
+    return;
+  }
+  if (peer->validator.check(status.header()) != HeaderVerdict::kOk) {
+    rejections_.reject(topic, {Rejection::kReplay, "status of the " + peer->role + " with sequence number " +
+                                                       std::to_string(status.header().sequence_number())});
+    return;
+  }
+  peer->state = status.state();
+  peer->start_epoch_ns = status.start_epoch_ns();
+  peer->last_heard = Clock::now();
+}
+
+std::optional<std::size_t> PeerSet::replaceable(const Role& role, const std::string& role_name) const {
+  if (!allow_rebind_ || role.duties.empty()) return std::nullopt;
+  const auto it = bound_.find(role.duties.front());
+  if (it == bound_.end()) return std::nullopt;
+  const Peer& old = peers_[it->second];
+  if (old.role != role_name || !isLost(old, Clock::now())) return std::nullopt;
+  return it->second;
+}
+
+std::int64_t PeerSet::startEpochNs() const {
+  const Peer* plant = peerFor(Duty::kSensor);
+  return plant == nullptr ? 0 : plant->start_epoch_ns;
+}
+
+bool PeerSet::isLost(const Peer& peer, Clock::time_point now) const {
+  return peer.state != ugv_msgs::DONE && now - peer.last_heard > kSilenceLimit;
+}
+
+const PeerSet::Peer* PeerSet::peerFor(Duty duty) const {
+  const auto it = bound_.find(duty);
+  return it == bound_.end() ? nullptr : &peers_[it->second];
+}
+
+std::vector<std::string> PeerSet::notReady() const {
+  std::vector<std::string> missing;
+  std::vector<const Peer*> starting;
+  for (Duty duty : kAllDuties) {
+    if (covers(self_, duty)) continue;
+    const Peer* peer = peerFor(duty);
+    if (peer == nullptr) {
+      missing.push_back(std::string(toString(duty)) + " (no status heard)");
+    } else if (peer->state == ugv_msgs::STARTING &&
+               std::find(starting.begin(), starting.end(), peer) == starting.end()) {
+      starting.push_back(peer);
+      missing.push_back(peer->role + " (started, its endpoints are not all matched yet)");
+    }
+  }
+  return missing;
+}
+
+std::optional<std::string> PeerSet::lostPeer() const {
+  const auto now = Clock::now();
+  for (const Peer& peer : peers_) {
+    const auto silence = std::chrono::duration<double>(now - peer.last_heard).count();
+    if (isLost(peer, now)) return fmt::format("{} (silent for {:.1f} s)", peer.role, silence);
+  }
+  return std::nullopt;
+}
+
+std::vector<std::string> PeerSet::newlyLost() {
+  const auto now = Clock::now();
+  std::vector<std::string> lost;
+  for (Peer& peer : peers_) {
+    if (peer.reported_lost || !isLost(peer, now)) continue;
+    peer.reported_lost = true;
+    lost.push_back(fmt::format("{} (silent for {:.1f} s)", peer.role,
+                               std::chrono::duration<double>(now - peer.last_heard).count()));
+  }
+  return lost;
+}
+
+const SenderId* PeerSet::participantOf(Duty duty) const {
+  const Peer* peer = peerFor(duty);
+  return peer == nullptr ? nullptr : &peer->sender;
+}
+
+bool PeerSet::isFrom(Duty duty, const SenderId& sender) const {
+  const Peer* peer = peerFor(duty);
+  return peer != nullptr && peer->sender.sameParticipant(sender);
+}
+
+}  // namespace ugv

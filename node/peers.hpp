@@ -1,0 +1,135 @@
+// Who is in a distributed run, and whether they are still there.
+//
+// A run has five duties: the sensor (plant), the S->C link, the controller,
+// the C->A link and the actuator. A process has a role that covers one or
+// more of them: "sensor", "channel" (both links), "channel-s2c",
+// "channel-c2a", "controller", "actuator".
+//
+// Every process announces its role on the PeerStatus topic: at once, then
+// every kHeartbeatPeriod from a background thread (so a process busy
+// computing still sounds alive), and whenever its state changes. The first
+// participant heard claiming a duty is bound to it: from then on only packets
+// written by that participant count as the duty's (isFrom), and anyone else
+// claiming it is refused as a foreign sender. Statuses of another run (run
+// id) are refused too. With rebinding allowed (real-time mode), a new
+// participant of the same role takes over a duty whose bound peer is lost
+// (silent for over kSilenceLimit): a restarted process rejoins the run.
+// The plant's statuses carry the run's start epoch in real-time mode.
+//
+// Not copyable. poll(), notReady(), lostPeer() and isFrom() belong to the
+// owner's thread; the heartbeat thread only publishes.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "common/dds/endpoints.hpp"
+#include "common/dds/packet_header.hpp"
+#include "node/rejections.hpp"
+
+namespace ugv {
+
+enum class Duty { kSensor, kS2cLink, kController, kC2aLink, kActuator };
+
+/// "sensor", "channel (s2c link)", "controller", "channel (c2a link)", "actuator".
+const char* toString(Duty duty);
+
+/// "sensor_to_channel", "channel_to_controller", "controller_to_channel",
+/// "channel_to_actuator", "actuator_to_plant": the hop a packet written by
+/// `producer` travels.
+const char* hopFrom(Duty producer);
+
+struct Role {
+  std::string name;
+  std::vector<Duty> duties;
+};
+
+/// The role called `name`, or nullopt if no such role exists.
+std::optional<Role> knownRole(const std::string& name);
+
+class PeerSet {
+ public:
+  static constexpr std::chrono::milliseconds kHeartbeatPeriod{200};
+  /// A running peer not heard from for this long is lost.
+  static constexpr std::chrono::milliseconds kSilenceLimit{2500};
+
+  PeerSet(const DdsParticipant& participant, Role self, std::uint64_t run_id, RejectionLog& rejections,
+          bool allow_rebind = false);
+  ~PeerSet();
+  PeerSet(const PeerSet&) = delete;
+  PeerSet& operator=(const PeerSet&) = delete;
+
+  /// Sets this process's state and publishes it at once; DONE also waits
+  /// (up to 1 s) until every peer has acknowledged it.
+  void announce(ugv_msgs::PeerState state);
+  /// The slot this process is at, carried by its heartbeats.
+  void setSlot(Slot slot) { slot_ = slot; }
+  /// The start epoch this process announces (real time, the plant only).
+  void setStartEpoch(std::int64_t epoch_ns) { start_epoch_ns_ = epoch_ns; }
+  /// The start epoch announced by the sensor (plant) peer; 0 if none yet.
+  std::int64_t startEpochNs() const;
+
+  /// Takes the statuses received so far.
+  void poll();
+  /// The other duties not yet served by a READY (or later) peer, each with
+  /// what is known about it, e.g. "controller (no status heard)".
+  std::vector<std::string> notReady() const;
+  /// A bound peer that is not DONE and silent for over kSilenceLimit, named
+  /// with its duty and silence; nullopt if none.
+  std::optional<std::string> lostPeer() const;
+  /// The lost peers (as lostPeer()) not returned by an earlier call.
+  std::vector<std::string> newlyLost();
+  /// True when `sender` belongs to the participant bound to `duty`.
+  bool isFrom(Duty duty, const SenderId& sender) const;
+  /// The participant bound to `duty` (a SenderId of it); nullptr if none.
+  const SenderId* participantOf(Duty duty) const;
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  struct Peer {
+    std::string role;
+    SenderId sender;
+    HeaderValidator validator;
+    ugv_msgs::PeerState state = ugv_msgs::STARTING;
+    Clock::time_point last_heard;
+    std::int64_t start_epoch_ns = 0;
+    bool reported_lost = false;
+  };
+
+  void publish();
+  void heartbeatLoop();
+  void accept(const Received<ugv_msgs::PeerStatus>& status);
+  const Peer* peerFor(Duty duty) const;
+  bool isLost(const Peer& peer, Clock::time_point now) const;
+  /// The peer `role` may replace: bound to one of its duties, same role, lost.
+  std::optional<std::size_t> replaceable(const Role& role, const std::string& role_name) const;
+
+  Role self_;
+  SenderId own_id_;
+  std::uint64_t run_id_;
+  RejectionLog& rejections_;
+  bool allow_rebind_;
+  Writer<ugv_msgs::PeerStatus> writer_;
+  Reader<ugv_msgs::PeerStatus> reader_;
+  std::vector<Peer> peers_;       ///< one per participant bound to a duty
+  std::map<Duty, std::size_t> bound_;  ///< duty -> index in peers_
+
+  std::mutex publish_mutex_;  ///< stamper_ and the state published
+  PacketStamper stamper_;
+  ugv_msgs::PeerState state_ = ugv_msgs::STARTING;
+  std::atomic<Slot> slot_{0};
+  std::atomic<std::int64_t> start_epoch_ns_{0};
+  std::mutex stop_mutex_;
+  std::condition_variable stop_cv_;
+  bool stopping_ = false;
+  std::thread heartbeat_;
+};
+
+}  // namespace ugv

@@ -1,0 +1,351 @@
+// Reads a scenario YAML into ScenarioConfig. Defaults are the paper's nominal
+// parameters; see docs/configuration.md "Scenario keys" for every key.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "common/angles.hpp"
+#include "scenario/scenario_config.hpp"
+#include "scenario/yaml_section.hpp"
+
+namespace ugv {
+
+namespace {
+
+Pose readPose(const YamlSection& s, const Pose& fallback) {
+  const Pose pose{s.number("x", fallback.x), s.number("y", fallback.y),
+                  degToRad(s.number("theta_deg", radToDeg(fallback.theta)))};
+  s.finish();
+  return pose;
+}
+
+ReferenceOptions readReference(const YamlSection& s, double duration_s) {
+  ReferenceOptions r;
+  const std::string kind = s.choice("type", "circle", {"circle", "eight", "point"});
+  r.kind = *parseReferenceKind(kind);
+  r.radius_m = s.number("radius_m", r.radius_m, Range::positive());
+  r.period_s = s.number("period_s", duration_s, Range::positive());
+  r.goal = readPose(s.section("goal"), r.goal);
+  s.finish();
+  return r;
+}
+
+std::vector<Obstacle> readObstacles(const YamlSection& s) {
+  std::vector<Obstacle> obstacles;
+  std::int32_t id = 0;
+  for (const YamlSection& o : s.list("static")) {
+    obstacles.push_back(Obstacle{id++, o.requiredNumber("x"), o.requiredNumber("y"), 0.0, 0.0,
+                                 o.requiredNumber("radius_m", Range::positive())});
+    o.finish();
+  }
+  for (const YamlSection& o : s.list("moving")) {
+    obstacles.push_back(Obstacle{id++, o.requiredNumber("x"), o.requiredNumber("y"),
+                                 degToRad(o.requiredNumber("heading_deg")),
+                                 o.requiredNumber("speed_mps", Range::nonNegative()),
+                                 o.requiredNumber("radius_m", Range::positive())});
+    o.finish();
+  }
+  s.finish();
+  return obstacles;
+}
+
+LinkOptions readLink(const YamlSection& s, LinkOptions link, double ts_s) {
+  link.snr_db = s.number("snr_db", link.snr_db, Range::between(-50.0, 300.0));
+  const double delay_ms = s.number("max_delay_ms", link.max_delay_slots * ts_s * 1e3,
+                                   Range::between(0.0, 10000.0));
+  const double slots = delay_ms / (ts_s * 1e3);
+  if (std::abs(slots - std::round(slots)) > 1e-9) {
+    throw s.error("max_delay_ms", "expected a whole number of slots (a multiple of ts_ms = " +
+                                      std::to_string(ts_s * 1e3) + "), got " + std::to_string(delay_ms));
+  }
+  link.max_delay_slots = static_cast<int>(std::lround(slots));
+  link.block_length = static_cast<int>(s.integer("block_length", link.block_length, 1, 1000000));
+  link.code_rate = s.number("code_rate", link.code_rate, Range::positive());
+  link.loss_model = *parseLossModel(s.choice("loss_model", "paper", {"paper", "outage"}));
+  s.finish();
+  return link;
+}
+
+void readEkf(const YamlSection& s, EkfOptions& ekf) {
+  const auto initial = s.numbers("initial_std", {ekf.initial_std[0], ekf.initial_std[1], ekf.initial_std[2]},
+                                 Range::positive());
+  ekf.initial_std = {initial[0], initial[1], initial[2]};
+  const auto process = s.numbers("process_noise_std", {ekf.process_speed_std, ekf.process_yaw_rate_std},
+                                 Range::nonNegative());
+  ekf.process_speed_std = process[0];
+  ekf.process_yaw_rate_std = process[1];
+  const auto measurement = s.numbers("measurement_noise_std", {ekf.range_std, ekf.bearing_std},
+                                     Range::positive());
+  ekf.range_std = measurement[0];
+  ekf.bearing_std = measurement[1];
+  const auto proportional = s.numbers("input_proportional_std",
+                                      {ekf.input_proportional_std[0], ekf.input_proportional_std[1]},
+                                      Range::nonNegative());
+  ekf.input_proportional_std = {proportional[0], proportional[1]};
+  ekf.min_bearing_range_m = s.number("min_bearing_range_m", ekf.min_bearing_range_m, Range::nonNegative());
+  ekf.min_range_m = s.number("min_range_m", ekf.min_range_m, Range::nonNegative());
+  s.finish();
+}
+
+template <std::size_t N>
+std::array<double, N> readWeights(const YamlSection& s, const std::string& key,
+                                  const std::array<double, N>& fallback) {
+  const auto values = s.numbers(key, std::vector<double>(fallback.begin(), fallback.end()),
+                                Range::nonNegative());
+  std::array<double, N> out{};
+  for (std::size_t i = 0; i < N; ++i) out[i] = values[i];
+  return out;
+}
+
+void readRoute(const YamlSection& s, RoutePlannerOptions& route) {
+  route.enabled = s.boolean("enabled", route.enabled);
+  route.look_ahead_s = s.number("look_ahead_s", route.look_ahead_s, Range::between(0.1, 60.0));
+  route.step_s = s.number("step_s", route.step_s, Range::between(0.01, 10.0));
+  route.grid_m = s.number("grid_m", route.grid_m, Range::between(0.01, 10.0));
+  route.margin_m = s.number("margin_m", route.margin_m, Range::nonNegative());
+  route.terminal_weight_s = s.number("terminal_weight_s", route.terminal_weight_s, Range::nonNegative());
+  route.replan_every_slots =
+      static_cast<int>(s.integer("replan_every_slots", route.replan_every_slots, 1, 100000));
+  route.deviation_m = s.number("deviation_m", route.deviation_m, Range::positive());
+  // Below one cell per step the route's point robot cannot move; beyond
+  // seven, every cell weighs more than 150 moves per step.
+  const double reach = route.reachCells();
+  if (reach < 1.0 || reach > 7.0) {
+    throw s.error("step_s", "expected max_speed_mps * step_s / grid_m between 1 and 7 cells, got " +
+                                std::to_string(reach));
+  }
+  // Every step keeps a layer of (2 reach steps + 1)^2 cells: bound the memory
+  // (at most about 260 MB) and the time of one plan.
+  if (route.steps() > 100) {
+    throw s.error("look_ahead_s", "expected at most 100 steps of step_s, got " + std::to_string(route.steps()));
+  }
+  const long side = route.gridSide();
+  if (side > 801) {
+    throw s.error("grid_m", "expected a route grid of at most 801 cells a side (2 max_speed_mps look_ahead_s / "
+                            "grid_m), got " + std::to_string(side));
+  }
+  s.finish();
+}
+
+void readMpc(const YamlSection& s, MpcOptions& mpc) {
+  mpc.horizon_slots = static_cast<int>(s.integer("horizon_slots", mpc.horizon_slots, 1, 2000));
+  // One integer: uniform intervals of that many slots; a list: the intervals.
+  const auto grid = s.integerOrList("interval_slots", 1, 2000);
+  if (grid && grid->size() == 1) {
+    if (mpc.horizon_slots % (*grid)[0] != 0) {
+      throw s.error("interval_slots", "expected a divisor of horizon_slots (" +
+                                          std::to_string(mpc.horizon_slots) + "), got " +
+                                          std::to_string((*grid)[0]));
+    }
+    mpc.interval_slots.assign(mpc.horizon_slots / (*grid)[0], static_cast<int>((*grid)[0]));
+  } else if (grid) {
+    std::int64_t sum = 0;
+    for (std::int64_t m : *grid) sum += m;
+    if (sum != mpc.horizon_slots) {
+      throw s.error("interval_slots", "expected intervals summing to horizon_slots (" +
+                                          std::to_string(mpc.horizon_slots) + "), got a sum of " +
+                                          std::to_string(sum));
+    }
+    mpc.interval_slots.assign(grid->begin(), grid->end());
+  } else {
+    mpc.interval_slots = defaultShootingGrid(mpc.horizon_slots);
+  }
+  mpc.weights.state = readWeights(s, "state_weights", mpc.weights.state);
+  mpc.weights.input = readWeights(s, "input_weights", mpc.weights.input);
+  mpc.weights.input_rate = readWeights(s, "input_rate_weights", mpc.weights.input_rate);
+  mpc.weights.terminal = readWeights(s, "terminal_weights", mpc.weights.terminal);
+  mpc.max_evaluations = static_cast<int>(s.integer("max_evaluations", mpc.max_evaluations, 1, 100000));
+  mpc.relative_tolerance = s.number("relative_tolerance", mpc.relative_tolerance, Range::between(1e-12, 0.1));
+  mpc.max_solve_time_ms = s.number("max_solve_time_ms", mpc.max_solve_time_ms, Range::nonNegative());
+  mpc.acceptance_tolerance = s.number("acceptance_tolerance", mpc.acceptance_tolerance, Range::positive());
+  mpc.obstacle_prune_margin = s.number("obstacle_prune_margin_m", mpc.obstacle_prune_margin,
+                                       Range::nonNegative());
+  mpc.motion_primitives = s.boolean("motion_primitives", mpc.motion_primitives);
+  mpc.heading_relief_distance_m =
+      s.number("heading_relief_distance_m", mpc.heading_relief_distance_m, Range::nonNegative());
+  mpc.detour.enabled = s.boolean("detour_guidance", mpc.detour.enabled);
+  mpc.detour.margin_m = s.number("detour_margin_m", mpc.detour.margin_m, Range::nonNegative());
+  mpc.detour.lead_angle_rad =
+      degToRad(s.number("detour_lead_angle_deg", radToDeg(mpc.detour.lead_angle_rad), Range::between(1.0, 90.0)));
+  mpc.route.speed_mps = mpc.max_speed;
+  readRoute(s.section("route"), mpc.route);
+  s.finish();
+}
+
+constexpr ControllerAlgorithm kAlgorithms[] = {ControllerAlgorithm::kMpc, ControllerAlgorithm::kMpcBasic,
+                                               ControllerAlgorithm::kPid, ControllerAlgorithm::kLqr};
+
+ControllerAlgorithm readAlgorithm(const YamlSection& s) {
+  std::vector<std::string> names;
+  for (ControllerAlgorithm a : kAlgorithms) names.emplace_back(toString(a));
+  const std::string name = s.choice("algorithm", "mpc", names);
+  return *std::find_if(std::begin(kAlgorithms), std::end(kAlgorithms),
+                       [&](ControllerAlgorithm a) { return name == toString(a); });
+}
+
+PidGains readPidGains(const YamlSection& s, const std::string& key, const PidGains& fallback) {
+  const auto g = s.numbers(key, {fallback.kp, fallback.ki, fallback.kd}, Range::nonNegative());
+  return PidGains{g[0], g[1], g[2]};
+}
+
+void readPid(const YamlSection& s, PidOptions& pid) {
+  pid.distance = readPidGains(s, "distance_gains", pid.distance);
+  pid.heading = readPidGains(s, "heading_gains", pid.heading);
+  pid.derivative_filter_s = s.number("derivative_filter_s", pid.derivative_filter_s, Range::between(0.0, 10.0));
+  s.finish();
+}
+
+void readLqr(const YamlSection& s, LqrOptions& lqr) {
+  lqr.horizon_slots = static_cast<int>(s.integer("horizon_slots", lqr.horizon_slots, 1, 2000));
+  lqr.state_weights = readWeights(s, "state_weights", lqr.state_weights);
+  // R must be positive definite for the Riccati recursion.
+  const auto input = s.numbers("input_weights", {lqr.input_weights[0], lqr.input_weights[1]}, Range::positive());
+  lqr.input_weights = {input[0], input[1]};
+  lqr.terminal_weights = readWeights(s, "terminal_weights", lqr.terminal_weights);
+  s.finish();
+}
+
+}  // namespace
+
+const char* toString(ControllerAlgorithm algorithm) {
+  switch (algorithm) {
+    case ControllerAlgorithm::kMpc: return "mpc";
+    case ControllerAlgorithm::kMpcBasic: return "mpc_basic";
+    case ControllerAlgorithm::kPid: return "pid";
+    case ControllerAlgorithm::kLqr: return "lqr";
+  }
+  return "?";
+}
+
+const char* toString(RunMode mode) {
+  return mode == RunMode::kLockstep ? "lockstep" : "realtime";
+}
+
+Slot ScenarioConfig::totalSlots() const { return std::llround(duration_s / ts_s); }
+
+namespace {
+
+ScenarioConfig readScenario(const std::string& file, const std::vector<std::string>& overrides,
+                            std::optional<std::uint64_t> seed) {
+  YAML::Node root = loadYamlFile(file);
+  if (!root.IsMap()) throw ConfigError(file, "", "expected a mapping of scenario keys at the top level");
+  for (const std::string& assignment : overrides) applyOverride(root, assignment, file);
+  const YamlSection top(root, file, "");
+
+  ScenarioConfig c;
+  c.file = file;
+  c.name = top.text("name", std::filesystem::path(file).stem().string());
+  c.seed = static_cast<std::uint64_t>(top.integer("seed", 1, 0, INT64_MAX));
+  if (seed) c.seed = *seed;
+  c.duration_s = top.number("duration_s", c.duration_s, Range::positive());
+  c.ts_s = top.number("ts_ms", 10.0, Range::between(0.1, 1000.0)) * 1e-3;
+  c.reference = readReference(top.section("reference"), c.duration_s);
+
+  c.plant.ts_s = c.ts_s;
+  c.plant.initial_pose = readPose(top.section("initial_pose"), Pose{});
+
+  const YamlSection robot = top.section("robot");
+  c.robot.radius_m = robot.number("radius_m", c.robot.radius_m, Range::positive());
+  c.robot.safety_radius_m = robot.number("safety_radius_m", c.robot.safety_radius_m, Range::positive());
+  MpcOptions& mpc = c.controller.mpc;
+  mpc.max_speed = robot.number("max_speed_mps", mpc.max_speed, Range::positive());
+  mpc.max_yaw_rate = degToRad(robot.number("max_yaw_rate_dps", radToDeg(mpc.max_yaw_rate), Range::positive()));
+  robot.finish();
+  if (c.robot.safety_radius_m < c.robot.radius_m) {
+    throw robot.error("safety_radius_m", "expected >= robot.radius_m (" + std::to_string(c.robot.radius_m) + ")");
+  }
+
+  const YamlSection noise = top.section("noise");
+  c.plant.input_speed_noise_std = noise.number("input_speed_std_mps", c.plant.input_speed_noise_std, Range::nonNegative());
+  c.plant.input_yaw_rate_noise_std =
+      noise.number("input_yaw_rate_std_radps", c.plant.input_yaw_rate_noise_std, Range::nonNegative());
+  c.sensor.range_noise_std = noise.number("range_std_m", c.sensor.range_noise_std, Range::nonNegative());
+  c.sensor.bearing_noise_std = noise.number("bearing_std_rad", c.sensor.bearing_noise_std, Range::nonNegative());
+  noise.finish();
+
+  c.obstacles = readObstacles(top.section("obstacles"));
+
+  const YamlSection channel = top.section("channel");
+  LinkOptions c2a_defaults;
+  c2a_defaults.snr_db = 20.0;
+  c2a_defaults.max_delay_slots = static_cast<int>(std::lround(0.010 / c.ts_s));
+  LinkOptions s2c_defaults;
+  s2c_defaults.max_delay_slots = static_cast<int>(std::lround(0.050 / c.ts_s));
+  c.sensor_to_controller = readLink(channel.section("sensor_to_controller"), s2c_defaults, c.ts_s);
+  c.controller_to_actuator = readLink(channel.section("controller_to_actuator"), c2a_defaults, c.ts_s);
+  channel.finish();
+
+  const YamlSection controller = top.section("controller");
+  c.controller.algorithm = readAlgorithm(controller);
+  StateEstimatorOptions& est = c.controller.estimator;
+  est.compensation = *parseCompensationMode(controller.choice("compensation", "paper", {"paper", "none", "replay"}));
+  est.ekf.ts_s = c.ts_s;
+  est.ekf.initial_pose = c.plant.initial_pose;
+  est.ekf.process_speed_std = c.plant.input_speed_noise_std;
+  est.ekf.process_yaw_rate_std = c.plant.input_yaw_rate_noise_std;
+  est.ekf.range_std = std::max(c.sensor.range_noise_std, 1e-6);
+  est.ekf.bearing_std = std::max(c.sensor.bearing_noise_std, 1e-6);
+  readEkf(controller.section("ekf"), est.ekf);
+  mpc.ts_s = c.ts_s;
+  mpc.safety_radius = c.robot.safety_radius_m;
+  readMpc(controller.section("mpc"), mpc);
+  // The baselines share the robot's limits and the MPC's horizon, so every
+  // method sends sequences of the same length within the same bounds.
+  PidOptions& pid = c.controller.pid;
+  pid.ts_s = c.ts_s;
+  pid.sequence_length = mpc.horizon_slots;
+  pid.max_speed = mpc.max_speed;
+  pid.max_yaw_rate = mpc.max_yaw_rate;
+  readPid(controller.section("pid"), pid);
+  LqrOptions& lqr = c.controller.lqr;
+  lqr.ts_s = c.ts_s;
+  lqr.horizon_slots = mpc.horizon_slots;
+  lqr.max_speed = mpc.max_speed;
+  lqr.max_yaw_rate = mpc.max_yaw_rate;
+  readLqr(controller.section("lqr"), lqr);
+  controller.finish();
+
+  // Between shooting nodes robot and obstacle close in by at most
+  // M Ts (V_max + v_obs); half of that must fit in the margin between the
+  // safety radius and the body, or a plan could clip an obstacle between nodes.
+  double fastest_obstacle = 0.0;
+  for (const Obstacle& o : c.obstacles) fastest_obstacle = std::max(fastest_obstacle, o.speed);
+  const int longest_interval = *std::max_element(mpc.interval_slots.begin(), mpc.interval_slots.end());
+  const double between_nodes = 0.5 * longest_interval * c.ts_s * (mpc.max_speed + fastest_obstacle);
+  if (between_nodes >= c.robot.safety_radius_m - c.robot.radius_m) {
+    throw ConfigError(file, "controller.mpc.interval_slots",
+                      "expected interval_slots * ts * (max speed + fastest obstacle) / 2 < "
+                      "safety_radius_m - radius_m; got " + std::to_string(between_nodes) + " m >= " +
+                          std::to_string(c.robot.safety_radius_m - c.robot.radius_m) + " m");
+  }
+
+  const YamlSection actuator = top.section("actuator");
+  c.actuator.on_exhausted = actuator.choice("on_buffer_exhausted", "safe_stop", {"safe_stop", "hold_last"}) ==
+                                    "safe_stop"
+                                ? BufferExhaustedPolicy::kSafeStop
+                                : BufferExhaustedPolicy::kHoldLast;
+  actuator.finish();
+
+  const YamlSection run = top.section("run");
+  c.run.mode = run.choice("mode", "lockstep", {"lockstep", "realtime"}) == "lockstep" ? RunMode::kLockstep
+                                                                                       : RunMode::kRealtime;
+  c.run.startup_timeout_s = run.number("startup_timeout_s", c.run.startup_timeout_s, Range::positive());
+  run.finish();
+
+  top.finish();
+  return c;
+}
+
+}  // namespace
+
+ScenarioConfig loadScenario(const std::string& file, const std::vector<std::string>& overrides,
+                            std::optional<std::uint64_t> seed) {
+  try {
+    return readScenario(file, overrides, seed);
+  } catch (const YAML::Exception& e) {
+    // yaml-cpp's own errors (e.g. a key whose name is not a scalar) still name the file.
+    throw ConfigError(file, "", std::string("malformed YAML structure (") + e.what() + ")");
+  }
+}
+
+}  // namespace ugv

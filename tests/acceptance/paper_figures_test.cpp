@@ -1,0 +1,112 @@
+// The nominal scenarios over seeds 1 to 5, end to end through the whole
+// single-process loop, against the figures of the paper's experiments:
+//   circle (Experiment 1): mean Euclidean error <= 22.38 cm, no collision;
+//   point stabilisation (Experiment 3): steady-state error <= 1.82 cm and
+//   heading <= 2 deg, no collision; over the worst channel of its table
+//   (5 dB, 50 ms) no collision and a mean steady-state error <= 1.89 cm;
+//   eight (Experiment 2): no collision. Its 13.48 cm is NOT reached with all
+//   eight obstacles: moving obstacle 4 (from (6.5, 3) heading -180 deg at
+//   0.5 m/s) closes the way over static obstacle 1 just when the reference
+//   runs there, and even a holonomic point robot that knows every
+//   obstacle's future, without noise, tracks the eight with about 13.0 cm
+//   of mean error at best (deploy/experiments/tracking_bound.py; docs/design.md,
+//   "Known gaps"): the paper's figure leaves no room for noise, turning or
+//   the channel. The first suite guards our 16.6-18.0 cm against
+//   regressions; without that obstacle the paper's figure is reached, which
+//   the second suite checks.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <tuple>
+
+#include "scenario/scenario_config.hpp"
+#include "sim/core/metrics.hpp"
+#include "sim/core/simulation.hpp"
+
+namespace ugv {
+namespace {
+
+// The eight's moving obstacles without the fourth (see above).
+const char* const kEightWithoutFourthMovingObstacle =
+    "obstacles.moving=[{x: 0.5, y: 2.5, heading_deg: 180, speed_mps: 0.25, radius_m: 0.25},"
+    "{x: 4.0, y: 0.0, heading_deg: 90, speed_mps: 0.5, radius_m: 0.15},"
+    "{x: -1.5, y: 6.0, heading_deg: -90, speed_mps: 0.2, radius_m: 0.1}]";
+
+RunMetrics runScenario(const std::string& name, std::uint64_t seed, std::vector<std::string> overrides = {}) {
+  const ScenarioConfig config =
+      loadScenario(std::string(UGV_SOURCE_DIR) + "/deploy/scenarios/" + name + ".yaml", overrides, seed);
+  Simulation simulation(config);
+  std::vector<TrajectoryRow> rows;
+  std::vector<double> compute_ms;
+  while (!simulation.done()) {
+    rows.push_back(simulation.step());
+    compute_ms.push_back(simulation.lastComputeMs());
+  }
+  return computeMetrics(rows, compute_ms, config);
+}
+
+class PaperFigures : public ::testing::TestWithParam<std::tuple<std::string, int>> {};
+
+TEST_P(PaperFigures, ReachedWithoutCollision) {
+  const auto& [name, seed] = GetParam();
+  const RunMetrics m = runScenario(name, seed);
+  RecordProperty("mean_position_error_m", std::to_string(m.mean_position_error_m));
+  RecordProperty("steady_state_position_error_m", std::to_string(m.steady_state_position_error_m));
+  EXPECT_EQ(m.collisions, 0);
+  EXPECT_GT(m.min_clearance_m, 0.0);
+  if (name == "circle") {
+    EXPECT_LE(m.mean_position_error_m, 0.2238);
+  } else if (name == "eight") {
+    EXPECT_LE(m.mean_position_error_m, 0.20);  // regression guard (seeds 1-5 give 0.166-0.180), see above
+  } else {
+    EXPECT_LE(m.steady_state_position_error_m, 0.0182);
+    EXPECT_LE(m.steady_state_heading_error_deg, 2.0);
+  }
+}
+
+class EightWithoutCrossing : public ::testing::TestWithParam<int> {};
+
+TEST_P(EightWithoutCrossing, ReachesThePapersFigure) {
+  const RunMetrics m = runScenario("eight", GetParam(), {kEightWithoutFourthMovingObstacle});
+  RecordProperty("mean_position_error_m", std::to_string(m.mean_position_error_m));
+  EXPECT_EQ(m.collisions, 0);
+  EXPECT_LE(m.mean_position_error_m, 0.1348);
+}
+
+INSTANTIATE_TEST_SUITE_P(NominalSeeds, EightWithoutCrossing, ::testing::Range(1, 6));
+
+// The worst row of the paper's channel table (S->C 5 dB, 70 % of the
+// measurements lost, up to 50 ms late), where the paper still avoids the
+// obstacle and parks 1.89 cm off the goal. Plans then often fail near the
+// start, and a fallback that kept the old plan drove through the obstacle on
+// seeds 2 and 4.
+//
+// At rest the estimate is about the mean of the readings that arrive: some
+// 230 in the last 10 s, so its standard error is 0.1 m / sqrt(230) = 0.66 cm
+// in range and 0.0349 rad * 2.12 m / sqrt(230) = 0.49 cm across. One seed
+// may therefore park up to 3 sigma = sqrt(1.98^2 + 1.47^2) = 2.5 cm off (seed
+// 1 does: 1.89 cm, its readings' range noise averaging +1.3 cm); the mean over
+// the five seeds is held to the paper's figure.
+TEST(WorstChannel, PointStabilisationStillAvoidsTheObstacle) {
+  double sum_steady_state_m = 0.0;
+  for (int seed = 1; seed <= 5; ++seed) {
+    const RunMetrics m = runScenario("point_stabilization", seed,
+                                     {"channel.sensor_to_controller.snr_db=5",
+                                      "channel.sensor_to_controller.max_delay_ms=50"});
+    RecordProperty("min_clearance_m_seed" + std::to_string(seed), std::to_string(m.min_clearance_m));
+    EXPECT_EQ(m.collisions, 0) << "seed " << seed;
+    EXPECT_LE(m.steady_state_position_error_m, 0.025) << "seed " << seed;
+    sum_steady_state_m += m.steady_state_position_error_m;
+  }
+  EXPECT_LE(sum_steady_state_m / 5.0, 0.0189);
+}
+
+INSTANTIATE_TEST_SUITE_P(NominalSeeds, PaperFigures,
+                         ::testing::Combine(::testing::Values("circle", "eight", "point_stabilization"),
+                                            ::testing::Range(1, 6)),
+                         [](const auto& info) {
+                           return std::get<0>(info.param) + "_seed" + std::to_string(std::get<1>(info.param));
+                         });
+
+}  // namespace
+}  // namespace ugv

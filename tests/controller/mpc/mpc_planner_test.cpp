@@ -1,0 +1,188 @@
+// The MPC planner on situations whose answer is known: bounds, the
+// point-stabilisation deadlock, obstacle clearance along the whole predicted
+// path, and the fallback when SQP cannot deliver a feasible plan.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/angles.hpp"
+#include "common/unicycle.hpp"
+#include "controller/mpc/mpc_planner.hpp"
+
+namespace ugv {
+namespace {
+
+ReferenceTrajectory pointGoal() { return ReferenceTrajectory({ReferenceKind::kPoint, 5.0, 50.0, {1.5, 1.5, 0.0}}); }
+
+const Obstacle kObstacleOnTheLine{0, 0.5, 0.5, 0.0, 0.0, 0.15};
+
+TEST(MpcPlanner, PlanCoversTheHorizonWithinTheInputBounds) {
+  MpcOptions options;
+  const ReferenceTrajectory circle({ReferenceKind::kCircle, 5.0, 50.0, {}});
+  MpcPlanner planner(options, circle);
+  const MpcPlan plan = planner.plan(0, Pose{5.0, 0.0, kPi / 2}, {});
+  EXPECT_EQ(plan.status, MpcStatus::kOptimal);
+  ASSERT_EQ(plan.slot_inputs.size(), 100u);
+  EXPECT_EQ(plan.node_states.size(), defaultShootingGrid(100).size() + 1);
+  for (const Input& u : plan.slot_inputs) {
+    EXPECT_LE(std::abs(u.v), options.max_speed + 1e-9);
+    EXPECT_LE(std::abs(u.omega), options.max_yaw_rate + 1e-9);
+  }
+}
+
+TEST(MpcPlanner, TracksTheCircleAtItsFeedForwardWithAPerfectModel) {
+  MpcOptions options;
+  const ReferenceTrajectory circle({ReferenceKind::kCircle, 5.0, 50.0, {}});
+  MpcPlanner planner(options, circle);
+  Pose s{5.0, 0.0, kPi / 2};
+  Input applied;
+  for (Slot k = 0; k < 300; ++k) {
+    applied = planner.plan(k, s, {}).slot_inputs[0];
+    s = stepUnicycle(s, applied, options.ts_s);
+  }
+  // Starting from rest the rate penalty ramps the speed up; after 3 s the
+  // robot is on the reference, driving at v = R w = 0.628 m/s, w = 0.126 rad/s.
+  const Pose r = circle.poseAt(3.0);
+  EXPECT_LT(std::hypot(s.x - r.x, s.y - r.y), 0.01);
+  EXPECT_NEAR(applied.v, 5.0 * 2 * kPi / 50, 0.01);
+  EXPECT_NEAR(applied.omega, 2 * kPi / 50, 0.01);
+}
+
+TEST(MpcPlanner, DefaultGridEndsExactlyAtTheHorizon) {
+  EXPECT_EQ(defaultShootingGrid(100), (std::vector<int>{5, 5, 10, 20, 20, 20, 20}));
+  EXPECT_EQ(defaultShootingGrid(10), (std::vector<int>{5, 5}));
+  EXPECT_EQ(defaultShootingGrid(15), (std::vector<int>{5, 5, 5}));
+  EXPECT_EQ(defaultShootingGrid(50), (std::vector<int>{5, 5, 10, 20, 10}));
+}
+
+// Closed loop with a perfect model from the paper's point-stabilisation start:
+// the obstacle sits on the start-goal line and the start is 1.7 cm outside the
+// inflated disc. The robot must leave the start and reach the goal without
+// ever entering the safety radius.
+TEST(MpcPlanner, PointStabilisationDoesNotDeadlockAndKeepsClear) {
+  MpcOptions options;
+  options.weights.state = {100, 100, 0.05};
+  options.weights.terminal = {500, 500, 5};
+  options.weights.input = {0.05, 0.005};
+  options.weights.input_rate = {0.05, 0.005};
+  MpcPlanner planner(options, pointGoal());
+  Pose s{0.0, 0.0, 0.0};
+  double closest = 1e9;
+  for (Slot k = 0; k < 1000; ++k) {
+    const MpcPlan plan = planner.plan(k, s, {kObstacleOnTheLine});
+    s = stepUnicycle(s, plan.slot_inputs[0], options.ts_s);
+    closest = std::min(closest, std::hypot(s.x - 0.5, s.y - 0.5));
+  }
+  EXPECT_GE(closest, 0.54 + 0.15 - 2e-3);  // the safety radius, to solver tolerance
+  EXPECT_LT(std::hypot(s.x - 1.5, s.y - 1.5), 0.01);
+  EXPECT_LT(std::abs(wrapAngle(s.theta)), degToRad(2.0));
+  EXPECT_EQ(planner.fallbacks(), 0);
+}
+
+// Noise has put the estimate 0.9 cm inside the inflated disc, side-on to the
+// obstacle (heading -38 deg, the way out at -128 deg), as in a short-horizon
+// point run (N = 20, seed 1). The retreat used to be asked at 0.25 V_max
+// from the first node on: 12.5 mm by t = 0.05 s, where a side-on unicycle,
+// which must turn first, reaches at most V W t^2 / 2 = 3 mm. Every solve
+// failed and the robot stayed stopped there. The retreat asked of it now
+// grows with what it can reach from its heading.
+TEST(MpcPlanner, RetreatsFromInsideTheMarginWhenSideOnWithAShortHorizon) {
+  MpcOptions options;
+  options.horizon_slots = 20;
+  options.interval_slots = {5, 5, 10};
+  MpcPlanner planner(options, pointGoal());
+  Pose s{0.078, -0.035, degToRad(-38.0)};
+  const double inflated = 0.54 + 0.15;
+  const double start_distance = std::hypot(s.x - 0.5, s.y - 0.5);
+  ASSERT_LT(start_distance, inflated - 0.008);
+  double closest = start_distance;
+  for (Slot k = 0; k < 200; ++k) {
+    const MpcPlan plan = planner.plan(k, s, {kObstacleOnTheLine});
+    ASSERT_NE(plan.status, MpcStatus::kFallbackShifted) << "slot " << k;
+    ASSERT_NE(plan.status, MpcStatus::kFallbackStop) << "slot " << k;
+    s = stepUnicycle(s, plan.slot_inputs[0], options.ts_s);
+    closest = std::min(closest, std::hypot(s.x - 0.5, s.y - 0.5));
+  }
+  EXPECT_GE(closest, start_distance - 2e-3);  // never closer, to solver tolerance
+  EXPECT_GE(std::hypot(s.x - 0.5, s.y - 0.5), inflated - 2e-3);  // out of the margin within 2 s
+  EXPECT_EQ(planner.fallbacks(), 0);
+}
+
+TEST(MpcPlanner, PredictedPathKeepsTheSafetyRadiusFromAMovingObstacle) {
+  // An obstacle crossing the circle ahead of the robot, as moving obstacle 2
+  // of Experiment 1 does.
+  MpcOptions options;
+  const ReferenceTrajectory circle({ReferenceKind::kCircle, 5.0, 50.0, {}});
+  MpcPlanner planner(options, circle);
+  const Obstacle crossing{1, 5.5, 0.6, kPi, 0.5, 0.15};  // at x = 5 when the robot reaches y = 0.6
+  const MpcPlan plan = planner.plan(0, Pose{5.0, 0.0, kPi / 2}, {crossing});
+  ASSERT_EQ(plan.status, MpcStatus::kOptimal);
+  EXPECT_GT(plan.obstacle_constraints, 0);
+  Pose s{5.0, 0.0, kPi / 2};
+  for (size_t j = 0; j < plan.slot_inputs.size(); ++j) {
+    s = stepUnicycle(s, plan.slot_inputs[j], options.ts_s);
+    const double t = (j + 1) * options.ts_s;
+    const double d = std::hypot(s.x - (5.5 - 0.5 * t), s.y - 0.6);
+    // Every slot, not just the nodes, keeps the body (0.34 m) clear.
+    EXPECT_GT(d, 0.34 + 0.15) << "slot " << j;
+  }
+}
+
+// How deep, summed over the slots of `inputs` from `start`, the robot gets
+// into the obstacles' inflated discs (safety radius 0.54 m + radius).
+double intrusion(const Pose& start, const std::vector<Input>& inputs, const std::vector<Obstacle>& obstacles) {
+  Pose s = start;
+  double sum = 0.0;
+  for (const Input& u : inputs) {
+    s = stepUnicycle(s, u, 0.01);
+    for (const Obstacle& o : obstacles) sum += std::max(0.0, 0.54 + o.radius - std::hypot(s.x - o.x, s.y - o.y));
+  }
+  return sum;
+}
+
+TEST(MpcPlanner, FallsBackToAWarmStartWhenTheOldPlanDrivesIntoAnObstacle) {
+  MpcPlanner planner(MpcOptions{}, pointGoal());
+  const Pose start{0.0, 0.0, kPi / 4};  // facing the goal
+  const MpcPlan first = planner.plan(0, start, {});
+  ASSERT_EQ(first.status, MpcStatus::kOptimal);
+  ASSERT_GT(first.slot_inputs[1].v, 0.5);  // on its way to the goal
+  // Obstacles now reported 0.35 m ahead on that line and 0.42 m behind: the
+  // robot is inside both inflated discs (0.69 m), no plan can retreat from
+  // both at once as the MPC requires, and SQP fails. The old plan drives on
+  // into the one ahead; the fallback is the warm start that intrudes least.
+  const std::vector<Obstacle> obstacles{{0, 0.25, 0.25, 0.0, 0.0, 0.15}, {1, -0.3, -0.3, 0.0, 0.0, 0.15}};
+  const MpcPlan second = planner.plan(1, start, obstacles);
+  ASSERT_EQ(second.status, MpcStatus::kFallbackWarmStart);
+  EXPECT_EQ(planner.fallbacks(), 1);
+  const std::vector<Input> shifted(first.slot_inputs.begin() + 1, first.slot_inputs.end());
+  EXPECT_LT(intrusion(start, second.slot_inputs, obstacles), intrusion(start, shifted, obstacles));
+}
+
+TEST(MpcPlanner, FallsBackToTheShiftedPreviousPlanAndThenStops) {
+  MpcPlanner planner(MpcOptions{}, pointGoal());
+  const MpcPlan first = planner.plan(0, Pose{0.0, 0.0, 0.0}, {});
+  ASSERT_EQ(first.status, MpcStatus::kOptimal);
+  // A non-finite estimate (a corrupted state) can never yield a plan.
+  const Pose corrupted{std::nan(""), 0.0, 0.0};
+  const MpcPlan second = planner.plan(1, corrupted, {});
+  EXPECT_EQ(second.status, MpcStatus::kFallbackShifted);
+  ASSERT_EQ(second.slot_inputs.size(), first.slot_inputs.size());
+  for (size_t j = 0; j + 1 < first.slot_inputs.size(); ++j) {
+    EXPECT_EQ(second.slot_inputs[j].v, first.slot_inputs[j + 1].v);
+    EXPECT_EQ(second.slot_inputs[j].omega, first.slot_inputs[j + 1].omega);
+  }
+  EXPECT_EQ(second.slot_inputs.back().v, 0.0);  // the shifted plan ends stopped
+  EXPECT_EQ(planner.fallbacks(), 1);
+
+  MpcPlanner fresh(MpcOptions{}, pointGoal());
+  const MpcPlan none = fresh.plan(0, corrupted, {});
+  EXPECT_EQ(none.status, MpcStatus::kFallbackStop);
+  for (const Input& u : none.slot_inputs) {
+    EXPECT_EQ(u.v, 0.0);
+    EXPECT_EQ(u.omega, 0.0);
+  }
+}
+
+}  // namespace
+}  // namespace ugv

@@ -1,0 +1,97 @@
+// controller.algorithm and the baselines' sections: parsing, defaults taken
+// from the robot and the MPC, validation, and the factory.
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "common/angles.hpp"
+#include "scenario/config_error.hpp"
+#include "scenario/controller_factory.hpp"
+#include "scenario/scenario_config.hpp"
+#include "controller/baselines/lqr_controller.hpp"
+#include "controller/baselines/mpc_basic_controller.hpp"
+#include "controller/mpc/mpc_controller.hpp"
+#include "controller/baselines/pid_controller.hpp"
+
+namespace ugv {
+namespace {
+
+const std::string kCircle = std::string(UGV_SOURCE_DIR) + "/deploy/scenarios/circle.yaml";
+
+ScenarioConfig load(const std::vector<std::string>& overrides) { return loadScenario(kCircle, overrides); }
+
+// The key a rejected override is reported under.
+std::string rejectedKey(const std::vector<std::string>& overrides) {
+  try {
+    load(overrides);
+  } catch (const ConfigError& e) {
+    return e.key();
+  }
+  return "(accepted)";
+}
+
+TEST(ControllerConfig, AlgorithmSelectsTheController) {
+  EXPECT_EQ(load({}).controller.algorithm, ControllerAlgorithm::kMpc);
+  const auto controller = [](const std::string& name) {
+    return makeController(load({"controller.algorithm=" + name}));
+  };
+  EXPECT_NE(dynamic_cast<MpcController*>(controller("mpc").get()), nullptr);
+  EXPECT_NE(dynamic_cast<MpcBasicController*>(controller("mpc_basic").get()), nullptr);
+  EXPECT_NE(dynamic_cast<PidController*>(controller("pid").get()), nullptr);
+  EXPECT_NE(dynamic_cast<LqrController*>(controller("lqr").get()), nullptr);
+  for (ControllerAlgorithm a : {ControllerAlgorithm::kMpc, ControllerAlgorithm::kMpcBasic, ControllerAlgorithm::kPid,
+                                ControllerAlgorithm::kLqr}) {
+    EXPECT_EQ(load({std::string("controller.algorithm=") + toString(a)}).controller.algorithm, a);
+  }
+  EXPECT_EQ(rejectedKey({"controller.algorithm=pd"}), "controller.algorithm");
+}
+
+TEST(ControllerConfig, BaselinesShareRobotLimitsAndHorizon) {
+  const ScenarioConfig c = load({"robot.max_speed_mps=0.8", "robot.max_yaw_rate_dps=90",
+                                 "controller.mpc.horizon_slots=50",
+                                 "controller.mpc.interval_slots=10", "ts_ms=5"});
+  const PidOptions& pid = c.controller.pid;
+  const LqrOptions& lqr = c.controller.lqr;
+  EXPECT_EQ(pid.sequence_length, 50);
+  EXPECT_EQ(lqr.horizon_slots, 50);
+  EXPECT_DOUBLE_EQ(pid.max_speed, 0.8);
+  EXPECT_DOUBLE_EQ(lqr.max_speed, 0.8);
+  EXPECT_DOUBLE_EQ(pid.max_yaw_rate, degToRad(90.0));
+  EXPECT_DOUBLE_EQ(lqr.max_yaw_rate, degToRad(90.0));
+  EXPECT_DOUBLE_EQ(pid.ts_s, 0.005);
+  EXPECT_DOUBLE_EQ(lqr.ts_s, 0.005);
+}
+
+TEST(ControllerConfig, ReadsPidAndLqrSections) {
+  const ScenarioConfig c = load({"controller.pid.distance_gains=[1.5, 0.25, 0.1]",
+                                 "controller.pid.heading_gains=[2, 0, 0.05]", "controller.pid.derivative_filter_s=0.1",
+                                 "controller.lqr.horizon_slots=40", "controller.lqr.state_weights=[1, 2, 3]",
+                                 "controller.lqr.input_weights=[0.1, 0.2]", "controller.lqr.terminal_weights=[4, 5, 6]"});
+  const PidOptions& pid = c.controller.pid;
+  EXPECT_DOUBLE_EQ(pid.distance.kp, 1.5);
+  EXPECT_DOUBLE_EQ(pid.distance.ki, 0.25);
+  EXPECT_DOUBLE_EQ(pid.distance.kd, 0.1);
+  EXPECT_DOUBLE_EQ(pid.heading.kp, 2.0);
+  EXPECT_DOUBLE_EQ(pid.heading.kd, 0.05);
+  EXPECT_DOUBLE_EQ(pid.derivative_filter_s, 0.1);
+  const LqrOptions& lqr = c.controller.lqr;
+  EXPECT_EQ(lqr.horizon_slots, 40);
+  EXPECT_EQ(lqr.state_weights, (std::array<double, 3>{1, 2, 3}));
+  EXPECT_EQ(lqr.input_weights, (std::array<double, 2>{0.1, 0.2}));
+  EXPECT_EQ(lqr.terminal_weights, (std::array<double, 3>{4, 5, 6}));
+}
+
+TEST(ControllerConfig, RejectsBadBaselineKeys) {
+  EXPECT_EQ(rejectedKey({"controller.pid.kp=1"}), "controller.pid.kp");  // unknown key
+  EXPECT_EQ(rejectedKey({"controller.pid.distance_gains=[1, 2]"}), "controller.pid.distance_gains");
+  EXPECT_EQ(rejectedKey({"controller.pid.heading_gains=[1, -0.5, 0]"}), "controller.pid.heading_gains[1]");
+  EXPECT_EQ(rejectedKey({"controller.pid.derivative_filter_s=fast"}), "controller.pid.derivative_filter_s");
+  EXPECT_EQ(rejectedKey({"controller.lqr.horizon_slots=0"}), "controller.lqr.horizon_slots");
+  EXPECT_EQ(rejectedKey({"controller.lqr.input_weights=[0.5, 0]"}), "controller.lqr.input_weights[1]");
+  EXPECT_EQ(rejectedKey({"controller.lqr.state_weights=[1, 1, -1]"}), "controller.lqr.state_weights[2]");
+  EXPECT_EQ(rejectedKey({"controller.lqr.gain=3"}), "controller.lqr.gain");
+}
+
+}  // namespace
+}  // namespace ugv
