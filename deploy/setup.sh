@@ -12,7 +12,7 @@ packages=(
   libeigen3-dev libnlopt-cxx-dev libspdlog-dev libyaml-cpp-dev libcli11-dev
   googletest libgtest-dev libgmock-dev
   python3 python3-matplotlib python3-numpy python3-pil python3-yaml
-  iproute2
+  iproute2 nftables iptables
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,0 +1,113 @@
+# Shared set-up of the network-namespace tests: sourced, never run.
+#
+# A test calls netns_init (root and iproute2 checks, a temp folder, cleanup
+# on exit), then netns_hosts N (N "hosts": namespaces with one veth each to a
+# bridge in a further namespace, link-local addresses $NETNS_SUBNET.1..N/24
+# inside the namespaces only), then starts processes with netns_run.
+#
+# Nothing is added to the root namespace: the veths are created inside the
+# namespaces, no namespace has a route beyond $NETNS_SUBNET.0/24, and the
+# profiles name only those addresses. Namespace names carry the test shell's
+# PID and the temp folder's random suffix, so a killed run's leftovers never
+# clash with the next; on any exit the processes are killed and the
+# namespaces and temp folder removed.
+#
+# Without root or iproute2 (or where `ip netns add` is refused, as in a
+# restricted container) netns_init prints "SKIPPED: <reason>" and exits 77.
+# After sourcing: $NETNS_REPO, $NETNS_BUILD (${UGV_BUILD_DIR:-<repo>/build}),
+# $NETNS_WORK (temp folder), NETNS_HOSTS (namespace names, host i at index i-1).
+
+NETNS_REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+NETNS_BUILD=${UGV_BUILD_DIR:-$NETNS_REPO/build}
+NETNS_SUBNET=${NETNS_SUBNET:-169.254.77}
+NETNS_HOSTS=()
+netns_created=()  # every namespace made so far, for cleanup
+
+netns_skip() {
+  echo "SKIPPED: $*" >&2
+  exit 77
+}
+
+netns_cleanup() {
+  local ns running
+  # Our running jobs are timeout processes; timeout passes the signal on.
+  mapfile -t running < <(jobs -p)
+  (( ${#running[@]} == 0 )) || kill -TERM "${running[@]}" 2>/dev/null || true
+  for ns in "${netns_created[@]}"; do
+    # Whatever still runs in our namespaces was started by this test.
+    ip netns pids "$ns" 2>/dev/null | xargs -r kill -KILL 2>/dev/null || true
+  done
+  wait 2>/dev/null || true
+  for ns in "${netns_created[@]}"; do
+    ip netns delete "$ns" 2>/dev/null || echo "warning: cannot delete network namespace $ns" >&2
+  done
+  rm -rf "$NETNS_WORK"
+}
+
+# netns_init EXECUTABLE...: checks root, iproute2 and the named binaries of
+# $NETNS_BUILD, makes $NETNS_WORK and installs the cleanup trap.
+netns_init() {
+  (( EUID == 0 )) || netns_skip "needs root to create network namespaces (running as uid $EUID)"
+  command -v ip >/dev/null || netns_skip "no 'ip' command (install iproute2)"
+  local exe
+  for exe in "$@"; do
+    [[ -x $NETNS_BUILD/$exe ]] || { echo "FAILED: $NETNS_BUILD/$exe is missing (build first, or set UGV_BUILD_DIR)" >&2; exit 1; }
+  done
+  # Fast DDS turns every participant into a discovery client if this is set.
+  unset ROS_DISCOVERY_SERVER
+  NETNS_WORK=$(mktemp -d /tmp/ugv_netns_test.XXXXXX)
+  netns_tag=ugv$$-${NETNS_WORK##*.}
+  trap netns_cleanup EXIT
+}
+
+netns_add() {
+  ip netns add "$1" 2>"$NETNS_WORK/netns.err" || netns_skip "'ip netns add' failed: $(cat "$NETNS_WORK/netns.err")"
+  netns_created+=("$1")
+  ip -n "$1" link set lo up
+}
+
+# netns_hosts N: N hosts on one bridge; host i has $NETNS_SUBNET.i on eth0.
+netns_hosts() {
+  local n=$1 i ns bridge_ns=$netns_tag-br
+  netns_add "$bridge_ns"
+  ip -n "$bridge_ns" link add br0 type bridge
+  ip -n "$bridge_ns" link set br0 up
+  for ((i = 1; i <= n; i++)); do
+    ns=$netns_tag-h$i
+    netns_add "$ns"
+    NETNS_HOSTS+=("$ns")
+    ip -n "$bridge_ns" link add "port$i" type veth peer name eth0 netns "$ns"
+    ip -n "$bridge_ns" link set "port$i" master br0 up
+    ip -n "$ns" addr add "$NETNS_SUBNET.$i/24" dev eth0
+    ip -n "$ns" link set eth0 up
+  done
+}
+
+# netns_multihost_profile I FILE: deploy/profiles/multihost.xml filled in for
+# host I of the four (this host = its address, peers = the other three).
+netns_multihost_profile() {
+  local i=$1 j peers=()
+  for j in 1 2 3 4; do
+    (( j == i )) || peers+=("$NETNS_SUBNET.$j")
+  done
+  sed -e "s/@HOST_IP@/$NETNS_SUBNET.$i/g" -e "s/@PEER_1_IP@/${peers[0]}/g" \
+      -e "s/@PEER_2_IP@/${peers[1]}/g" -e "s/@PEER_3_IP@/${peers[2]}/g" \
+      "$NETNS_REPO/deploy/profiles/multihost.xml" >"$2"
+}
+
+# netns_run I TIMEOUT LOG COMMAND...: runs COMMAND in host I, in the
+# background under `timeout TIMEOUT`, output to LOG; its PID is in $!.
+netns_run() {
+  local i=$1 limit=$2 log=$3
+  shift 3
+  timeout -k 5 "$limit" ip netns exec "${NETNS_HOSTS[i - 1]}" "$@" >"$log" 2>&1 &
+}
+
+# netns_traffic: one line per host, packets in and out of its eth0.
+netns_traffic() {
+  local ns
+  for ns in "${NETNS_HOSTS[@]}"; do
+    echo "$ns eth0: $(ip netns exec "$ns" cat /sys/class/net/eth0/statistics/rx_packets) packets in," \
+         "$(ip netns exec "$ns" cat /sys/class/net/eth0/statistics/tx_packets) out"
+  done
+}
