@@ -35,4 +35,14 @@ ActuationResult ActuatorLogic::actuate(Slot k) {
   return result;
 }
 
+ActuatorRecord actuatorRecord(Slot k, const ActuationResult& result, int sequences_delivered) {
+  ActuatorRecord r;
+  r.slot = k;
+  r.applied = result.input;
+  r.control_age = result.sequence_age;
+  r.buffer_exhausted = result.buffer_exhausted;
+  r.sequences_delivered = sequences_delivered;
+  return r;
+}
+
 }  // namespace ugv

@@ -25,6 +25,7 @@
 
 #include <optional>
 
+#include "common/slot_record.hpp"
 #include "common/smart_receiver.hpp"
 #include "common/types.hpp"
 
@@ -50,6 +51,10 @@ struct ActuationResult {
   /// True when no element covered slot k and the policy chose the input.
   bool buffer_exhausted = false;
 };
+
+/// The actuator's record of slot k (`sequences_delivered`: sequences in the
+/// C->A frame of slot k, before validation).
+ActuatorRecord actuatorRecord(Slot k, const ActuationResult& result, int sequences_delivered);
 
 class ActuatorLogic {
  public:

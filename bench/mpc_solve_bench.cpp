@@ -4,7 +4,6 @@
 //   mpc_solve_bench SCENARIO.yaml [key=value ...]
 #include <cstdio>
 #include <optional>
-#include <vector>
 
 #include "bench/bench_scenario.hpp"
 #include "sim/core/metrics.hpp"
@@ -16,13 +15,7 @@ int main(int argc, char** argv) {
   if (!scenario) return exit_code;
   const ugv::ScenarioConfig& config = *scenario;
   ugv::Simulation simulation(config);
-  std::vector<ugv::TrajectoryRow> rows;
-  std::vector<double> compute_ms;
-  while (!simulation.done()) {
-    rows.push_back(simulation.step());
-    compute_ms.push_back(simulation.lastComputeMs());
-  }
-  const ugv::RunMetrics m = ugv::computeMetrics(rows, compute_ms, config);
+  const ugv::RunMetrics m = ugv::computeMetrics(ugv::runToEnd(simulation), config);
   std::printf("scenario %s, %ld slots, horizon %d slots in %zu intervals\n", config.name.c_str(), m.slots,
               config.controller.mpc.horizon_slots, config.controller.mpc.interval_slots.size());
   std::printf("solve ms: median %.3f  mean %.3f  p95 %.3f  p99 %.3f  max %.3f\n", m.solve_ms.median,

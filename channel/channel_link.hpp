@@ -11,8 +11,18 @@
 
 #include "channel/delay_line.hpp"
 #include "channel/link_emulator.hpp"
+#include "common/slot_record.hpp"
 
 namespace ugv {
+
+/// A link's record of slot k, with the fate of the packet sent at k.
+inline LinkRecord linkRecord(Slot k, const PacketFate& fate) {
+  LinkRecord r;
+  r.slot = k;
+  r.dropped = fate.dropped;
+  r.delay = fate.delay_slots;
+  return r;
+}
 
 template <typename Payload>
 class ChannelLink {

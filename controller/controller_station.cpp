@@ -28,4 +28,24 @@ StationDecision ControllerStation::onSlot(Slot k, std::vector<SensorReading> del
   return out;
 }
 
+ControllerRecord controllerRecord(Slot k, const StationDecision& station, int readings_delivered) {
+  ControllerRecord r;
+  r.slot = k;
+  r.estimate = station.decision.estimate;
+  if (station.accepted != nullptr) {
+    r.meas_slot = station.accepted->generation_slot;
+    r.meas_range = station.accepted->measurement.range;
+    r.meas_bearing = station.accepted->measurement.bearing;
+  }
+  r.sensor_age = station.sensor_age;
+  r.readings_delivered = readings_delivered;
+  r.status = station.decision.status_code;
+  r.status_name = station.decision.status;
+  r.iterations = station.decision.iterations;
+  r.fallback = station.decision.fallback;
+  r.route = station.decision.route;
+  r.compute_ms = station.compute_ms;
+  return r;
+}
+
 }  // namespace ugv

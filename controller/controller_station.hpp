@@ -11,6 +11,7 @@
 #include <optional>
 #include <vector>
 
+#include "common/slot_record.hpp"
 #include "common/smart_receiver.hpp"
 #include "controller/controller.hpp"
 
@@ -22,6 +23,10 @@ struct StationDecision {
   const SensorReading* accepted = nullptr;  ///< reading accepted this slot, if any
   std::optional<Slot> sensor_age;    ///< AoI of the freshest reading at this slot
 };
+
+/// The controller's record of slot k (`readings_delivered`: readings in the
+/// S->C frame of slot k, before validation).
+ControllerRecord controllerRecord(Slot k, const StationDecision& station, int readings_delivered);
 
 class ControllerStation {
  public:

@@ -4,53 +4,25 @@
 // A part is a struct with a static `kFile` name and a static
 // `fields(self, f)` that calls f(column_name, member) once per column, in
 // order; that single list defines the header, the writing and the parsing
-// (see run_parts.hpp). Values are written so that they parse back exactly:
-// doubles in shortest round-trip form, bools as 0/1, absent optionals empty.
+// (see run_parts.hpp). Values are written so that they parse back exactly
+// (common/csv_value.hpp).
 //
 // Rows are written with one write and flushed to the OS one by one, so a
 // process that is killed leaves every finished row and at most one partial
 // last line, which readPart() ignores.
 #pragma once
 
-#include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
+#include "common/csv_value.hpp"
+
 namespace ugv {
-
-namespace csv {
-
-std::string format(double value);
-std::string format(std::int64_t value);
-std::string format(int value);
-std::string format(bool value);
-/// Throws std::invalid_argument if `value` contains a comma or a line break.
-std::string format(const std::string& value);
-template <typename T>
-std::string format(const std::optional<T>& value) {
-  return value ? format(*value) : std::string();
-}
-
-/// Each throws std::invalid_argument unless all of `text` is a value.
-void parse(const std::string& text, double& value);
-void parse(const std::string& text, std::int64_t& value);
-void parse(const std::string& text, int& value);
-void parse(const std::string& text, bool& value);
-void parse(const std::string& text, std::string& value);
-template <typename T>
-void parse(const std::string& text, std::optional<T>& value) {
-  value.reset();
-  if (text.empty()) return;
-  T v{};
-  parse(text, v);
-  value = v;
-}
-
-}  // namespace csv
 
 /// Writes one CSV file: the header at construction, then flushed rows.
 /// Movable, not copyable.
@@ -98,9 +70,12 @@ class PartWriter {
   explicit PartWriter(const std::string& directory, bool resume = false)
       : writer_(directory + "/" + Part::kFile, partColumns<Part>(), resume) {}
 
-  void write(const Part& part) {
+  /// Appends `record` (a Part is a record with a file name).
+  template <typename Record>
+  void write(const Record& record) {
+    static_assert(std::is_base_of_v<Record, Part>, "the record of this part");
     std::vector<std::string> fields;
-    Part::fields(part, [&](const char*, const auto& value) { fields.push_back(csv::format(value)); });
+    Part::fields(record, [&](const char*, const auto& value) { fields.push_back(csv::format(value)); });
     writer_.writeRow(fields);
   }
 

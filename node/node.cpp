@@ -151,6 +151,15 @@ void Node::pulse() {
   }
 }
 
+void Node::runSlots(const std::vector<WriterTo>& writers, const std::function<void(Slot)>& slot) {
+  for (Slot k = firstSlot(); k < config().totalSlots(); ++k) {
+    beginSlot(k);
+    slot(k);
+    endSlot(k);
+  }
+  finish(writers);
+}
+
 void Node::finish(const std::vector<WriterTo>& writers) {
   for (const WriterTo& w : writers) {
     if (!w.first->waitForAcknowledgments(std::chrono::seconds(5))) {

@@ -4,12 +4,9 @@
 // (NodeSpec) and runs its slot loop with the Node it is given:
 //
 //   node.start({{writer, consumer duty}...}, {inbox.source()...});
-//   for (Slot k = node.firstSlot(); k < total; ++k) {
-//     node.beginSlot(k);
+//   node.runSlots({{writer, consumer duty}...}, [&](Slot k) {
 //     ... inbox.await(k) ...   // polls node.pulse() between waits
-//     node.endSlot(k);
-//   }
-//   node.finish({{writer, consumer duty}...});   // acknowledged, then DONE
+//   });                        // every slot to the end, acknowledged, then DONE
 //
 // nodeMain() maps how the run ended to the exit status (node_error.hpp) and
 // always writes <out>/<role>.stats.yaml.
@@ -74,6 +71,9 @@ class Node {
   void start(const std::vector<WriterTo>& writers, const std::vector<ReaderFrom>& readers);
   /// How far ahead of the moment all peers are ready the plant puts slot 0.
   static constexpr std::chrono::milliseconds kStartDelay{500};
+  /// Runs `slot` for every slot from firstSlot() to the scenario's end
+  /// (beginSlot before, endSlot after each), then finish(writers).
+  void runSlots(const std::vector<WriterTo>& writers, const std::function<void(Slot)>& slot);
   void beginSlot(Slot k);
   /// Slot k is finished and its rows written.
   void endSlot(Slot k) { slots_done_ = k + 1; }

@@ -43,6 +43,8 @@ class Plant {
   /// The current slot k: pose() is s_k. Starts at 0.
   Slot slot() const { return slot_; }
 
+  const PlantOptions& options() const { return options_; }
+
   /// Applies `applied` during the current slot: disturbs it, integrates one
   /// Euler step from s_k to s_{k+1}, advances the slot and returns the
   /// disturbed input u_bar_k that actually drove the vehicle.

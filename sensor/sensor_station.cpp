@@ -11,4 +11,13 @@ SensorReading SensorStation::sense() {
   return SensorReading{k, sensor_.measure(plant_.pose()), obstacles_.at(k)};
 }
 
+SensorRecord SensorStation::record(const ReferenceTrajectory& reference) const {
+  SensorRecord r;
+  r.slot = plant_.slot();
+  r.time_s = static_cast<double>(r.slot) * plant_.options().ts_s;
+  r.truth = plant_.pose();
+  r.reference = reference.poseAt(r.time_s);
+  return r;
+}
+
 }  // namespace ugv

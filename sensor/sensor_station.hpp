@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "common/reference.hpp"
+#include "common/slot_record.hpp"
 #include "sensor/beacon_sensor.hpp"
 #include "sensor/obstacle_field.hpp"
 #include "sensor/plant.hpp"
@@ -24,6 +26,9 @@ class SensorStation {
   SensorReading sense();
   /// Applies `applied` for the current slot; returns the disturbed input.
   Input step(const Input& applied) { return plant_.step(applied); }
+
+  /// The record of the current slot: the true pose and `reference` at its start.
+  SensorRecord record(const ReferenceTrajectory& reference) const;
 
   const Plant& plant() const { return plant_; }
   const ObstacleField& obstacles() const { return obstacles_; }

@@ -94,36 +94,13 @@ Parts readParts(const std::string& dir, bool realtime) {
   return p;
 }
 
+/// Slot i of the run: the five parts' records side by side.
 TrajectoryRow rowAt(const Parts& p, std::size_t i) {
-  const SensorPart& s = p.sensor[i];
-  const ControllerPart& c = p.controller[i];
-  TrajectoryRow row;
-  row.slot = s.slot;
-  row.time_s = s.time_s;
-  row.truth = s.truth;
-  row.reference = s.reference;
-  row.estimate = c.estimate;
-  if (c.meas_slot) {
-    if (!c.meas_range || !c.meas_bearing) throw std::runtime_error("controller.csv: partial measurement at slot " + std::to_string(i));
-    SensorReading measurement;
-    measurement.generation_slot = *c.meas_slot;
-    measurement.measurement = RangeBearing{*c.meas_range, *c.meas_bearing};
-    row.measurement = measurement;
+  const ControllerRecord& c = p.controller[i];
+  if (c.meas_slot.has_value() != c.meas_range.has_value() || c.meas_slot.has_value() != c.meas_bearing.has_value()) {
+    throw std::runtime_error("controller.csv: partial measurement at slot " + std::to_string(i));
   }
-  row.sensor_age = c.sensor_age;
-  row.controller_status = c.status;
-  row.controller_status_name = c.status_name;
-  row.controller_iterations = c.iterations;
-  row.controller_fallback = c.fallback;
-  row.controller_route = c.route;
-  row.s2c_dropped = p.s2c[i].dropped;
-  row.s2c_delay = p.s2c[i].delay_slots;
-  row.c2a_dropped = p.c2a[i].dropped;
-  row.c2a_delay = p.c2a[i].delay_slots;
-  row.applied = p.actuator[i].applied;
-  row.control_age = p.actuator[i].control_age;
-  row.buffer_exhausted = p.actuator[i].buffer_exhausted;
-  return row;
+  return TrajectoryRow{p.sensor[i], c, p.s2c[i], p.c2a[i], p.actuator[i]};
 }
 
 std::vector<NodeStats> readAllStats(const std::string& dir) {
@@ -227,13 +204,11 @@ int merge(const ScenarioArgs& args, const std::string& run_dir) {
   const bool complete = slots == static_cast<std::size_t>(config.totalSlots()) && !parts.truncated;
   RunOutputs outputs(run_dir, config);
   std::vector<TrajectoryRow> rows;
-  std::vector<double> compute_ms;
   for (std::size_t i = 0; i < slots; ++i) {
     rows.push_back(rowAt(parts, i));
-    compute_ms.push_back(parts.controller[i].compute_ms);
-    outputs.append(rows.back(), compute_ms.back());
+    outputs.append(rows.back());
   }
-  const RunMetrics metrics = computeMetrics(rows, compute_ms, config);
+  const RunMetrics metrics = computeMetrics(rows, config);
   outputs.writeMetrics(metricsYaml(metrics, config) + ddsSection(stats, run_id, complete, slots) +
                        (realtime ? realtimeSection(stats, parts.controller) : ""));
   if (!complete) spdlog::warn("incomplete run: merged {} of {} slots", slots, config.totalSlots());

@@ -48,27 +48,23 @@ int main(int argc, char** argv) {
   try {
     ugv::RunOutputs outputs(out_dir, config);
     ugv::Simulation simulation(config);
-    std::vector<ugv::TrajectoryRow> rows;
-    std::vector<double> compute_ms;
     const ugv::Slot total = config.totalSlots();
-    rows.reserve(total);
     spdlog::info("{}: {} slots, seed {}, controller {} ({} compensation)", config.name, total, config.seed,
                  ugv::toString(config.controller.algorithm),
                  std::string(ugv::toString(config.controller.estimator.compensation)));
     int last_decile = 0;
-    while (!simulation.done() && !g_stop_requested) {
-      rows.push_back(simulation.step());
-      compute_ms.push_back(simulation.lastComputeMs());
-      outputs.append(rows.back(), compute_ms.back());
-      outputs.appendPredictions(rows.back().slot, simulation.lastPredictedPath());
-      const int decile = static_cast<int>(10 * rows.size() / total);
+    const std::vector<ugv::TrajectoryRow> rows = ugv::runToEnd(simulation, [&](const ugv::TrajectoryRow& row) {
+      outputs.append(row);
+      outputs.appendPredictions(row.slot(), simulation.lastPredictedPath());
+      const int decile = static_cast<int>(10 * (row.slot() + 1) / total);
       if (decile > last_decile) {
         last_decile = decile;
-        spdlog::info("progress {:3d}% ({}/{} slots)", 10 * decile, rows.size(), total);
+        spdlog::info("progress {:3d}% ({}/{} slots)", 10 * decile, row.slot() + 1, total);
       }
-    }
+      return !g_stop_requested;
+    });
     if (g_stop_requested) spdlog::warn("stopped by signal after {} slots", rows.size());
-    const ugv::RunMetrics metrics = ugv::computeMetrics(rows, compute_ms, config);
+    const ugv::RunMetrics metrics = ugv::computeMetrics(rows, config);
     outputs.writeMetrics(ugv::metricsYaml(metrics, config));
     spdlog::info("mean position error {:.4f} m, collisions {}, solve median {:.3f} ms p99 {:.3f} ms",
                  metrics.mean_position_error_m, metrics.collisions, metrics.solve_ms.median,

@@ -48,25 +48,18 @@ void runActuator(Node& node) {
 
   const WriterTo sink{&out, Duty::kSensor};
   node.start({sink}, {frames.source()});
-  for (Slot k = node.firstSlot(); k < c.totalSlots(); ++k) {
-    node.beginSlot(k);
-    ActuatorPart row;
-    row.slot = k;
+  node.runSlots({sink}, [&](Slot k) {
+    int delivered = 0;
     for (const ugv_msgs::ControlFrame& frame : framesAt(node, frames, k)) {
       for (const ugv_msgs::DelayedControlPacket& delayed : frame.packets()) actuator.offer(fromMsg(delayed.packet()), k);
-      row.sequences_delivered += static_cast<int>(frame.packets().size());
+      delivered += static_cast<int>(frame.packets().size());
     }
     const ActuationResult result = actuator.actuate(k);
     out.writeOrThrow(appliedPacket(result, stamper.next(k)), "the applied input of slot " + std::to_string(k));
     if (node.realtime() && systemClockNs() > node.clock().at(k + 1)) node.figures().countMiss();
-    row.applied = result.input;
-    row.control_age = result.sequence_age;
-    row.buffer_exhausted = result.buffer_exhausted;
-    part.write(row);
+    part.write(actuatorRecord(k, result, delivered));
     node.setReceiverCounters("sequences", actuator.invalidSequences(), actuator.receiver());
-    node.endSlot(k);
-  }
-  node.finish({sink});
+  });
 }
 
 }  // namespace

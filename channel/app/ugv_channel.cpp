@@ -45,17 +45,13 @@ class LinkRelay {
   WriterTo sink() const { return {&out_, consumer_}; }
 
   void relay(Slot k) {
-    Part row;
+    LinkRecord row;
     row.slot = k;
     row.dropped = row.rejected = true;  // until the packet of slot k enters the link
     for (Packet& packet : inputs(k)) {
       const bool own = packet.header().generation_slot() == k;
       const PacketFate fate = link_.send(std::move(packet), k);
-      if (own) {
-        row.dropped = fate.dropped;
-        row.delay_slots = fate.delay_slots;
-        row.rejected = false;
-      }
+      if (own) row = linkRecord(k, fate);
     }
     using Delayed = typename std::decay_t<decltype(std::declval<Frame&>().packets())>::value_type;
     Frame frame;
@@ -121,13 +117,10 @@ void runChannel(Node& node, const std::string& link) {
     readers.push_back(c2a->source());
   }
   node.start(writers, readers);
-  for (Slot k = node.firstSlot(); k < c.totalSlots(); ++k) {
-    node.beginSlot(k);
+  node.runSlots(writers, [&](Slot k) {
     if (s2c) s2c->relay(k);  // the ring's order: S->C at k, then C->A at k
     if (c2a) c2a->relay(k);
-    node.endSlot(k);
-  }
-  node.finish(writers);
+  });
 }
 
 }  // namespace

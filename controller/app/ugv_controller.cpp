@@ -20,26 +20,6 @@
 namespace ugv {
 namespace {
 
-ControllerPart partOf(Slot k, const StationDecision& station, int delivered) {
-  ControllerPart row;
-  row.slot = k;
-  row.estimate = station.decision.estimate;
-  if (station.accepted != nullptr) {
-    row.meas_slot = station.accepted->generation_slot;
-    row.meas_range = station.accepted->measurement.range;
-    row.meas_bearing = station.accepted->measurement.bearing;
-  }
-  row.sensor_age = station.sensor_age;
-  row.readings_delivered = delivered;
-  row.status = station.decision.status_code;
-  row.status_name = station.decision.status;
-  row.iterations = station.decision.iterations;
-  row.fallback = station.decision.fallback;
-  row.route = station.decision.route;
-  row.compute_ms = station.compute_ms;
-  return row;
-}
-
 using FrameInbox = Inbox<ugv_msgs::SensorFrame>;
 
 /// The frames to use at slot k: lock-step the one of slot k; real time every
@@ -70,7 +50,6 @@ std::unique_ptr<Controller> controllerFor(const Node& node) {
 }
 
 void runController(Node& node) {
-  const ScenarioConfig& c = node.config();
   Writer<ugv_msgs::ControlPacket> out(node.participant());
   PacketStamper stamper(node.runId());
   FrameInbox frames(node, Duty::kS2cLink, [&node](auto& frame, Slot k, const InnerReport& report) {
@@ -81,8 +60,7 @@ void runController(Node& node) {
   node.start({sink}, {frames.source()});
   ControllerStation station(controllerFor(node));
   PartWriter<ControllerPart> part(node.outDir(), node.firstSlot() > 0);
-  for (Slot k = node.firstSlot(); k < c.totalSlots(); ++k) {
-    node.beginSlot(k);
+  node.runSlots({sink}, [&](Slot k) {
     std::vector<SensorReading> readings;
     for (const ugv_msgs::SensorFrame& frame : framesAt(node, frames, k)) {
       for (const ugv_msgs::DelayedSensorPacket& delayed : frame.packets()) readings.push_back(fromMsg(delayed.packet()));
@@ -93,11 +71,9 @@ void runController(Node& node) {
     out.writeOrThrow(toMsg(decision.decision.sequence, stamper.next(k), solver),
                      "the control packet of slot " + std::to_string(k));
     if (node.realtime() && systemClockNs() > node.clock().at(k, kActuationPoint)) node.figures().countMiss();
-    part.write(partOf(k, decision, delivered));
+    part.write(controllerRecord(k, decision, delivered));
     node.setReceiverCounters("readings", station.invalidReadings(), station.receiver());
-    node.endSlot(k);
-  }
-  node.finish({sink});
+  });
 }
 
 }  // namespace

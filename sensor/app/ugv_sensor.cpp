@@ -42,14 +42,9 @@ void runSensor(Node& node) {
 
   const WriterTo sink{&out, Duty::kS2cLink};
   node.start({sink}, {applied.source()});
-  for (Slot k = node.firstSlot(); k < c.totalSlots(); ++k) {
-    node.beginSlot(k);
+  node.runSlots({sink}, [&](Slot k) {
     if (node.realtime()) SlotClock::sleepUntil(node.clock().at(k));
-    SensorPart row;
-    row.slot = k;
-    row.time_s = static_cast<double>(k) * c.ts_s;
-    row.truth = station.plant().pose();
-    row.reference = reference.poseAt(row.time_s);
+    const SensorRecord row = station.record(reference);
     out.writeOrThrow(toMsg(station.sense(), stamper.next(k)), "the sensor packet of slot " + std::to_string(k));
     const std::optional<ugv_msgs::AppliedInputPacket> input =
         node.realtime() ? appliedInTime(node, applied, k) : applied.await(k).packet;
@@ -59,9 +54,7 @@ void runSensor(Node& node) {
     station.step(input ? Input{input->v(), input->omega()} : Input{});
     part.write(row);
     node.setCounter("invalid_applied_inputs", invalid_inputs);
-    node.endSlot(k);
-  }
-  node.finish({sink});
+  });
 }
 
 }  // namespace

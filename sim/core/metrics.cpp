@@ -54,60 +54,61 @@ struct LinkTally {
 
 }  // namespace
 
-RunMetrics computeMetrics(const std::vector<TrajectoryRow>& rows, const std::vector<double>& compute_ms,
-                          const ScenarioConfig& config, const MetricsOptions& options) {
+RunMetrics computeMetrics(const std::vector<TrajectoryRow>& rows, const ScenarioConfig& config,
+                          const MetricsOptions& options) {
   RunMetrics m;
   m.slots = static_cast<long>(rows.size());
   if (rows.empty()) return m;
   const ObstacleField field(config.obstacles, config.ts_s);
-  const Slot steady_from = rows.back().slot - std::llround(options.steady_state_window_s / config.ts_s) + 1;
+  const Slot steady_from = rows.back().slot() - std::llround(options.steady_state_window_s / config.ts_s) + 1;
 
   double position_sum = 0, heading_sum = 0, increment_sum = 0, steady_position = 0, steady_heading = 0;
   double est_position_sq = 0, est_heading_sq = 0;
   long steady_count = 0;
-  std::vector<double> iterations;
+  std::vector<double> iterations, compute_ms;
   LinkTally s2c, c2a;
   m.min_clearance_m = std::numeric_limits<double>::infinity();
 
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const TrajectoryRow& r = rows[i];
-    const double position_error = std::hypot(r.truth.x - r.reference.x, r.truth.y - r.reference.y);
-    const double heading_error = std::abs(radToDeg(wrapAngle(r.truth.theta - r.reference.theta)));
+    const double position_error = std::hypot(r.sensor.truth.x - r.sensor.reference.x, r.sensor.truth.y - r.sensor.reference.y);
+    const double heading_error = std::abs(radToDeg(wrapAngle(r.sensor.truth.theta - r.sensor.reference.theta)));
     position_sum += position_error;
     heading_sum += heading_error;
     if (i > 0) {
       const TrajectoryRow& p = rows[i - 1];
-      const double dtheta = wrapAngle(r.truth.theta - p.truth.theta);
-      const double dtheta_ref = wrapAngle(r.reference.theta - p.reference.theta);
+      const double dtheta = wrapAngle(r.sensor.truth.theta - p.sensor.truth.theta);
+      const double dtheta_ref = wrapAngle(r.sensor.reference.theta - p.sensor.reference.theta);
       increment_sum += std::abs(radToDeg(wrapAngle(dtheta - dtheta_ref)));
     }
-    if (r.slot >= steady_from) {
+    if (r.slot() >= steady_from) {
       steady_position += position_error;
       steady_heading += heading_error;
       ++steady_count;
     }
-    est_position_sq += std::pow(r.estimate.x - r.truth.x, 2) + std::pow(r.estimate.y - r.truth.y, 2);
-    est_heading_sq += std::pow(radToDeg(wrapAngle(r.estimate.theta - r.truth.theta)), 2);
+    est_position_sq += std::pow(r.controller.estimate.x - r.sensor.truth.x, 2) + std::pow(r.controller.estimate.y - r.sensor.truth.y, 2);
+    est_heading_sq += std::pow(radToDeg(wrapAngle(r.controller.estimate.theta - r.sensor.truth.theta)), 2);
 
     double slot_clearance = std::numeric_limits<double>::infinity();
-    for (const Obstacle& o : field.at(r.slot)) {
-      slot_clearance = std::min(slot_clearance, std::hypot(r.truth.x - o.x, r.truth.y - o.y) -
+    for (const Obstacle& o : field.at(r.slot())) {
+      slot_clearance = std::min(slot_clearance, std::hypot(r.sensor.truth.x - o.x, r.sensor.truth.y - o.y) -
                                                     config.robot.radius_m - o.radius);
     }
     m.min_clearance_m = std::min(m.min_clearance_m, slot_clearance);
     m.collisions += slot_clearance < 0.0 ? 1 : 0;
 
-    iterations.push_back(r.controller_iterations);
-    m.solver_fallbacks += r.controller_fallback ? 1 : 0;
-    m.route_slots += r.controller_route > 0 ? 1 : 0;
-    m.route_replans += r.controller_route == 2 ? 1 : 0;
-    m.safe_stop_slots += r.buffer_exhausted ? 1 : 0;
+    iterations.push_back(r.controller.iterations);
+    compute_ms.push_back(r.controller.compute_ms);
+    m.solver_fallbacks += r.controller.fallback ? 1 : 0;
+    m.route_slots += r.controller.route > 0 ? 1 : 0;
+    m.route_replans += r.controller.route == 2 ? 1 : 0;
+    m.safe_stop_slots += r.actuator.buffer_exhausted ? 1 : 0;
     s2c.packets++;
-    s2c.dropped += r.s2c_dropped;
-    s2c.delay_sum += r.s2c_dropped ? 0 : r.s2c_delay;
+    s2c.dropped += r.s2c.dropped;
+    s2c.delay_sum += r.s2c.dropped ? 0 : r.s2c.delay;
     c2a.packets++;
-    c2a.dropped += r.c2a_dropped;
-    c2a.delay_sum += r.c2a_dropped ? 0 : r.c2a_delay;
+    c2a.dropped += r.c2a.dropped;
+    c2a.delay_sum += r.c2a.dropped ? 0 : r.c2a.delay;
   }
   const double n = static_cast<double>(rows.size());
   m.mean_position_error_m = position_sum / n;

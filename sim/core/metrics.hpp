@@ -59,8 +59,10 @@ struct MetricsOptions {
   double steady_state_window_s = 2.0;
 };
 
-RunMetrics computeMetrics(const std::vector<TrajectoryRow>& rows, const std::vector<double>& compute_ms,
-                          const ScenarioConfig& config, const MetricsOptions& options = {});
+/// The figures of a run from its rows alone (solve times: the rows'
+/// controller compute_ms).
+RunMetrics computeMetrics(const std::vector<TrajectoryRow>& rows, const ScenarioConfig& config,
+                          const MetricsOptions& options = {});
 
 /// metrics.yaml text (keys as documented in docs/configuration.md, "Outputs").
 std::string metricsYaml(const RunMetrics& metrics, const ScenarioConfig& config);

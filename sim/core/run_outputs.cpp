@@ -39,10 +39,10 @@ RunOutputs::RunOutputs(const std::string& directory, const ScenarioConfig& confi
   writeFileAtomically((std::filesystem::path(directory_) / "obstacles.csv").string(), obstacles);
 }
 
-void RunOutputs::append(const TrajectoryRow& row, double compute_ms) {
+void RunOutputs::append(const TrajectoryRow& row) {
   std::fprintf(trajectory_.get(), "%s\n", toCsvLine(row).c_str());
-  std::fprintf(timing_.get(), "%lld,%s\n", static_cast<long long>(row.slot),
-               fmt::format("{:.4f}", compute_ms).c_str());
+  std::fprintf(timing_.get(), "%lld,%s\n", static_cast<long long>(row.slot()),
+               fmt::format("{:.4f}", row.controller.compute_ms).c_str());
   std::fflush(trajectory_.get());
   std::fflush(timing_.get());
 }

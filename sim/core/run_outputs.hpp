@@ -25,8 +25,9 @@ class RunOutputs {
   /// std::runtime_error naming the path if it cannot.
   RunOutputs(const std::string& directory, const ScenarioConfig& config);
 
-  /// Appends one slot and flushes it to the OS.
-  void append(const TrajectoryRow& row, double compute_ms);
+  /// Appends one slot (trajectory.csv, and its compute time to timing.csv)
+  /// and flushes it to the OS.
+  void append(const TrajectoryRow& row);
   /// Appends the predicted path decided at `slot` (one line per node; none for
   /// an empty path) to predictions.csv, created on the first call, and flushes.
   void appendPredictions(Slot slot, const std::vector<Pose>& path);

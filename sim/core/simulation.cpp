@@ -18,40 +18,35 @@ Simulation::Simulation(const ScenarioConfig& config)
 TrajectoryRow Simulation::step() {
   const Slot k = slot();
   TrajectoryRow row;
-  row.slot = k;
-  row.time_s = static_cast<double>(k) * config_.ts_s;
-  row.truth = sensor_.plant().pose();
-  row.reference = reference_.poseAt(row.time_s);
+  row.sensor = sensor_.record(reference_);
 
-  const PacketFate sensor_fate = sensor_to_controller_.send(sensor_.sense(), k);
-  row.s2c_dropped = sensor_fate.dropped;
-  row.s2c_delay = sensor_fate.delay_slots;
+  row.s2c = linkRecord(k, sensor_to_controller_.send(sensor_.sense(), k));
+  std::vector<SensorReading> readings = sensor_to_controller_.deliver(k);
+  row.s2c.delivered = static_cast<int>(readings.size());
+  StationDecision station = controller_.onSlot(k, std::move(readings));
+  row.controller = controllerRecord(k, station, row.s2c.delivered);
 
-  StationDecision station = controller_.onSlot(k, sensor_to_controller_.deliver(k));
-  last_compute_ms_ = station.compute_ms;
-  if (station.accepted) row.measurement = *station.accepted;
-  row.sensor_age = station.sensor_age;
-  row.estimate = station.decision.estimate;
-  row.controller_status = station.decision.status_code;
-  row.controller_status_name = station.decision.status;
-  row.controller_iterations = station.decision.iterations;
-  row.controller_fallback = station.decision.fallback;
-  row.controller_route = station.decision.route;
-
-  const PacketFate control_fate = controller_to_actuator_.send(station.decision.sequence, k);
-  row.c2a_dropped = control_fate.dropped;
-  row.c2a_delay = control_fate.delay_slots;
-  for (ControlSequence& sequence : controller_to_actuator_.deliver(k)) {
-    actuator_.offer(std::move(sequence), k);
-  }
+  row.c2a = linkRecord(k, controller_to_actuator_.send(station.decision.sequence, k));
+  std::vector<ControlSequence> sequences = controller_to_actuator_.deliver(k);
+  row.c2a.delivered = static_cast<int>(sequences.size());
+  for (ControlSequence& sequence : sequences) actuator_.offer(std::move(sequence), k);
   const ActuationResult actuation = actuator_.actuate(k);
-  row.applied = actuation.input;
-  row.control_age = actuation.sequence_age;
-  row.buffer_exhausted = actuation.buffer_exhausted;
+  row.actuator = actuatorRecord(k, actuation, row.c2a.delivered);
 
   last_predicted_path_ = std::move(station.decision.predicted_path);
   sensor_.step(actuation.input);
   return row;
+}
+
+std::vector<TrajectoryRow> runToEnd(Simulation& simulation,
+                                    const std::function<bool(const TrajectoryRow&)>& on_row) {
+  std::vector<TrajectoryRow> rows;
+  rows.reserve(static_cast<std::size_t>(simulation.config().totalSlots() - simulation.slot()));
+  while (!simulation.done()) {
+    rows.push_back(simulation.step());
+    if (on_row && !on_row(rows.back())) break;
+  }
+  return rows;
 }
 
 }  // namespace ugv

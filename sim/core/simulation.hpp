@@ -11,6 +11,7 @@
 // Owns every component; not copyable.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -29,8 +30,6 @@ class Simulation {
 
   /// Runs the current slot and returns its row; then advances.
   TrajectoryRow step();
-  /// Wall time of the controller's compute in the last step(), ms.
-  double lastComputeMs() const { return last_compute_ms_; }
   /// The controller's predicted states in the last step() (MPC: the shooting
   /// nodes, LQR: its rollout; empty for methods without a prediction).
   const std::vector<Pose>& lastPredictedPath() const { return last_predicted_path_; }
@@ -50,8 +49,13 @@ class Simulation {
   ControllerStation controller_;
   ChannelLink<ControlSequence> controller_to_actuator_;
   ActuatorLogic actuator_;
-  double last_compute_ms_ = 0.0;
   std::vector<Pose> last_predicted_path_;
 };
+
+/// Runs `simulation` from its current slot to the end and returns every
+/// row. `on_row`, if given, is called after each slot and may stop the run
+/// early by returning false (ugv_sim: outputs, progress, signals).
+std::vector<TrajectoryRow> runToEnd(Simulation& simulation,
+                                    const std::function<bool(const TrajectoryRow&)>& on_row = {});
 
 }  // namespace ugv

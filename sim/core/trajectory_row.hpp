@@ -1,48 +1,56 @@
-// One row of trajectory.csv: everything that happened in one slot.
+// One row of trajectory.csv: everything that happened in one slot, as the
+// four roles' records of it (common/slot_record.hpp) side by side.
 //
-// The same schema is written by ugv_sim and by the merge of a distributed
-// run's logs, and the metrics are computed from these rows alone, so both
-// paths report identical numbers for identical runs. Every field is a pure
-// function of (config, seed): wall-clock figures live in timing.csv instead,
-// so trajectory.csv is identical, byte for byte, between runs.
+// The same rows are built by ugv_sim and by the merge of a distributed run's
+// parts, and the metrics are computed from these rows alone, so both paths
+// report identical numbers for identical runs. Every trajectory.csv column is
+// a pure function of (config, seed): wall-clock figures (the controller's
+// compute time) go to timing.csv instead, so trajectory.csv is identical,
+// byte for byte, between runs.
 #pragma once
 
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "common/slot_record.hpp"
 #include "common/types.hpp"
 
 namespace ugv {
 
 struct TrajectoryRow {
-  Slot slot = 0;
-  double time_s = 0.0;  ///< slot * Ts
-  Pose truth;        ///< s_k
-  Pose reference;    ///< s_ref at k
-  Pose estimate;     ///< the controller's estimate used at k
-  Input applied;     ///< what the actuator applied at k (before disturbance)
-  std::optional<SensorReading> measurement;  ///< accepted by the controller at k
-  std::optional<Slot> sensor_age;    ///< AoI at the controller (S->C)
-  std::optional<Slot> control_age;   ///< AoI at the actuator (C->A)
-  bool s2c_dropped = false;  ///< fate of the sensor packet sent at k
-  int s2c_delay = 0;
-  bool c2a_dropped = false;  ///< fate of the control packet sent at k
-  int c2a_delay = 0;
-  int controller_status = 0;
-  std::string controller_status_name;
-  int controller_iterations = 0;
-  bool controller_fallback = false;
-  int controller_route = 0;  ///< as ControlDecision::route
-  bool buffer_exhausted = false;
+  SensorRecord sensor;
+  ControllerRecord controller;
+  LinkRecord s2c;  ///< the S->C link: fate of the sensor packet sent at k
+  LinkRecord c2a;  ///< the C->A link: fate of the control packet sent at k
+  ActuatorRecord actuator;
+
+  /// Calls f(column_prefix, record) for each record, in this order; a field
+  /// `name` of a record is the trajectory.csv column prefix + name, if that
+  /// is one of trajectoryColumns() (the first record to name it fills it).
+  template <typename Self, typename F>
+  static void records(Self& row, F&& f) {
+    f("", row.sensor);
+    f("", row.controller);
+    f("s2c_", row.s2c);
+    f("c2a_", row.c2a);
+    f("", row.actuator);
+  }
+
+  Slot slot() const { return sensor.slot; }
+  /// The reading the controller accepted at k (no obstacles: see
+  /// obstacles.csv), if any.
+  std::optional<SensorReading> measurement() const;
 };
 
+/// The columns of trajectory.csv, in file order.
+const std::vector<std::string>& trajectoryColumns();
 /// The CSV header line (no newline).
 std::string trajectoryCsvHeader();
-/// One CSV line (no newline). Doubles are written in shortest round-trip form.
+/// One CSV line (no newline); values as common/csv_value.hpp writes them.
 std::string toCsvLine(const TrajectoryRow& row);
 /// Parses a line written by toCsvLine; empty optional on a malformed line.
-/// Obstacles are not part of the row (see obstacles.csv).
+/// Fields that are not trajectory.csv columns keep their defaults.
 std::optional<TrajectoryRow> parseCsvLine(const std::string& line);
 
 }  // namespace ugv

@@ -36,13 +36,7 @@ RunMetrics runScenario(const std::string& name, std::uint64_t seed, std::vector<
   const ScenarioConfig config =
       loadScenario(std::string(UGV_SOURCE_DIR) + "/deploy/scenarios/" + name + ".yaml", overrides, seed);
   Simulation simulation(config);
-  std::vector<TrajectoryRow> rows;
-  std::vector<double> compute_ms;
-  while (!simulation.done()) {
-    rows.push_back(simulation.step());
-    compute_ms.push_back(simulation.lastComputeMs());
-  }
-  return computeMetrics(rows, compute_ms, config);
+  return computeMetrics(runToEnd(simulation), config);
 }
 
 class PaperFigures : public ::testing::TestWithParam<std::tuple<std::string, int>> {};

@@ -53,45 +53,48 @@ TEST(Simulation, FollowsTheLoopOrderOfAlgorithmOne) {
                  "noise.input_speed_std_mps=0", "noise.input_yaw_rate_std_radps=0"});
   Simulation simulation(config);
   const TrajectoryRow row = simulation.step();
-  ASSERT_TRUE(row.measurement.has_value());
-  EXPECT_EQ(row.measurement->generation_slot, 0);
-  EXPECT_DOUBLE_EQ(row.measurement->measurement.range, 5.0);
-  EXPECT_EQ(row.sensor_age, 0);
-  EXPECT_EQ(row.control_age, 0);
-  EXPECT_FALSE(row.buffer_exhausted);
+  ASSERT_TRUE(row.measurement().has_value());
+  EXPECT_EQ(row.measurement()->generation_slot, 0);
+  EXPECT_DOUBLE_EQ(row.measurement()->measurement.range, 5.0);
+  EXPECT_EQ(row.controller.sensor_age, 0);
+  EXPECT_EQ(row.actuator.control_age, 0);
+  EXPECT_FALSE(row.actuator.buffer_exhausted);
   // The vehicle then moves by exactly one Euler step of the applied input.
   const TrajectoryRow next = simulation.step();
-  EXPECT_NEAR(next.truth.x, 5.0 + 0.01 * row.applied.v * std::cos(0.5 * 3.14159265358979323846), 1e-15);
-  EXPECT_NEAR(next.truth.y, 0.01 * row.applied.v, 1e-15);
-  EXPECT_NEAR(next.truth.theta, 0.5 * 3.14159265358979323846 + 0.01 * row.applied.omega, 1e-15);
+  EXPECT_NEAR(next.sensor.truth.x, 5.0 + 0.01 * row.actuator.applied.v * std::cos(0.5 * 3.14159265358979323846), 1e-15);
+  EXPECT_NEAR(next.sensor.truth.y, 0.01 * row.actuator.applied.v, 1e-15);
+  EXPECT_NEAR(next.sensor.truth.theta, 0.5 * 3.14159265358979323846 + 0.01 * row.actuator.applied.omega, 1e-15);
 }
 
 TEST(TrajectoryCsv, LinesRoundTripExactly) {
   TrajectoryRow row;
-  row.slot = 17;
-  row.time_s = 0.17;
-  row.truth = {0.1 + 0.2, -1.0 / 3.0, 2.5e-17};
-  row.reference = {5.0, 0.0, 1.5707963267948966};
-  row.estimate = {4.999999999999, 1e-300, -3.141592653589793};
-  row.applied = {0.6283185307179586, 0.12566370614359174};
-  row.measurement = SensorReading{15, {5.000000001, -0.0002}, {}};
-  row.sensor_age = 2;
-  row.control_age = 0;
-  row.s2c_dropped = true;
-  row.c2a_delay = 1;
-  row.controller_status = 1;
-  row.controller_status_name = "accepted_at_cap";
-  row.controller_iterations = 23;
-  row.controller_route = 2;
-  row.buffer_exhausted = true;
+  row.sensor.slot = 17;
+  row.sensor.time_s = 0.17;
+  row.sensor.truth = {0.1 + 0.2, -1.0 / 3.0, 2.5e-17};
+  row.sensor.reference = {5.0, 0.0, 1.5707963267948966};
+  row.controller.estimate = {4.999999999999, 1e-300, -3.141592653589793};
+  row.actuator.applied = {0.6283185307179586, 0.12566370614359174};
+  row.controller.meas_slot = 15;
+  row.controller.meas_range = 5.000000001;
+  row.controller.meas_bearing = -0.0002;
+  row.controller.sensor_age = 2;
+  row.actuator.control_age = 0;
+  row.s2c.dropped = true;
+  row.c2a.delay = 1;
+  row.controller.status = 1;
+  row.controller.status_name = "accepted_at_cap";
+  row.controller.iterations = 23;
+  row.controller.route = 2;
+  row.actuator.buffer_exhausted = true;
   const auto parsed = parseCsvLine(toCsvLine(row));
   ASSERT_TRUE(parsed.has_value());
   EXPECT_EQ(toCsvLine(*parsed), toCsvLine(row));
-  EXPECT_EQ(parsed->truth.x, row.truth.x);  // bit for bit
-  EXPECT_EQ(parsed->estimate.y, row.estimate.y);
-  EXPECT_EQ(parsed->measurement->generation_slot, 15);
-  EXPECT_EQ(parsed->controller_route, 2);
-  EXPECT_TRUE(parsed->buffer_exhausted);
+  EXPECT_EQ(parsed->sensor.truth.x, row.sensor.truth.x);  // bit for bit
+  EXPECT_EQ(parsed->controller.estimate.y, row.controller.estimate.y);
+  EXPECT_EQ(parsed->measurement()->generation_slot, 15);
+  EXPECT_EQ(parsed->controller.slot, 17);  // every record gets the row's slot
+  EXPECT_EQ(parsed->controller.route, 2);
+  EXPECT_TRUE(parsed->actuator.buffer_exhausted);
   EXPECT_FALSE(parseCsvLine("1,2,3").has_value());
   EXPECT_FALSE(parseCsvLine(std::string(trajectoryCsvHeader())).has_value());
 }
@@ -100,23 +103,24 @@ TEST(Metrics, HandComputedFigures) {
   ScenarioConfig config = scenario("point_stabilization");  // one static obstacle at (0.5, 0.5), r 0.15
   std::vector<TrajectoryRow> rows(4);
   for (int k = 0; k < 4; ++k) {
-    rows[k].slot = k;
-    rows[k].reference = {1.5, 1.5, 0.0};
+    rows[k].sensor.slot = k;
+    rows[k].controller.compute_ms = k + 1.0;
+    rows[k].sensor.reference = {1.5, 1.5, 0.0};
   }
-  rows[0].truth = {1.5, 1.0, 0.1};  // 0.5 m off, heading +0.1 rad
-  rows[1].truth = {1.5, 1.5, -0.1};
-  rows[2].truth = {0.5, 0.5 + 0.4, 3.1};  // 0.4 from the obstacle centre: clearance 0.4-0.34-0.15 < 0
-  rows[3].truth = {1.5, 1.8, -3.1};       // heading error wraps: |wrap(-3.1)| = 3.1 rad
-  rows[3].s2c_dropped = true;
-  rows[1].s2c_delay = 3;
-  rows[2].s2c_delay = 1;
-  rows[3].controller_fallback = true;
-  rows[1].controller_route = 2;  // planned at 1, followed at 2
-  rows[2].controller_route = 1;
-  for (auto& r : rows) r.estimate = r.truth;
-  rows[0].estimate.x += 0.3;  // estimation error only in slot 0
+  rows[0].sensor.truth = {1.5, 1.0, 0.1};  // 0.5 m off, heading +0.1 rad
+  rows[1].sensor.truth = {1.5, 1.5, -0.1};
+  rows[2].sensor.truth = {0.5, 0.5 + 0.4, 3.1};  // 0.4 from the obstacle centre: clearance 0.4-0.34-0.15 < 0
+  rows[3].sensor.truth = {1.5, 1.8, -3.1};       // heading error wraps: |wrap(-3.1)| = 3.1 rad
+  rows[3].s2c.dropped = true;
+  rows[1].s2c.delay = 3;
+  rows[2].s2c.delay = 1;
+  rows[3].controller.fallback = true;
+  rows[1].controller.route = 2;  // planned at 1, followed at 2
+  rows[2].controller.route = 1;
+  for (auto& r : rows) r.controller.estimate = r.sensor.truth;
+  rows[0].controller.estimate.x += 0.3;  // estimation error only in slot 0
   config.ts_s = 1.0;          // last 2 s = the last 2 rows
-  const RunMetrics m = computeMetrics(rows, {1.0, 2.0, 3.0, 4.0}, config);
+  const RunMetrics m = computeMetrics(rows, config);
   const double d2 = std::hypot(1.0, 0.6);
   EXPECT_NEAR(m.mean_position_error_m, (0.5 + 0.0 + d2 + 0.3) / 4, 1e-12);
   EXPECT_NEAR(m.mean_heading_error_deg, (0.1 + 0.1 + 3.1 + 3.1) / 4 * 180 / 3.14159265358979323846, 1e-9);
