@@ -9,7 +9,7 @@ namespace ugv {
 ActuatorLogic::ActuatorLogic(const ActuatorOptions& options) : options_(options) {}
 
 ReceiveStatus ActuatorLogic::offer(ControlSequence sequence, Slot now) {
-  if (!isValidControlSequence(sequence)) {
+  if (!isValidControlSequence(sequence, options_.limits)) {
     ++invalid_sequences_;
     return ReceiveStatus::kInvalid;
   }

@@ -13,7 +13,8 @@
 // Either way the slot is counted in safeStopSlots().
 //
 // Packets are validated before the smart receiver sees them: an empty sequence
-// or one with a non-finite element is rejected with ReceiveStatus::kInvalid,
+// or one with a non-finite element or an input beyond the robot's limits is
+// rejected with ReceiveStatus::kInvalid,
 // counted, and never applied; it cannot displace a valid older sequence.
 //
 // Usage per slot k: offer() every packet delivered during slot k with now = k,
@@ -38,6 +39,8 @@ enum class BufferExhaustedPolicy {
 struct ActuatorOptions {
   /// What to apply when no buffered element covers the current slot.
   BufferExhaustedPolicy on_exhausted = BufferExhaustedPolicy::kSafeStop;
+  /// The robot's input bounds; a sequence with an input beyond them is invalid.
+  InputLimits limits;
 };
 
 /// What the actuator applied at one slot.
@@ -56,7 +59,7 @@ class ActuatorLogic {
   explicit ActuatorLogic(const ActuatorOptions& options = ActuatorOptions{});
 
   /// Offers a sequence delivered at slot `now`. Returns kInvalid for an empty
-  /// or non-finite sequence, otherwise the smart receiver's verdict (kAccepted,
+  /// or non-finite sequence or one beyond options.limits, otherwise the smart receiver's verdict (kAccepted,
   /// kDuplicate, kStale, or kFromFuture when generation_slot > now).
   ReceiveStatus offer(ControlSequence sequence, Slot now);
 

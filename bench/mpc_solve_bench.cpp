@@ -24,7 +24,8 @@ int main(int argc, char** argv) {
   }
   const ugv::RunMetrics m = ugv::computeMetrics(rows, compute_ms, config);
   std::printf("scenario %s, %ld slots, horizon %d slots in %zu intervals\n", config.name.c_str(), m.slots,
-              config.controller.mpc.horizon_slots, config.controller.mpc.interval_slots.size());
+              config.controller.mpc.problem.horizon_slots,
+              config.controller.mpc.problem.interval_slots.size());
   std::printf("solve ms: median %.3f  mean %.3f  p95 %.3f  p99 %.3f  max %.3f\n", m.solve_ms.median,
               m.solve_ms.mean, m.solve_ms.p95, m.solve_ms.p99, m.solve_ms.max);
   std::printf("evaluations: median %.0f  p99 %.0f  max %.0f;  fallbacks %ld\n", m.iterations.median,

@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
   for (double t = 0.0; t < config.duration_s; t += 0.1, ++instants) {
     std::vector<ugv::Obstacle> now;
     for (const ugv::Obstacle& o : config.obstacles) now.push_back(ugv::predictObstacle(o, t));
-    ugv::RoutePlanner planner(mpc.route, reference, mpc.safety_radius);  // fresh: plans if needed
+    ugv::RoutePlanner planner(mpc.guidance.route, reference, mpc.problem.safety_radius,
+                              mpc.limits);  // fresh: plans if needed
     const auto start = std::chrono::steady_clock::now();
     planner.update(0, t, reference.poseAt(t), now);
     const auto stop = std::chrono::steady_clock::now();

@@ -4,8 +4,12 @@
 // no ownership, no invariants beyond those documented per field.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
+
+#include "common/angles.hpp"
 
 namespace ugv {
 
@@ -23,6 +27,23 @@ struct Pose {
 struct Input {
   double v = 0.0;
   double omega = 0.0;
+};
+
+/// The robot's input bounds, |v| <= max_speed and |omega| <= max_yaw_rate:
+/// the one source for every component that plans, clamps or checks inputs
+/// (MPC problem, warm starts, solver bounds, PID, LQR, route planner, the
+/// actuator's check). The scenario loader fills it once from
+/// robot.max_speed_mps and robot.max_yaw_rate_dps. Paper: 1 m/s, 140 deg/s.
+struct InputLimits {
+  double max_speed = 1.0;                  ///< V_max, m/s, > 0
+  double max_yaw_rate = degToRad(140.0);   ///< Omega_max, rad/s, > 0
+
+  /// u with each component clamped into its bound.
+  Input clamp(const Input& u) const {
+    return Input{std::clamp(u.v, -max_speed, max_speed), std::clamp(u.omega, -max_yaw_rate, max_yaw_rate)};
+  }
+  /// Both components within their bounds (a NaN is not).
+  bool admits(const Input& u) const { return std::abs(u.v) <= max_speed && std::abs(u.omega) <= max_yaw_rate; }
 };
 
 /// Range/bearing measurement of the beacon at the origin.

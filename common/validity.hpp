@@ -4,6 +4,7 @@
 // distributed processes' packet checks. Header-only, common/ only.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/types.hpp"
@@ -20,6 +21,13 @@ inline bool isValidControlSequence(const ControlSequence& sequence) {
     if (!isFiniteInput(u)) return false;
   }
   return true;
+}
+
+/// Valid as above, and every input within the robot's `limits`: a plant
+/// must never be handed a command it cannot execute.
+inline bool isValidControlSequence(const ControlSequence& sequence, const InputLimits& limits) {
+  return isValidControlSequence(sequence) &&
+         std::all_of(sequence.inputs.begin(), sequence.inputs.end(), [&](const Input& u) { return limits.admits(u); });
 }
 
 /// A reading is valid when every value is finite and every obstacle has

@@ -21,7 +21,7 @@ namespace ugv {
 /// (where the plant publishes its sensor packet; it steps at the end, 1).
 /// The channel and the controller wait this long for the slot's packet:
 inline constexpr double kSensorWait = 0.3;
-/// The MPC's wall-clock budget (MpcOptions::max_solve_time_ms), unless set.
+/// The MPC's wall-clock budget (SlsqpOptions::max_time_ms), unless set.
 inline constexpr double kSolveBudget = 0.6;
 /// The actuator applies its freshest sequence here; later ones count for k+1.
 inline constexpr double kActuationPoint = 0.8;

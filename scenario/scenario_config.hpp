@@ -39,6 +39,9 @@ struct RobotConfig {
   double radius_m = 0.34;
   /// Radius the MPC keeps from obstacle edges. Paper: 0.54.
   double safety_radius_m = 0.54;
+  /// robot.max_speed_mps, robot.max_yaw_rate_dps: copied into every
+  /// component that plans, clamps or checks inputs.
+  InputLimits limits;
 };
 
 /// Every algorithm's options are read (and validated) whichever is selected,

@@ -97,7 +97,7 @@ std::array<double, N> readWeights(const YamlSection& s, const std::string& key,
   return out;
 }
 
-void readRoute(const YamlSection& s, RoutePlannerOptions& route) {
+void readRoute(const YamlSection& s, RoutePlannerOptions& route, const InputLimits& limits) {
   route.enabled = s.boolean("enabled", route.enabled);
   route.look_ahead_s = s.number("look_ahead_s", route.look_ahead_s, Range::between(0.1, 60.0));
   route.step_s = s.number("step_s", route.step_s, Range::between(0.01, 10.0));
@@ -109,7 +109,7 @@ void readRoute(const YamlSection& s, RoutePlannerOptions& route) {
   route.deviation_m = s.number("deviation_m", route.deviation_m, Range::positive());
   // Below one cell per step the route's point robot cannot move; beyond
   // seven, every cell weighs more than 150 moves per step.
-  const double reach = route.reachCells();
+  const double reach = route.reachCells(limits.max_speed);
   if (reach < 1.0 || reach > 7.0) {
     throw s.error("step_s", "expected max_speed_mps * step_s / grid_m between 1 and 7 cells, got " +
                                 std::to_string(reach));
@@ -119,7 +119,7 @@ void readRoute(const YamlSection& s, RoutePlannerOptions& route) {
   if (route.steps() > 100) {
     throw s.error("look_ahead_s", "expected at most 100 steps of step_s, got " + std::to_string(route.steps()));
   }
-  const long side = route.gridSide();
+  const long side = route.gridSide(limits.max_speed);
   if (side > 801) {
     throw s.error("grid_m", "expected a route grid of at most 801 cells a side (2 max_speed_mps look_ahead_s / "
                             "grid_m), got " + std::to_string(side));
@@ -128,47 +128,50 @@ void readRoute(const YamlSection& s, RoutePlannerOptions& route) {
 }
 
 void readMpc(const YamlSection& s, MpcOptions& mpc) {
-  mpc.horizon_slots = static_cast<int>(s.integer("horizon_slots", mpc.horizon_slots, 1, 2000));
+  MpcProblemOptions& problem = mpc.problem;
+  problem.horizon_slots = static_cast<int>(s.integer("horizon_slots", problem.horizon_slots, 1, 2000));
   // One integer: uniform intervals of that many slots; a list: the intervals.
   const auto grid = s.integerOrList("interval_slots", 1, 2000);
   if (grid && grid->size() == 1) {
-    if (mpc.horizon_slots % (*grid)[0] != 0) {
+    if (problem.horizon_slots % (*grid)[0] != 0) {
       throw s.error("interval_slots", "expected a divisor of horizon_slots (" +
-                                          std::to_string(mpc.horizon_slots) + "), got " +
+                                          std::to_string(problem.horizon_slots) + "), got " +
                                           std::to_string((*grid)[0]));
     }
-    mpc.interval_slots.assign(mpc.horizon_slots / (*grid)[0], static_cast<int>((*grid)[0]));
+    problem.interval_slots.assign(problem.horizon_slots / (*grid)[0], static_cast<int>((*grid)[0]));
   } else if (grid) {
     std::int64_t sum = 0;
     for (std::int64_t m : *grid) sum += m;
-    if (sum != mpc.horizon_slots) {
+    if (sum != problem.horizon_slots) {
       throw s.error("interval_slots", "expected intervals summing to horizon_slots (" +
-                                          std::to_string(mpc.horizon_slots) + "), got a sum of " +
+                                          std::to_string(problem.horizon_slots) + "), got a sum of " +
                                           std::to_string(sum));
     }
-    mpc.interval_slots.assign(grid->begin(), grid->end());
+    problem.interval_slots.assign(grid->begin(), grid->end());
   } else {
-    mpc.interval_slots = defaultShootingGrid(mpc.horizon_slots);
+    problem.interval_slots = defaultShootingGrid(problem.horizon_slots);
   }
-  mpc.weights.state = readWeights(s, "state_weights", mpc.weights.state);
-  mpc.weights.input = readWeights(s, "input_weights", mpc.weights.input);
-  mpc.weights.input_rate = readWeights(s, "input_rate_weights", mpc.weights.input_rate);
-  mpc.weights.terminal = readWeights(s, "terminal_weights", mpc.weights.terminal);
-  mpc.max_evaluations = static_cast<int>(s.integer("max_evaluations", mpc.max_evaluations, 1, 100000));
-  mpc.relative_tolerance = s.number("relative_tolerance", mpc.relative_tolerance, Range::between(1e-12, 0.1));
-  mpc.max_solve_time_ms = s.number("max_solve_time_ms", mpc.max_solve_time_ms, Range::nonNegative());
-  mpc.acceptance_tolerance = s.number("acceptance_tolerance", mpc.acceptance_tolerance, Range::positive());
-  mpc.obstacle_prune_margin = s.number("obstacle_prune_margin_m", mpc.obstacle_prune_margin,
-                                       Range::nonNegative());
-  mpc.motion_primitives = s.boolean("motion_primitives", mpc.motion_primitives);
-  mpc.heading_relief_distance_m =
-      s.number("heading_relief_distance_m", mpc.heading_relief_distance_m, Range::nonNegative());
-  mpc.detour.enabled = s.boolean("detour_guidance", mpc.detour.enabled);
-  mpc.detour.margin_m = s.number("detour_margin_m", mpc.detour.margin_m, Range::nonNegative());
-  mpc.detour.lead_angle_rad =
-      degToRad(s.number("detour_lead_angle_deg", radToDeg(mpc.detour.lead_angle_rad), Range::between(1.0, 90.0)));
-  mpc.route.speed_mps = mpc.max_speed;
-  readRoute(s.section("route"), mpc.route);
+  MpcWeights& weights = problem.weights;
+  weights.state = readWeights(s, "state_weights", weights.state);
+  weights.input = readWeights(s, "input_weights", weights.input);
+  weights.input_rate = readWeights(s, "input_rate_weights", weights.input_rate);
+  weights.terminal = readWeights(s, "terminal_weights", weights.terminal);
+  problem.obstacle_prune_margin_m =
+      s.number("obstacle_prune_margin_m", problem.obstacle_prune_margin_m, Range::nonNegative());
+  problem.heading_relief_distance_m =
+      s.number("heading_relief_distance_m", problem.heading_relief_distance_m, Range::nonNegative());
+  SlsqpOptions& solver = mpc.solver;
+  solver.max_evaluations = static_cast<int>(s.integer("max_evaluations", solver.max_evaluations, 1, 100000));
+  solver.relative_tolerance = s.number("relative_tolerance", solver.relative_tolerance, Range::between(1e-12, 0.1));
+  solver.max_time_ms = s.number("max_solve_time_ms", solver.max_time_ms, Range::nonNegative());
+  solver.acceptance_tolerance = s.number("acceptance_tolerance", solver.acceptance_tolerance, Range::positive());
+  mpc.warm_start.motion_primitives = s.boolean("motion_primitives", mpc.warm_start.motion_primitives);
+  DetourGuideOptions& detour = mpc.guidance.detour;
+  detour.enabled = s.boolean("detour_guidance", detour.enabled);
+  detour.margin_m = s.number("detour_margin_m", detour.margin_m, Range::nonNegative());
+  detour.lead_angle_rad =
+      degToRad(s.number("detour_lead_angle_deg", radToDeg(detour.lead_angle_rad), Range::between(1.0, 90.0)));
+  readRoute(s.section("route"), mpc.guidance.route, mpc.limits);
   s.finish();
 }
 
@@ -247,9 +250,9 @@ ScenarioConfig readScenario(const std::string& file, const std::vector<std::stri
   const YamlSection robot = top.section("robot");
   c.robot.radius_m = robot.number("radius_m", c.robot.radius_m, Range::positive());
   c.robot.safety_radius_m = robot.number("safety_radius_m", c.robot.safety_radius_m, Range::positive());
-  MpcOptions& mpc = c.controller.mpc;
-  mpc.max_speed = robot.number("max_speed_mps", mpc.max_speed, Range::positive());
-  mpc.max_yaw_rate = degToRad(robot.number("max_yaw_rate_dps", radToDeg(mpc.max_yaw_rate), Range::positive()));
+  InputLimits& limits = c.robot.limits;
+  limits.max_speed = robot.number("max_speed_mps", limits.max_speed, Range::positive());
+  limits.max_yaw_rate = degToRad(robot.number("max_yaw_rate_dps", radToDeg(limits.max_yaw_rate), Range::positive()));
   robot.finish();
   if (c.robot.safety_radius_m < c.robot.radius_m) {
     throw robot.error("safety_radius_m", "expected >= robot.radius_m (" + std::to_string(c.robot.radius_m) + ")");
@@ -286,22 +289,22 @@ ScenarioConfig readScenario(const std::string& file, const std::vector<std::stri
   est.ekf.range_std = std::max(c.sensor.range_noise_std, 1e-6);
   est.ekf.bearing_std = std::max(c.sensor.bearing_noise_std, 1e-6);
   readEkf(controller.section("ekf"), est.ekf);
-  mpc.ts_s = c.ts_s;
-  mpc.safety_radius = c.robot.safety_radius_m;
+  MpcOptions& mpc = c.controller.mpc;
+  mpc.limits = c.robot.limits;
+  mpc.problem.ts_s = c.ts_s;
+  mpc.problem.safety_radius = c.robot.safety_radius_m;
   readMpc(controller.section("mpc"), mpc);
   // The baselines share the robot's limits and the MPC's horizon, so every
   // method sends sequences of the same length within the same bounds.
   PidOptions& pid = c.controller.pid;
   pid.ts_s = c.ts_s;
-  pid.sequence_length = mpc.horizon_slots;
-  pid.max_speed = mpc.max_speed;
-  pid.max_yaw_rate = mpc.max_yaw_rate;
+  pid.sequence_length = mpc.problem.horizon_slots;
+  pid.limits = c.robot.limits;
   readPid(controller.section("pid"), pid);
   LqrOptions& lqr = c.controller.lqr;
   lqr.ts_s = c.ts_s;
-  lqr.horizon_slots = mpc.horizon_slots;
-  lqr.max_speed = mpc.max_speed;
-  lqr.max_yaw_rate = mpc.max_yaw_rate;
+  lqr.horizon_slots = mpc.problem.horizon_slots;
+  lqr.limits = c.robot.limits;
   readLqr(controller.section("lqr"), lqr);
   controller.finish();
 
@@ -310,8 +313,9 @@ ScenarioConfig readScenario(const std::string& file, const std::vector<std::stri
   // safety radius and the body, or a plan could clip an obstacle between nodes.
   double fastest_obstacle = 0.0;
   for (const Obstacle& o : c.obstacles) fastest_obstacle = std::max(fastest_obstacle, o.speed);
-  const int longest_interval = *std::max_element(mpc.interval_slots.begin(), mpc.interval_slots.end());
-  const double between_nodes = 0.5 * longest_interval * c.ts_s * (mpc.max_speed + fastest_obstacle);
+  const std::vector<int>& grid = mpc.problem.interval_slots;
+  const int longest_interval = *std::max_element(grid.begin(), grid.end());
+  const double between_nodes = 0.5 * longest_interval * c.ts_s * (c.robot.limits.max_speed + fastest_obstacle);
   if (between_nodes >= c.robot.safety_radius_m - c.robot.radius_m) {
     throw ConfigError(file, "controller.mpc.interval_slots",
                       "expected interval_slots * ts * (max speed + fastest obstacle) / 2 < "
@@ -324,6 +328,7 @@ ScenarioConfig readScenario(const std::string& file, const std::vector<std::stri
                                     "safe_stop"
                                 ? BufferExhaustedPolicy::kSafeStop
                                 : BufferExhaustedPolicy::kHoldLast;
+  c.actuator.limits = c.robot.limits;
   actuator.finish();
 
   const YamlSection run = top.section("run");

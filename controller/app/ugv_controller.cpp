@@ -58,8 +58,8 @@ std::vector<ugv_msgs::SensorFrame> framesAt(Node& node, FrameInbox& frames, Slot
 /// and starts at the slot this process joins the run.
 std::unique_ptr<Controller> controllerFor(const Node& node) {
   ScenarioConfig c = node.config();
-  if (node.realtime() && c.controller.mpc.max_solve_time_ms == 0.0) {
-    c.controller.mpc.max_solve_time_ms = kSolveBudget * c.ts_s * 1e3;
+  if (node.realtime() && c.controller.mpc.solver.max_time_ms == 0.0) {
+    c.controller.mpc.solver.max_time_ms = kSolveBudget * c.ts_s * 1e3;
   }
   if (node.firstSlot() > 0 && c.controller.algorithm != ControllerAlgorithm::kMpc) {
     throw std::runtime_error(std::string("joining a run under way needs controller.algorithm mpc, not ") +

@@ -1,6 +1,5 @@
 #include "controller/baselines/lqr_controller.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -21,7 +20,7 @@ namespace {
 
 const LqrOptions& checked(const LqrOptions& o) {
   const auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
-  bool ok = o.horizon_slots >= 1 && o.max_speed > 0.0 && o.max_yaw_rate > 0.0;
+  bool ok = o.horizon_slots >= 1 && o.limits.max_speed > 0.0 && o.limits.max_yaw_rate > 0.0;
   for (double w : o.state_weights) ok = ok && non_negative(w);
   for (double w : o.terminal_weights) ok = ok && non_negative(w);
   for (double w : o.input_weights) ok = ok && std::isfinite(w) && w > 0.0;
@@ -90,8 +89,7 @@ ControlDecision LqrController::step(Slot k, const SensorReading* fresh) {
     const Pose& r = reference_poses[i];
     const Eigen::Vector3d e(s.x - r.x, s.y - r.y, wrapAngle(s.theta - r.theta));
     const Eigen::Vector2d du = -gains_[i] * e;
-    const Input u{std::clamp(reference_inputs[i].v + du(0), -options_.max_speed, options_.max_speed),
-                  std::clamp(reference_inputs[i].omega + du(1), -options_.max_yaw_rate, options_.max_yaw_rate)};
+    const Input u = options_.limits.clamp(Input{reference_inputs[i].v + du(0), reference_inputs[i].omega + du(1)});
     decision.sequence.inputs.push_back(u);
     s = stepUnicycle(s, u, ts);
     decision.predicted_path.push_back(s);

@@ -40,6 +40,7 @@
 #include <Eigen/Core>
 
 #include "common/reference.hpp"
+#include "common/types.hpp"
 #include "controller/controller.hpp"
 #include "controller/baselines/lqr_gains.hpp"
 #include "controller/estimation/raw_localizer.hpp"
@@ -61,9 +62,8 @@ struct LqrOptions {
   std::array<double, 2> input_weights{2.0, 1.0};
   /// diag(Q_N) on the error at the end of the horizon; >= 0.
   std::array<double, 3> terminal_weights{50.0, 50.0, 5.0};
-  /// |v| and |omega| limits: the robot's V_max (m/s) and W_max (rad/s).
-  double max_speed = 1.0;
-  double max_yaw_rate = 2.443460952792061;
+  /// The robot's |v| and |omega| bounds; every command is clamped into them.
+  InputLimits limits;
   /// Commands kept for rolling delayed readings forward (RawLocalizerOptions).
   int history_slots = 256;
 };

@@ -18,7 +18,7 @@ RawLocalizerOptions localizerOptions(const Pose& initial_pose, double ts_s) {
 
 MpcBasicController::MpcBasicController(const Pose& initial_pose, const MpcOptions& mpc,
                                        const ReferenceTrajectory& reference)
-    : localizer_(localizerOptions(initial_pose, mpc.ts_s)), planner_(mpc, reference) {}
+    : localizer_(localizerOptions(initial_pose, mpc.problem.ts_s)), planner_(mpc, reference) {}
 
 ControlDecision MpcBasicController::step(Slot k, const SensorReading* fresh) {
   if (fresh) {

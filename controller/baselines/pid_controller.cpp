@@ -42,8 +42,8 @@ PidController::PidController(const PidOptions& options, const Pose& initial_pose
     : options_(checked(options)),
       reference_(reference),
       localizer_(localizerOptions(options, initial_pose)),
-      distance_(axisOptions(options.distance, options.max_speed, options, false)),
-      heading_(axisOptions(options.heading, options.max_yaw_rate, options, true)) {}
+      distance_(axisOptions(options.distance, options.limits.max_speed, options, false)),
+      heading_(axisOptions(options.heading, options.limits.max_yaw_rate, options, true)) {}
 
 ControlDecision PidController::step(Slot k, const SensorReading* fresh) {
   ControlDecision decision;

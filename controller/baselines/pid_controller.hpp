@@ -27,6 +27,7 @@
 #pragma once
 
 #include "common/reference.hpp"
+#include "common/types.hpp"
 #include "controller/controller.hpp"
 #include "controller/baselines/pid_axis.hpp"
 #include "controller/estimation/raw_localizer.hpp"
@@ -51,9 +52,8 @@ struct PidOptions {
   /// Derivative low-pass time constant of both loops, seconds; >= 0. Only
   /// matters with a kd > 0.
   double derivative_filter_s = 0.05;
-  /// |v| and |omega| limits: the robot's V_max (m/s) and W_max (rad/s).
-  double max_speed = 1.0;
-  double max_yaw_rate = 2.443460952792061;
+  /// The robot's |v| and |omega| bounds; every command is clamped into them.
+  InputLimits limits;
 };
 
 enum class PidStatus {

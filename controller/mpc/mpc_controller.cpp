@@ -15,7 +15,7 @@ ControlDecision MpcController::step(Slot k, const SensorReading* fresh) {
     observed_obstacles_ = fresh->obstacles;
     obstacles_observed_at_ = fresh->generation_slot;
   }
-  const double age_s = static_cast<double>(k - obstacles_observed_at_) * planner_.options().ts_s;
+  const double age_s = static_cast<double>(k - obstacles_observed_at_) * planner_.options().problem.ts_s;
   std::vector<Obstacle> obstacles_now;
   obstacles_now.reserve(observed_obstacles_.size());
   for (const Obstacle& o : observed_obstacles_) obstacles_now.push_back(predictObstacle(o, age_s));

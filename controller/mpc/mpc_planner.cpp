@@ -32,12 +32,12 @@ namespace {
 // With the axis already pointing away (psi = 0) that is V t; side-on
 // (psi = pi/2) it is only about V W t^2 / 2 at first, since a unicycle cannot
 // back away before it has turned.
-double reachableRetreat(const Pose& s, const Obstacle& o, double t, const MpcOptions& options) {
+double reachableRetreat(const Pose& s, const Obstacle& o, double t, const InputLimits& limits) {
   const double away = std::atan2(s.y - o.y, s.x - o.x);
   const double off_axis = std::abs(wrapAngle(away - s.theta));  // forward axis, [0, pi]
   const double psi = std::min(off_axis, kPi - off_axis);         // or the backward one
-  const double v = options.max_speed;
-  const double w = options.max_yaw_rate;
+  const double v = limits.max_speed;
+  const double w = limits.max_yaw_rate;
   const double aligned_s = psi / w;
   if (t <= aligned_s) return v / w * (std::sin(psi) - std::sin(psi - w * t));
   return v / w * std::sin(psi) + v * (t - aligned_s);
@@ -63,10 +63,10 @@ std::vector<int> defaultShootingGrid(int horizon_slots) {
 MpcPlanner::MpcPlanner(const MpcOptions& options, const ReferenceTrajectory& reference)
     : options_(options),
       reference_(reference),
-      grid_(options.interval_slots.empty() ? defaultShootingGrid(options.horizon_slots)
-                                           : options.interval_slots),
-      route_(options.route, reference, options.safety_radius),
-      guide_(options.detour) {
+      grid_(options.problem.interval_slots.empty() ? defaultShootingGrid(options.problem.horizon_slots)
+                                                   : options.problem.interval_slots),
+      route_(options.guidance.route, reference, options.problem.safety_radius, options.limits),
+      guide_(options.guidance.detour) {
   node_offsets_.push_back(0);
   for (int m : grid_) node_offsets_.push_back(node_offsets_.back() + m);
 }
@@ -74,13 +74,15 @@ MpcPlanner::MpcPlanner(const MpcOptions& options, const ReferenceTrajectory& ref
 MpcProblemData MpcPlanner::buildProblem(Slot k, const Pose& estimate,
                                         const std::vector<Obstacle>& obstacles_now) {
   const int intervals = static_cast<int>(grid_.size());
-  const double ts = options_.ts_s;
+  const MpcProblemOptions& problem = options_.problem;
+  const double ts = problem.ts_s;
 
   MpcProblemData data;
   data.ts_s = ts;
   data.interval_slots = grid_;
   data.initial = Pose{estimate.x, estimate.y, wrapAngle(estimate.theta)};
-  data.weights = options_.weights;
+  data.weights = problem.weights;
+  data.limits = options_.limits;
   data.previous_input = last_slot_inputs_.empty() ? Input{} : last_slot_inputs_.front();
 
   // Unwrap the reference headings into a continuous sequence that starts
@@ -111,7 +113,7 @@ MpcProblemData MpcPlanner::buildProblem(Slot k, const Pose& estimate,
     std::vector<GuideDisc> discs;
     for (const Obstacle& o : obstacles_now) {
       const Obstacle predicted = predictObstacle(o, node_offsets_[i] * ts);
-      discs.push_back(GuideDisc{o.id, predicted.x, predicted.y, options_.safety_radius + o.radius});
+      discs.push_back(GuideDisc{o.id, predicted.x, predicted.y, problem.safety_radius + o.radius});
     }
     Pose& r = data.reference_states[i];
     const Pose aim = guide_.guide(data.initial, r, discs);
@@ -121,20 +123,20 @@ MpcProblemData MpcPlanner::buildProblem(Slot k, const Pose& estimate,
   guide_.endSlot();
 
   for (const Obstacle& o : obstacles_now) {
-    const double min_distance = options_.safety_radius + o.radius;
+    const double min_distance = problem.safety_radius + o.radius;
     const double distance_now = std::hypot(o.x - estimate.x, o.y - estimate.y);
     for (int i = 1; i <= intervals; ++i) {
       const double t = node_offsets_[i] * ts;
       const Obstacle predicted = predictObstacle(o, t);
       const double gap = std::hypot(predicted.x - estimate.x, predicted.y - estimate.y) - min_distance;
-      if (gap > options_.max_speed * t + options_.obstacle_prune_margin) continue;
+      if (gap > options_.limits.max_speed * t + problem.obstacle_prune_margin_m) continue;
       // Already inside the margin (noise, a delayed obstacle report): ask
       // only for a quarter of the retreat the robot can make, which stays
       // feasible, instead of an instant jump out, which would make every
       // solve fail.
       const double required =
           distance_now < min_distance
-              ? std::min(min_distance, distance_now + 0.25 * reachableRetreat(estimate, o, t, options_))
+              ? std::min(min_distance, distance_now + 0.25 * reachableRetreat(estimate, o, t, options_.limits))
               : min_distance;
       data.obstacles.push_back(NodeObstacleConstraint{i, predicted.x, predicted.y, required});
     }
@@ -153,7 +155,7 @@ std::vector<Input> MpcPlanner::shiftedIntervalInputs() const {
 }
 
 std::vector<Input> MpcPlanner::shiftedSlotInputs() const {
-  if (last_slot_inputs_.empty()) return std::vector<Input>(options_.horizon_slots, Input{});
+  if (last_slot_inputs_.empty()) return std::vector<Input>(options_.problem.horizon_slots, Input{});
   std::vector<Input> inputs(last_slot_inputs_.begin() + 1, last_slot_inputs_.end());
   inputs.push_back(Input{});  // the plan runs out: end it stopped
   return inputs;
@@ -182,28 +184,19 @@ MpcPlan MpcPlanner::plan(Slot k, const Pose& estimate, const std::vector<Obstacl
   const long replans_before = route_.replans();
   MpcProblemData data = buildProblem(k, estimate, obstacles_now);
   const int route = !route_.active() ? 0 : route_.replans() > replans_before ? 2 : 1;
-  WarmStartOptions warm;
-  warm.motion_primitives = options_.motion_primitives;
-  warm.max_speed = options_.max_speed;
-  warm.max_yaw_rate = options_.max_yaw_rate;
-  const WarmStart warm_start = bestWarmStart(MpcProblem(data), shiftedIntervalInputs(), warm);
+  const WarmStart warm_start = bestWarmStart(MpcProblem(data), shiftedIntervalInputs(), options_.warm_start);
   std::vector<double> z0 = warm_start.z;
-  relieveHeadingWeights(data, z0, options_.heading_relief_distance_m);
+  relieveHeadingWeights(data, z0, options_.problem.heading_relief_distance_m);
   const MpcProblem problem(std::move(data));
-  SlsqpOptions slsqp;
-  slsqp.max_evaluations = options_.max_evaluations;
-  slsqp.max_time_ms = options_.max_solve_time_ms;
-  slsqp.relative_tolerance = options_.relative_tolerance;
-  slsqp.max_speed = options_.max_speed;
-  slsqp.max_yaw_rate = options_.max_yaw_rate;
+  const SlsqpOptions& slsqp = options_.solver;
 
   SlsqpResult solved = solveSlsqp(problem, std::move(z0), slsqp);
   // SLSQP's cost-change test can stop a few millimetres short of feasibility;
   // a second pass from there with a tight tolerance and the remaining
   // evaluation budget usually closes the gap, and is cheaper than a fallback.
-  const int remaining = options_.max_evaluations - solved.evaluations;
+  const int remaining = slsqp.max_evaluations - solved.evaluations;
   if (solved.status == SlsqpStatus::kConverged && remaining > 0 &&
-      problem.maxViolation(solved.z.data()) > options_.acceptance_tolerance) {
+      problem.maxViolation(solved.z.data()) > slsqp.acceptance_tolerance) {
     SlsqpOptions tight = slsqp;
     tight.relative_tolerance = 1e-10;
     tight.max_evaluations = remaining;
@@ -227,7 +220,7 @@ MpcPlan MpcPlanner::plan(Slot k, const Pose& estimate, const std::vector<Obstacl
     }
     return slots;
   };
-  if (result.max_violation <= options_.acceptance_tolerance) {
+  if (result.max_violation <= slsqp.acceptance_tolerance) {
     result.status = solved.status == SlsqpStatus::kConverged ? MpcStatus::kOptimal
                                                              : MpcStatus::kAcceptedAtCap;
     result.cost = solved.cost;
@@ -253,7 +246,7 @@ MpcPlan MpcPlanner::plan(Slot k, const Pose& estimate, const std::vector<Obstacl
   result.node_states.push_back(s);
   size_t next_node = 1;
   for (size_t j = 0; j < result.slot_inputs.size(); ++j) {
-    s = stepUnicycle(s, result.slot_inputs[j], options_.ts_s);
+    s = stepUnicycle(s, result.slot_inputs[j], options_.problem.ts_s);
     if (next_node < node_offsets_.size() && static_cast<int>(j) + 1 == node_offsets_[next_node]) {
       result.node_states.push_back(s);
       ++next_node;

@@ -33,51 +33,10 @@
 #include "common/reference.hpp"
 #include "common/types.hpp"
 #include "controller/mpc/guidance/detour_guide.hpp"
-#include "controller/mpc/mpc_problem.hpp"
 #include "controller/mpc/guidance/route_planner.hpp"
-#include "controller/mpc/slsqp_solver.hpp"
-#include "controller/mpc/warm_start.hpp"
+#include "controller/mpc/mpc_options.hpp"
 
 namespace ugv {
-
-struct MpcOptions {
-  double ts_s = 0.01;
-  /// N: look-ahead in slots. Paper: 100 (1 s).
-  int horizon_slots = 100;
-  /// M_i: slots per shooting interval (input held), summing to horizon_slots.
-  /// Empty: defaultShootingGrid(horizon_slots).
-  std::vector<int> interval_slots;
-  MpcWeights weights;
-  /// V_max (m/s) and Omega_max (rad/s). Paper: 1 m/s, 140 deg/s.
-  double max_speed = 1.0;
-  double max_yaw_rate = 2.443460952792061;
-  /// Distance kept from an obstacle's edge, robot radius included. Paper: 0.54 m.
-  double safety_radius = 0.54;
-  /// Deterministic cap on SLSQP objective evaluations per solve.
-  int max_evaluations = 100;
-  /// SLSQP stops when the cost changes by less than this fraction (ftol_rel).
-  double relative_tolerance = 1e-4;
-  /// Wall-clock cap per solve in ms, 0 = none. Real-time mode only.
-  double max_solve_time_ms = 0.0;
-  /// A solution is accepted when every constraint holds within this (m, rad).
-  double acceptance_tolerance = 1e-3;
-  /// Extra distance before an unreachable obstacle constraint is dropped (m).
-  double obstacle_prune_margin = 0.25;
-  /// Try motion primitives as warm starts (see warm_start.hpp).
-  bool motion_primitives = true;
-  /// Position error (m) at which a node's heading weight is halved: the
-  /// weight is divided by 1 + (e / this)^2, e taken from the warm start.
-  /// Far from its reference the robot should close the distance first; a
-  /// full heading weight there makes it align early and park beside the
-  /// goal (a unicycle cannot move sideways). Applies only where the
-  /// reference is at rest (zero feed-forward); 0 keeps the weights fixed.
-  double heading_relief_distance_m = 0.005;
-  /// Waypoints around obstacles that block the way to the reference (see detour_guide.hpp).
-  DetourGuideOptions detour;
-  /// A longer, coarser look-ahead that picks the way past obstacles,
-  /// moving ones included (see route_planner.hpp).
-  RoutePlannerOptions route;
-};
 
 enum class MpcStatus {
   kOptimal,          ///< SLSQP converged to a feasible point
@@ -102,10 +61,6 @@ struct MpcPlan {
   double max_violation = 0.0;
   int route = 0;                   ///< as ControlDecision::route
 };
-
-/// The default intervals for a horizon: 5, 5, 10, then 20s, the last one
-/// shortened to end exactly at horizon_slots.
-std::vector<int> defaultShootingGrid(int horizon_slots);
 
 class MpcPlanner {
  public:

@@ -8,7 +8,7 @@
 //   cost  = sum_i M_i [ |s_i - r_i|^2_Q + |u_i - ur_i|^2_R + |u_i - u_{i-1}|^2_Rd ] + |s_K - r_K|^2_QN
 //   s.t.  s_{i+1} = F(s_i, u_i)                       (3K equalities)
 //         d_ij^2 - |p_i - o_j(t_i)|^2 <= 0            (one per kept node/obstacle pair)
-//         |v| <= V_max, |omega| <= W_max              (bounds)
+//         |v| <= V_max, |omega| <= W_max              (bounds: data.limits)
 // where F is `integrateInterval` and u_{-1} is the input applied last slot.
 // The heading weights may be scaled per node (heading_weight_scale).
 // Reference headings must be given unwrapped (continuous, near s_0's heading),
@@ -50,6 +50,7 @@ struct MpcProblemData {
   Input previous_input;                 ///< u_{-1}
   std::vector<NodeObstacleConstraint> obstacles;
   MpcWeights weights;
+  InputLimits limits;                   ///< the bounds on every interval's input
   /// Per node (K+1), multiplies the heading weight; empty means all 1.
   std::vector<double> heading_weight_scale;
 

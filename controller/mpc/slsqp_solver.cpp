@@ -47,11 +47,12 @@ SlsqpResult solveSlsqp(const MpcProblem& problem, std::vector<double> z0,
   const int n = problem.numVariables();
   const int intervals = problem.data().intervals();
   std::vector<double> lower(n, -HUGE_VAL), upper(n, HUGE_VAL);
+  const InputLimits& limits = problem.data().limits;
   for (int i = 0; i < intervals; ++i) {
-    lower[MpcProblem::inputOffset(i)] = -options.max_speed;
-    upper[MpcProblem::inputOffset(i)] = options.max_speed;
-    lower[MpcProblem::inputOffset(i) + 1] = -options.max_yaw_rate;
-    upper[MpcProblem::inputOffset(i) + 1] = options.max_yaw_rate;
+    lower[MpcProblem::inputOffset(i)] = -limits.max_speed;
+    upper[MpcProblem::inputOffset(i)] = limits.max_speed;
+    lower[MpcProblem::inputOffset(i) + 1] = -limits.max_yaw_rate;
+    upper[MpcProblem::inputOffset(i) + 1] = limits.max_yaw_rate;
   }
   for (int j = 0; j < n; ++j) z0[j] = std::clamp(z0[j], lower[j], upper[j]);
 

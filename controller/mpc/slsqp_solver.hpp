@@ -19,13 +19,15 @@ struct SlsqpOptions {
   int max_evaluations = 100;
   /// Wall-clock cap in ms; 0 disables it. For real-time mode only.
   double max_time_ms = 0.0;
-  /// Relative cost change at which SLSQP stops (NLopt ftol_rel).
-  double relative_tolerance = 1e-6;
+  /// Relative cost change at which SLSQP stops (NLopt ftol_rel). 1e-4 is
+  /// about 0.1 mm of tracking error on the MPC's cost scale, and a third of
+  /// the evaluations of 1e-6.
+  double relative_tolerance = 1e-4;
   /// Tolerance NLopt applies to each constraint.
   double constraint_tolerance = 1e-6;
-  /// Input bounds: |v| <= max_speed, |omega| <= max_yaw_rate.
-  double max_speed = 1.0;
-  double max_yaw_rate = 2.443460952792061;  // 140 deg/s
+  /// A result is accepted (feasible) when every constraint holds within
+  /// this, metres of penetration or of dynamics defect, radians.
+  double acceptance_tolerance = 1e-3;
 };
 
 enum class SlsqpStatus {
@@ -46,7 +48,8 @@ struct SlsqpResult {
   int nlopt_code = 0;     ///< raw nlopt_result, for logs
 };
 
-/// Runs SLSQP from z0 (size problem.numVariables()). Thread-compatible: no
+/// Runs SLSQP from z0 (size problem.numVariables()) within the input bounds
+/// of problem.data().limits (z0 is clamped into them). Thread-compatible: no
 /// shared state; each call builds its own NLopt object.
 SlsqpResult solveSlsqp(const MpcProblem& problem, std::vector<double> z0,
                        const SlsqpOptions& options);

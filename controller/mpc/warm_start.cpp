@@ -15,6 +15,7 @@ std::vector<std::vector<Input>> warmStartCandidates(const MpcProblemData& data,
   if (!options.motion_primitives) return candidates;
 
   const int k = data.intervals();
+  const InputLimits& limits = data.limits;
   // Face the last node's reference (or its opposite, to back up), turning in
   // place, then drive to it: the way out of a parked-beside-the-goal state,
   // from which no smooth small change of the plan reduces the cost.
@@ -27,17 +28,17 @@ std::vector<std::vector<Input>> warmStartCandidates(const MpcProblemData& data,
     int i = 0;
     for (; i < k && std::abs(turn) > 1e-9; ++i) {
       const double interval_s = data.interval_slots[i] * data.ts_s;
-      const double omega = std::clamp(turn / interval_s, -options.max_yaw_rate, options.max_yaw_rate);
+      const double omega = std::clamp(turn / interval_s, -limits.max_yaw_rate, limits.max_yaw_rate);
       face_and_drive[i].omega = omega;
       turn -= omega * interval_s;
     }
     double drive_s = 0.0;
     for (int j = i; j < k; ++j) drive_s += data.interval_slots[j] * data.ts_s;
-    const double speed = drive_s > 0.0 ? std::min(options.max_speed, std::hypot(dx, dy) / drive_s) : 0.0;
+    const double speed = drive_s > 0.0 ? std::min(limits.max_speed, std::hypot(dx, dy) / drive_s) : 0.0;
     for (; i < k; ++i) face_and_drive[i].v = direction * speed;
     candidates.push_back(std::move(face_and_drive));
   }
-  const double speeds[] = {options.max_speed, 0.5 * options.max_speed, -0.5 * options.max_speed};
+  const double speeds[] = {limits.max_speed, 0.5 * limits.max_speed, -0.5 * limits.max_speed};
   const double turn_fractions[] = {-1.0, -0.5, 0.0, 0.5, 1.0};
   for (double v : speeds) {
     for (double fraction : turn_fractions) {
@@ -46,7 +47,7 @@ std::vector<std::vector<Input>> warmStartCandidates(const MpcProblemData& data,
       int half_slots = 0, slots = 0;
       for (int m : data.interval_slots) half_slots += m;
       for (int i = 0; i < k && 2 * slots < half_slots; slots += data.interval_slots[i], ++i) {
-        primitive[i].omega = fraction * options.max_yaw_rate;
+        primitive[i].omega = fraction * limits.max_yaw_rate;
       }
       candidates.push_back(std::move(primitive));
     }

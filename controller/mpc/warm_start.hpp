@@ -29,11 +29,10 @@ struct WarmStartOptions {
   /// fraction better: near a symmetric obstacle, ways round either side
   /// score alike, and switching sides every slot leaves the robot dithering.
   double shifted_plan_preference = 0.2;
-  double max_speed = 1.0;
-  double max_yaw_rate = 2.443460952792061;
 };
 
-/// The candidate input sequences (K inputs each), in a fixed order.
+/// The candidate input sequences (K inputs each), in a fixed order, within
+/// data.limits.
 /// `shifted_plan` may be empty (first slot, or after a reset).
 std::vector<std::vector<Input>> warmStartCandidates(const MpcProblemData& data,
                                                     const std::vector<Input>& shifted_plan,

@@ -17,13 +17,19 @@ ControlSequence sequence(Slot j, int length) {
   return s;
 }
 
+// Bounds far beyond those encoded elements, so that only the logic under
+// test decides; the robot's own bounds are tested on their own below.
+ActuatorOptions roomy(BufferExhaustedPolicy policy = BufferExhaustedPolicy::kSafeStop) {
+  return ActuatorOptions{policy, InputLimits{100.0, 100.0}};
+}
+
 void expectInput(const Input& u, double v, double omega) {
   EXPECT_DOUBLE_EQ(u.v, v);
   EXPECT_DOUBLE_EQ(u.omega, omega);
 }
 
 TEST(ActuatorLogic, SafeStopBeforeAnySequence) {
-  ActuatorLogic actuator;
+  ActuatorLogic actuator(roomy());
   const ActuationResult r = actuator.actuate(0);
   expectInput(r.input, 0.0, 0.0);
   EXPECT_TRUE(r.buffer_exhausted);
@@ -32,7 +38,7 @@ TEST(ActuatorLogic, SafeStopBeforeAnySequence) {
 }
 
 TEST(ActuatorLogic, AppliesElementKMinusJOfFreshest) {
-  ActuatorLogic actuator;
+  ActuatorLogic actuator(roomy());
   EXPECT_EQ(actuator.offer(sequence(10, 5), 10), ReceiveStatus::kAccepted);
   ActuationResult r = actuator.actuate(10);
   expectInput(r.input, 10.0, 0.0);
@@ -46,7 +52,7 @@ TEST(ActuatorLogic, AppliesElementKMinusJOfFreshest) {
 }
 
 TEST(ActuatorLogic, OutOfOrderAndDuplicateSequencesIgnored) {
-  ActuatorLogic actuator;
+  ActuatorLogic actuator(roomy());
   EXPECT_EQ(actuator.offer(sequence(10, 5), 12), ReceiveStatus::kAccepted);
   EXPECT_EQ(actuator.offer(sequence(8, 5), 12), ReceiveStatus::kStale);  // overtaken
   EXPECT_EQ(actuator.offer(sequence(10, 5), 12), ReceiveStatus::kDuplicate);
@@ -61,14 +67,14 @@ TEST(ActuatorLogic, OutOfOrderAndDuplicateSequencesIgnored) {
 }
 
 TEST(ActuatorLogic, RejectsSequenceFromFuture) {
-  ActuatorLogic actuator;
+  ActuatorLogic actuator(roomy());
   EXPECT_EQ(actuator.offer(sequence(5, 3), 4), ReceiveStatus::kFromFuture);
   EXPECT_EQ(actuator.receiver().freshest(), nullptr);
   EXPECT_TRUE(actuator.actuate(4).buffer_exhausted);
 }
 
 TEST(ActuatorLogic, SafeStopWhenSequenceRunsOutAndCounts) {
-  ActuatorLogic actuator;
+  ActuatorLogic actuator(roomy());
   actuator.offer(sequence(0, 3), 0);
   expectInput(actuator.actuate(2).input, 0.2, -2.0);  // last element, k - j = 2 < 3
   EXPECT_EQ(actuator.safeStopSlots(), 0);
@@ -88,7 +94,7 @@ TEST(ActuatorLogic, SafeStopWhenSequenceRunsOutAndCounts) {
 }
 
 TEST(ActuatorLogic, HoldLastRepeatsFinalElementAndCounts) {
-  ActuatorLogic actuator(ActuatorOptions{BufferExhaustedPolicy::kHoldLast});
+  ActuatorLogic actuator(roomy(BufferExhaustedPolicy::kHoldLast));
   expectInput(actuator.actuate(0).input, 0.0, 0.0);  // nothing to hold yet
   actuator.offer(sequence(1, 3), 1);
   for (Slot k = 4; k < 7; ++k) {
@@ -100,7 +106,7 @@ TEST(ActuatorLogic, HoldLastRepeatsFinalElementAndCounts) {
 }
 
 TEST(ActuatorLogic, InvalidSequencesRejectedCountedNeverApplied) {
-  ActuatorLogic actuator;
+  ActuatorLogic actuator(roomy());
   actuator.offer(sequence(0, 5), 0);
 
   EXPECT_EQ(actuator.offer(sequence(1, 0), 1), ReceiveStatus::kInvalid);  // empty
@@ -115,6 +121,17 @@ TEST(ActuatorLogic, InvalidSequencesRejectedCountedNeverApplied) {
   EXPECT_EQ(actuator.receiver().accepted(), 1);
   EXPECT_EQ(actuator.receiver().freshest()->generation_slot, 0);
   expectInput(actuator.actuate(3).input, 0.3, -3.0);  // still the valid U*_0
+}
+
+TEST(ActuatorLogic, SequencesBeyondTheRobotsLimitsRejectedCountedNeverApplied) {
+  ActuatorLogic actuator;  // the paper's robot: 1 m/s, 140 deg/s
+  const InputLimits paper;
+  EXPECT_EQ(actuator.offer(ControlSequence{0, {{1.0, -paper.max_yaw_rate}, {-1.0, paper.max_yaw_rate}}}, 0),
+            ReceiveStatus::kAccepted);  // on the bounds is within them
+  EXPECT_EQ(actuator.offer(ControlSequence{1, {{0.5, 0.0}, {1.0 + 1e-9, 0.0}}}, 1), ReceiveStatus::kInvalid);
+  EXPECT_EQ(actuator.offer(ControlSequence{1, {{0.5, 0.0}, {0.5, -2.45}}}, 1), ReceiveStatus::kInvalid);
+  EXPECT_EQ(actuator.invalidSequences(), 2);
+  expectInput(actuator.actuate(1).input, -1.0, paper.max_yaw_rate);  // still U*_0
 }
 
 }  // namespace

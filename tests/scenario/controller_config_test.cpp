@@ -47,7 +47,7 @@ TEST(ControllerConfig, AlgorithmSelectsTheController) {
   EXPECT_EQ(rejectedKey({"controller.algorithm=pd"}), "controller.algorithm");
 }
 
-TEST(ControllerConfig, BaselinesShareRobotLimitsAndHorizon) {
+TEST(ControllerConfig, EveryComponentSharesTheRobotsLimitsAndTheHorizon) {
   const ScenarioConfig c = load({"robot.max_speed_mps=0.8", "robot.max_yaw_rate_dps=90",
                                  "controller.mpc.horizon_slots=50",
                                  "controller.mpc.interval_slots=10", "ts_ms=5"});
@@ -55,10 +55,12 @@ TEST(ControllerConfig, BaselinesShareRobotLimitsAndHorizon) {
   const LqrOptions& lqr = c.controller.lqr;
   EXPECT_EQ(pid.sequence_length, 50);
   EXPECT_EQ(lqr.horizon_slots, 50);
-  EXPECT_DOUBLE_EQ(pid.max_speed, 0.8);
-  EXPECT_DOUBLE_EQ(lqr.max_speed, 0.8);
-  EXPECT_DOUBLE_EQ(pid.max_yaw_rate, degToRad(90.0));
-  EXPECT_DOUBLE_EQ(lqr.max_yaw_rate, degToRad(90.0));
+  EXPECT_DOUBLE_EQ(c.robot.limits.max_speed, 0.8);
+  EXPECT_DOUBLE_EQ(c.robot.limits.max_yaw_rate, degToRad(90.0));
+  for (const InputLimits& limits : {pid.limits, lqr.limits, c.controller.mpc.limits, c.actuator.limits}) {
+    EXPECT_EQ(limits.max_speed, c.robot.limits.max_speed);
+    EXPECT_EQ(limits.max_yaw_rate, c.robot.limits.max_yaw_rate);
+  }
   EXPECT_DOUBLE_EQ(pid.ts_s, 0.005);
   EXPECT_DOUBLE_EQ(lqr.ts_s, 0.005);
 }

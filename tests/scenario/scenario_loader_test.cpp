@@ -28,7 +28,7 @@ TEST(ScenarioFiles, CircleHasThePapersNominalParameters) {
   const ScenarioConfig c = loadScenario(scenario("circle"));
   EXPECT_DOUBLE_EQ(c.ts_s, 0.01);
   EXPECT_EQ(c.totalSlots(), 5000);
-  EXPECT_EQ(c.controller.mpc.horizon_slots, 100);
+  EXPECT_EQ(c.controller.mpc.problem.horizon_slots, 100);
   EXPECT_DOUBLE_EQ(c.plant.input_speed_noise_std, 0.005);
   EXPECT_DOUBLE_EQ(c.plant.input_yaw_rate_noise_std, 0.0349);
   EXPECT_DOUBLE_EQ(c.sensor.range_noise_std, 0.1);
@@ -41,8 +41,8 @@ TEST(ScenarioFiles, CircleHasThePapersNominalParameters) {
   EXPECT_DOUBLE_EQ(c.sensor_to_controller.code_rate, 1.0);
   EXPECT_DOUBLE_EQ(c.robot.radius_m, 0.34);
   EXPECT_DOUBLE_EQ(c.robot.safety_radius_m, 0.54);
-  EXPECT_DOUBLE_EQ(c.controller.mpc.max_speed, 1.0);
-  EXPECT_NEAR(c.controller.mpc.max_yaw_rate, degToRad(140.0), 1e-12);
+  EXPECT_DOUBLE_EQ(c.robot.limits.max_speed, 1.0);
+  EXPECT_NEAR(c.robot.limits.max_yaw_rate, degToRad(140.0), 1e-12);
   EXPECT_DOUBLE_EQ(c.plant.initial_pose.x, 5.0);
   EXPECT_NEAR(c.plant.initial_pose.theta, kPi / 2, 1e-12);
   ASSERT_EQ(c.obstacles.size(), 8u);
@@ -72,7 +72,7 @@ TEST(ScenarioOverrides, SetAndSeedReplaceFileValues) {
                                          "controller.mpc.interval_slots=5", "controller.compensation=replay"},
                                         42);
   EXPECT_DOUBLE_EQ(c.sensor_to_controller.snr_db, 5.0);
-  EXPECT_EQ(c.controller.mpc.interval_slots, (std::vector<int>{5, 5, 5, 5}));
+  EXPECT_EQ(c.controller.mpc.problem.interval_slots, (std::vector<int>{5, 5, 5, 5}));
   EXPECT_EQ(c.controller.estimator.compensation, CompensationMode::kReplay);
   EXPECT_EQ(c.seed, 42u);
 }

@@ -40,7 +40,9 @@ int RoutePlannerOptions::steps() const {
   return std::max(1, static_cast<int>(std::lround(look_ahead_s / step_s)));
 }
 
-long RoutePlannerOptions::gridSide() const { return 2L * wholeCells(reachCells()) * (steps() + 1) + 1; }
+long RoutePlannerOptions::gridSide(double max_speed) const {
+  return 2L * wholeCells(reachCells(max_speed)) * (steps() + 1) + 1;
+}
 
 Pose Route::at(double t) const {
   if (points.empty()) return Pose{};
@@ -54,8 +56,8 @@ Pose Route::at(double t) const {
 }
 
 RoutePlanner::RoutePlanner(const RoutePlannerOptions& options, const ReferenceTrajectory& reference,
-                           double safety_radius)
-    : options_(options), reference_(reference), safety_radius_(safety_radius) {}
+                           double safety_radius, const InputLimits& limits)
+    : options_(options), reference_(reference), safety_radius_(safety_radius), max_speed_(limits.max_speed) {}
 
 const std::optional<Route>& RoutePlanner::update(Slot k, double t_s, const Pose& robot,
                                                  const std::vector<Obstacle>& obstacles_now) {
@@ -107,14 +109,14 @@ bool RoutePlanner::needed(double t_s, const Pose& robot, const std::vector<Obsta
 
 Route RoutePlanner::plan(double t_s, const Pose& robot, const std::vector<Obstacle>& obstacles_now) const {
   const double h = options_.grid_m;
-  const double reach = options_.reachCells();
+  const double reach = options_.reachCells(max_speed_);
   const std::vector<Move> moves = movesWithin(reach);
   const int steps = options_.steps();
   const int pad = wholeCells(reach);
   // A border of `pad` unreachable cells around the reachable square lets
   // every move read its source without a bounds check, so the relaxation
   // runs as straight row loops.
-  const int side = static_cast<int>(options_.gridSide());
+  const int side = static_cast<int>(options_.gridSide(max_speed_));
   const int centre = pad * (steps + 1);
   const auto index = [side](int i, int j) { return static_cast<size_t>(i) * side + j; };
   const float inf = std::numeric_limits<float>::infinity();

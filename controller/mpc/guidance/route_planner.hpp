@@ -6,7 +6,7 @@
 // and moving obstacle 4: the robot goes over the top, meets the moving
 // obstacle and falls 2 m behind). The route planner looks further ahead with
 // a cheap model instead of a better solver: a point robot that moves at most
-// speed_mps, on a grid of grid_m centred on the robot, in steps of step_s, for
+// the robot's V_max (InputLimits::max_speed), on a grid of grid_m centred on the robot, in steps of step_s, for
 // look_ahead_s. Dynamic programming over that time-expanded grid finds the
 // path that minimises the summed distance to the reference, plus
 // terminal_weight_s times the distance left at the end, while every point
@@ -38,13 +38,12 @@ struct RoutePlannerOptions {
   bool enabled = true;
   /// How far the route looks ahead, seconds.
   double look_ahead_s = 6.0;
-  /// Time step of the route, seconds. The robot may move speed_mps * step_s
-  /// per step, so with grid_m = 0.1 a step reaches 3 cells in any direction.
+  /// Time step of the route, seconds. The robot may move max_speed * step_s
+  /// per step, so at 1 m/s with grid_m = 0.1 a step reaches 3 cells in any
+  /// direction.
   double step_s = 0.3;
   /// Grid spacing, metres.
   double grid_m = 0.1;
-  /// Top speed of the route's point robot, m/s. Default: the paper's V_max.
-  double speed_mps = 1.0;
   /// Clearance kept beyond safety radius + obstacle radius, metres: room for
   /// the MPC's unicycle to follow a route drawn for a point.
   double margin_m = 0.02;
@@ -61,13 +60,13 @@ struct RoutePlannerOptions {
   /// spacing, so a route that runs along the reference does not move them.
   double deviation_m = 0.1;
 
-  /// How far the point robot moves in one step, in cells.
-  double reachCells() const { return speed_mps * step_s / grid_m; }
+  /// How far the point robot moves in one step at `max_speed` (m/s), in cells.
+  double reachCells(double max_speed) const { return max_speed * step_s / grid_m; }
   /// Steps of the look-ahead, at least 1.
   int steps() const;
   /// Cells a side of the square one plan works on: every cell the robot can
-  /// reach within the look-ahead, plus a border of one step.
-  long gridSide() const;
+  /// reach at `max_speed` within the look-ahead, plus a border of one step.
+  long gridSide(double max_speed) const;
 };
 
 /// A planned route: positions at start_time_s + n * step_s, n = 0..steps.
@@ -82,8 +81,9 @@ struct Route {
 
 class RoutePlanner {
  public:
+  /// The route's point robot moves at most limits.max_speed.
   RoutePlanner(const RoutePlannerOptions& options, const ReferenceTrajectory& reference,
-               double safety_radius);
+               double safety_radius, const InputLimits& limits);
 
   /// Brings the route up to slot k (time t_s) for the robot at `robot`,
   /// given the obstacles' states at t_s (predicted at constant velocity).
@@ -109,6 +109,7 @@ class RoutePlanner {
   RoutePlannerOptions options_;
   ReferenceTrajectory reference_;
   double safety_radius_;
+  double max_speed_;
   std::optional<Route> route_;
   Slot planned_at_ = 0;
   long replans_ = 0;

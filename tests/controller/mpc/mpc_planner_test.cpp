@@ -26,8 +26,8 @@ TEST(MpcPlanner, PlanCoversTheHorizonWithinTheInputBounds) {
   ASSERT_EQ(plan.slot_inputs.size(), 100u);
   EXPECT_EQ(plan.node_states.size(), defaultShootingGrid(100).size() + 1);
   for (const Input& u : plan.slot_inputs) {
-    EXPECT_LE(std::abs(u.v), options.max_speed + 1e-9);
-    EXPECT_LE(std::abs(u.omega), options.max_yaw_rate + 1e-9);
+    EXPECT_LE(std::abs(u.v), options.limits.max_speed + 1e-9);
+    EXPECT_LE(std::abs(u.omega), options.limits.max_yaw_rate + 1e-9);
   }
 }
 
@@ -39,7 +39,7 @@ TEST(MpcPlanner, TracksTheCircleAtItsFeedForwardWithAPerfectModel) {
   Input applied;
   for (Slot k = 0; k < 300; ++k) {
     applied = planner.plan(k, s, {}).slot_inputs[0];
-    s = stepUnicycle(s, applied, options.ts_s);
+    s = stepUnicycle(s, applied, options.problem.ts_s);
   }
   // Starting from rest the rate penalty ramps the speed up; after 3 s the
   // robot is on the reference, driving at v = R w = 0.628 m/s, w = 0.126 rad/s.
@@ -62,16 +62,16 @@ TEST(MpcPlanner, DefaultGridEndsExactlyAtTheHorizon) {
 // ever entering the safety radius.
 TEST(MpcPlanner, PointStabilisationDoesNotDeadlockAndKeepsClear) {
   MpcOptions options;
-  options.weights.state = {100, 100, 0.05};
-  options.weights.terminal = {500, 500, 5};
-  options.weights.input = {0.05, 0.005};
-  options.weights.input_rate = {0.05, 0.005};
+  options.problem.weights.state = {100, 100, 0.05};
+  options.problem.weights.terminal = {500, 500, 5};
+  options.problem.weights.input = {0.05, 0.005};
+  options.problem.weights.input_rate = {0.05, 0.005};
   MpcPlanner planner(options, pointGoal());
   Pose s{0.0, 0.0, 0.0};
   double closest = 1e9;
   for (Slot k = 0; k < 1000; ++k) {
     const MpcPlan plan = planner.plan(k, s, {kObstacleOnTheLine});
-    s = stepUnicycle(s, plan.slot_inputs[0], options.ts_s);
+    s = stepUnicycle(s, plan.slot_inputs[0], options.problem.ts_s);
     closest = std::min(closest, std::hypot(s.x - 0.5, s.y - 0.5));
   }
   EXPECT_GE(closest, 0.54 + 0.15 - 2e-3);  // the safety radius, to solver tolerance
@@ -89,8 +89,8 @@ TEST(MpcPlanner, PointStabilisationDoesNotDeadlockAndKeepsClear) {
 // grows with what it can reach from its heading.
 TEST(MpcPlanner, RetreatsFromInsideTheMarginWhenSideOnWithAShortHorizon) {
   MpcOptions options;
-  options.horizon_slots = 20;
-  options.interval_slots = {5, 5, 10};
+  options.problem.horizon_slots = 20;
+  options.problem.interval_slots = {5, 5, 10};
   MpcPlanner planner(options, pointGoal());
   Pose s{0.078, -0.035, degToRad(-38.0)};
   const double inflated = 0.54 + 0.15;
@@ -101,7 +101,7 @@ TEST(MpcPlanner, RetreatsFromInsideTheMarginWhenSideOnWithAShortHorizon) {
     const MpcPlan plan = planner.plan(k, s, {kObstacleOnTheLine});
     ASSERT_NE(plan.status, MpcStatus::kFallbackShifted) << "slot " << k;
     ASSERT_NE(plan.status, MpcStatus::kFallbackStop) << "slot " << k;
-    s = stepUnicycle(s, plan.slot_inputs[0], options.ts_s);
+    s = stepUnicycle(s, plan.slot_inputs[0], options.problem.ts_s);
     closest = std::min(closest, std::hypot(s.x - 0.5, s.y - 0.5));
   }
   EXPECT_GE(closest, start_distance - 2e-3);  // never closer, to solver tolerance
@@ -121,8 +121,8 @@ TEST(MpcPlanner, PredictedPathKeepsTheSafetyRadiusFromAMovingObstacle) {
   EXPECT_GT(plan.obstacle_constraints, 0);
   Pose s{5.0, 0.0, kPi / 2};
   for (size_t j = 0; j < plan.slot_inputs.size(); ++j) {
-    s = stepUnicycle(s, plan.slot_inputs[j], options.ts_s);
-    const double t = (j + 1) * options.ts_s;
+    s = stepUnicycle(s, plan.slot_inputs[j], options.problem.ts_s);
+    const double t = (j + 1) * options.problem.ts_s;
     const double d = std::hypot(s.x - (5.5 - 0.5 * t), s.y - 0.6);
     // Every slot, not just the nodes, keeps the body (0.34 m) clear.
     EXPECT_GT(d, 0.34 + 0.15) << "slot " << j;

@@ -35,7 +35,7 @@ TEST(Route, InterpolatesBetweenPointsAndHoldsTheEnds) {
 }
 
 TEST(RoutePlanner, NoRouteOnAFreeReference) {
-  RoutePlanner planner({}, kCircle, kSafetyRadius);
+  RoutePlanner planner({}, kCircle, kSafetyRadius, InputLimits{});
   const Pose on_reference = kCircle.poseAt(1.0);
   EXPECT_FALSE(planner.update(100, 1.0, on_reference, {}).has_value());
   const Pose target = planner.routeTarget(1.5, kCircle.poseAt(1.5));
@@ -46,7 +46,7 @@ TEST(RoutePlanner, NoRouteOnAFreeReference) {
 TEST(RoutePlanner, NoRouteWhenNothingMoves) {
   // Point stabilisation: goal at rest, static obstacle on the way, robot far off.
   const ReferenceTrajectory goal({ReferenceKind::kPoint, 5.0, 50.0, {1.5, 1.5, 0.0}});
-  RoutePlanner planner({}, goal, kSafetyRadius);
+  RoutePlanner planner({}, goal, kSafetyRadius, InputLimits{});
   EXPECT_FALSE(planner.update(0, 0.0, Pose{0.0, 0.0, 0.0}, {Obstacle{0, 0.5, 0.5, 0.0, 0.0, 0.15}}).has_value());
 }
 
@@ -56,7 +56,7 @@ TEST(RoutePlanner, DrivesStraightToAGoalAtFullSpeedAndStaysThere) {
   // nearest reachable point to the goal after n steps is 0.3 n m along the
   // line, so the best route is the straight line, reached after 5 steps.
   const ReferenceTrajectory goal({ReferenceKind::kPoint, 5.0, 50.0, {3.0, 0.0, 0.0}});
-  RoutePlanner planner({}, goal, kSafetyRadius);
+  RoutePlanner planner({}, goal, kSafetyRadius, InputLimits{});
   const auto& route = planner.update(0, 0.0, Pose{1.5, 0.0, 0.0}, {Obstacle{0, -20.0, -20.0, 0.0, 0.1, 0.1}});
   ASSERT_TRUE(route.has_value());
   ASSERT_EQ(route->points.size(), 21u);
@@ -68,7 +68,7 @@ TEST(RoutePlanner, DrivesStraightToAGoalAtFullSpeedAndStaysThere) {
 
 TEST(RoutePlanner, KeepsEveryPointClearOfThePredictedDiscs) {
   RoutePlannerOptions options;
-  RoutePlanner planner(options, kCircle, kSafetyRadius);
+  RoutePlanner planner(options, kCircle, kSafetyRadius, InputLimits{});
   // A static obstacle on the circle 1.5 s ahead and one crossing it.
   const std::vector<Obstacle> obstacles{{0, kCircle.poseAt(1.5).x, kCircle.poseAt(1.5).y, 0.0, 0.0, 0.2},
                                         {1, 4.0, 4.5, -1.5707963267948966, 0.5, 0.15}};
@@ -99,7 +99,7 @@ TEST(RoutePlanner, KeepsEveryPointClearOfThePredictedDiscs) {
 const double kPassAngle = 0.3;
 
 double routeRadiusPassingTheDisc(const std::vector<Obstacle>& obstacles) {
-  RoutePlanner planner({}, kCircle, kSafetyRadius);
+  RoutePlanner planner({}, kCircle, kSafetyRadius, InputLimits{});
   const auto& route = planner.update(0, 0.0, kCircle.poseAt(0.0), obstacles);
   EXPECT_TRUE(route.has_value());
   if (!route) return 0.0;
@@ -128,7 +128,7 @@ TEST(RoutePlanner, GoesTheLongWayWhenAMovingObstacleClosesTheShortOne) {
 
 TEST(RoutePlanner, TargetsBlendInBetweenOneAndTwoDeviations) {
   RoutePlannerOptions options;  // deviation_m = 0.1
-  RoutePlanner planner(options, kEight, kSafetyRadius);
+  RoutePlanner planner(options, kEight, kSafetyRadius, InputLimits{});
   // Off the reference by 0.5 m: a route is planned from there.
   const Pose robot{kEight.poseAt(0.0).x, kEight.poseAt(0.0).y - 0.5, 0.0};
   const auto& route = planner.update(0, 0.0, robot, {kMovingObstacle4});
@@ -143,7 +143,7 @@ TEST(RoutePlanner, TargetsBlendInBetweenOneAndTwoDeviations) {
 }
 
 TEST(RoutePlanner, ReplansOnlyEveryConfiguredSlotsAndReproducesBitForBit) {
-  RoutePlanner a({}, kEight, kSafetyRadius), b({}, kEight, kSafetyRadius);
+  RoutePlanner a({}, kEight, kSafetyRadius, InputLimits{}), b({}, kEight, kSafetyRadius, InputLimits{});
   const std::vector<Obstacle> obstacles{predictObstacle(kStaticObstacle1, 2.0), predictObstacle(kMovingObstacle4, 2.0)};
   for (Slot k = 200; k < 230; ++k) {
     const double t = k * 0.01;

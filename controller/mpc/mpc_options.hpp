@@ -1,0 +1,67 @@
+// The MPC's options, in one part per stage of MpcPlanner::plan (see
+// mpc_planner.hpp): the problem it solves, the guidance that shapes its node
+// targets, its warm starts, the solver, and the fallback when a solve fails.
+// The input limits are the robot's (common/types.hpp), shared by every part.
+//
+// Plain aggregates with the paper's nominal values as defaults; the scenario
+// loader maps the controller.mpc keys onto them (docs/configuration.md).
+#pragma once
+
+#include <vector>
+
+#include "common/types.hpp"
+#include "controller/mpc/guidance/detour_guide.hpp"
+#include "controller/mpc/guidance/route_planner.hpp"
+#include "controller/mpc/mpc_problem.hpp"
+#include "controller/mpc/slsqp_solver.hpp"
+#include "controller/mpc/warm_start.hpp"
+
+namespace ugv {
+
+/// What is solved each slot: horizon, grid, weights and the obstacle rules.
+struct MpcProblemOptions {
+  double ts_s = 0.01;
+  /// N: look-ahead in slots. Paper: 100 (1 s).
+  int horizon_slots = 100;
+  /// M_i: slots per shooting interval (input held), summing to horizon_slots.
+  /// Empty: defaultShootingGrid(horizon_slots).
+  std::vector<int> interval_slots;
+  MpcWeights weights;
+  /// Distance kept from an obstacle's edge, robot radius included. Paper: 0.54 m.
+  double safety_radius = 0.54;
+  /// Extra distance before an unreachable obstacle constraint is dropped (m).
+  double obstacle_prune_margin_m = 0.25;
+  /// Position error (m) at which a node's heading weight is halved: the
+  /// weight is divided by 1 + (e / this)^2, e taken from the warm start.
+  /// Far from its reference the robot should close the distance first; a
+  /// full heading weight there makes it align early and park beside the
+  /// goal (a unicycle cannot move sideways). Applies only where the
+  /// reference is at rest (zero feed-forward); 0 keeps the weights fixed.
+  double heading_relief_distance_m = 0.005;
+};
+
+/// Where the node targets lead: the route and the detour guide, each with
+/// its own `enabled` switch.
+struct MpcGuidanceOptions {
+  /// A longer, coarser look-ahead that picks the way past obstacles,
+  /// moving ones included (see route_planner.hpp).
+  RoutePlannerOptions route;
+  /// Waypoints around obstacles that block the way to the reference (see detour_guide.hpp).
+  DetourGuideOptions detour;
+};
+
+struct MpcOptions {
+  /// |v| <= V_max, |omega| <= W_max for every part below.
+  InputLimits limits;
+  MpcProblemOptions problem;
+  MpcGuidanceOptions guidance;
+  WarmStartOptions warm_start;
+  /// Evaluation cap, tolerances, the wall-clock cap (real time only).
+  SlsqpOptions solver;
+};
+
+/// The default intervals for a horizon: 5, 5, 10, then 20s, the last one
+/// shortened to end exactly at horizon_slots.
+std::vector<int> defaultShootingGrid(int horizon_slots);
+
+}  // namespace ugv
