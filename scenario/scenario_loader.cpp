@@ -127,6 +127,23 @@ void readRoute(const YamlSection& s, RoutePlannerOptions& route, const InputLimi
   s.finish();
 }
 
+// Keys of controller.mpc that were renamed: `motion_primitives` switched the
+// warm starts' primitives and, unsaid, the fallback pool's; the detour
+// guide's keys now form a section with the same `enabled` switch as the
+// route's. An old name is an error that names the new one.
+void rejectRenamedKeys(const YamlSection& s) {
+  if (s.has("motion_primitives")) {
+    throw s.error("motion_primitives", "a key renamed to " + s.keyPath("warm_start.motion_primitives") +
+                                           " (the seeds of SQP) and " + s.keyPath("fallback.motion_primitives") +
+                                           " (the pool a failed solve falls back on)");
+  }
+  for (const char* key : {"guidance", "margin_m", "lead_angle_deg"}) {
+    const std::string old_key = std::string("detour_") + key;
+    const std::string new_key = std::string("detour.") + (old_key == "detour_guidance" ? "enabled" : key);
+    if (s.has(old_key)) throw s.error(old_key, "a key renamed to " + s.keyPath(new_key));
+  }
+}
+
 void readMpc(const YamlSection& s, MpcOptions& mpc) {
   MpcProblemOptions& problem = mpc.problem;
   problem.horizon_slots = static_cast<int>(s.integer("horizon_slots", problem.horizon_slots, 1, 2000));
@@ -165,12 +182,21 @@ void readMpc(const YamlSection& s, MpcOptions& mpc) {
   solver.relative_tolerance = s.number("relative_tolerance", solver.relative_tolerance, Range::between(1e-12, 0.1));
   solver.max_time_ms = s.number("max_solve_time_ms", solver.max_time_ms, Range::nonNegative());
   solver.acceptance_tolerance = s.number("acceptance_tolerance", solver.acceptance_tolerance, Range::positive());
-  mpc.warm_start.motion_primitives = s.boolean("motion_primitives", mpc.warm_start.motion_primitives);
+  solver.polish = s.boolean("polish", solver.polish);
+  rejectRenamedKeys(s);
+  const YamlSection warm_start = s.section("warm_start");
+  mpc.warm_start.motion_primitives = warm_start.boolean("motion_primitives", mpc.warm_start.motion_primitives);
+  warm_start.finish();
+  const YamlSection fallback = s.section("fallback");
+  mpc.fallback.motion_primitives = fallback.boolean("motion_primitives", mpc.fallback.motion_primitives);
+  fallback.finish();
+  const YamlSection detour_section = s.section("detour");
   DetourGuideOptions& detour = mpc.guidance.detour;
-  detour.enabled = s.boolean("detour_guidance", detour.enabled);
-  detour.margin_m = s.number("detour_margin_m", detour.margin_m, Range::nonNegative());
-  detour.lead_angle_rad =
-      degToRad(s.number("detour_lead_angle_deg", radToDeg(detour.lead_angle_rad), Range::between(1.0, 90.0)));
+  detour.enabled = detour_section.boolean("enabled", detour.enabled);
+  detour.margin_m = detour_section.number("margin_m", detour.margin_m, Range::nonNegative());
+  detour.lead_angle_rad = degToRad(
+      detour_section.number("lead_angle_deg", radToDeg(detour.lead_angle_rad), Range::between(1.0, 90.0)));
+  detour_section.finish();
   readRoute(s.section("route"), mpc.guidance.route, mpc.limits);
   s.finish();
 }

@@ -13,6 +13,7 @@
 #include "controller/mpc/guidance/detour_guide.hpp"
 #include "controller/mpc/guidance/route_planner.hpp"
 #include "controller/mpc/mpc_problem.hpp"
+#include "controller/mpc/plan_selection.hpp"
 #include "controller/mpc/slsqp_solver.hpp"
 #include "controller/mpc/warm_start.hpp"
 
@@ -56,8 +57,10 @@ struct MpcOptions {
   MpcProblemOptions problem;
   MpcGuidanceOptions guidance;
   WarmStartOptions warm_start;
-  /// Evaluation cap, tolerances, the wall-clock cap (real time only).
+  /// Evaluation cap, tolerances, the polish pass, the wall-clock cap (real time only).
   SlsqpOptions solver;
+  /// The pool a failed solve falls back on.
+  FallbackOptions fallback;
 };
 
 /// The default intervals for a horizon: 5, 5, 10, then 20s, the last one

@@ -1,31 +1,27 @@
-// The paper's MPC as a per-slot planner: builds the multiple-shooting problem
-// from the current estimate, the reference and the obstacles, seeds it,
-// solves it with SLSQP and returns the whole optimal input sequence U*_k.
+// The paper's MPC as a per-slot planner: returns the whole optimal input
+// sequence U*_k for the current estimate, reference and obstacles. One slot
+// is five stages, composed in plan() in this order:
+//   1. target shaping (guidance/target_shaper.hpp): the route planner, then
+//      the detour guide, move the node targets;
+//   2. problem building (problem_builder.hpp): reference at the nodes,
+//      obstacle constraints with pruning and the inside-margin retreat;
+//   3. warm start (warm_start.hpp): the best-scoring candidate seeds SQP;
+//   4. solve (slsqp_solver.hpp): SLSQP with an evaluation cap and a polish pass;
+//   5. plan selection (plan_selection.hpp): the solve if accepted, else the
+//      fallback pool.
 //
-// Speed comes from shaping the problem, not weakening it:
-//   - move blocking: K shooting intervals that grow along the horizon
-//     (default 5, 5, 10, 20, 20, 20, 20 slots for N = 100): fine where the
-//     plan is applied, coarse where it only has to look ahead, so SLSQP's
-//     dense O(n^3) work is on 35 variables, not 500;
-//   - obstacle constraints that cannot become active within the horizon (the
-//     obstacle's predicted disc is farther than V_max * t from the robot) are
-//     dropped per node;
-//   - warm starts from the shifted previous plan (see warm_start.hpp), and an
-//     evaluation cap; a solve that fails or ends infeasible is replaced by the
-//     best-scoring warm start, usually the shifted previous plan (counted as
-//     a fallback). When the estimate has moved so that the old plan drives
-//     into an obstacle, a candidate that backs away scores better: keeping
-//     the old plan then would drive on into it.
-// Node targets follow a space-time route where one is needed
-// (route_planner.hpp); when an obstacle still stands between the robot and a
-// node's target, the target is replaced by a detour waypoint (detour_guide.hpp).
-// Between nodes the robot and an obstacle close in by at most
-// M_i Ts (V_max + v_obs); the config requires half of that to be less than
-// safety_radius - robot_radius, so a plan whose nodes keep the safety radius
-// cannot put the robot's body into an obstacle between them.
+// Speed comes from shaping the problem, not weakening it: move blocking
+// (K shooting intervals that grow along the horizon, default 5, 5, 10, 20,
+// 20, 20, 20 slots for N = 100: fine where the plan is applied, coarse where
+// it only has to look ahead, so SLSQP's dense O(n^3) work is on 35
+// variables, not 500), pruned obstacle constraints, warm starts and an
+// evaluation cap. Between nodes the robot and an obstacle close in by at
+// most M_i Ts (V_max + v_obs); the config requires half of that to be less
+// than safety_radius - robot_radius, so a plan whose nodes keep the safety
+// radius cannot put the robot's body into an obstacle between them.
 //
-// Owns its previous plan (for warm starts and fallbacks); copyable, and a copy
-// continues independently.
+// Owns its previous plan (for warm starts and fallbacks) and its shapers'
+// memory; copyable, and a copy continues independently.
 #pragma once
 
 #include <vector>
@@ -37,18 +33,6 @@
 #include "controller/mpc/mpc_options.hpp"
 
 namespace ugv {
-
-enum class MpcStatus {
-  kOptimal,          ///< SLSQP converged to a feasible point
-  kAcceptedAtCap,    ///< stopped by a cap or round-off, but feasible: used as is
-  kFallbackShifted,  ///< solve failed or infeasible: previous plan shifted by one
-  kFallbackStop,     ///< failed with no previous plan and no scored warm start: stop
-  /// Failed, and a warm-start candidate scored better than the shifted
-  /// previous plan (lower cost plus obstacle penetration): that candidate.
-  kFallbackWarmStart
-};
-
-const char* toString(MpcStatus status);
 
 struct MpcPlan {
   MpcStatus status = MpcStatus::kFallbackStop;
@@ -71,23 +55,20 @@ class MpcPlanner {
   /// over the horizon.
   MpcPlan plan(Slot k, const Pose& estimate, const std::vector<Obstacle>& obstacles_now);
 
-  /// Builds the problem plan() would solve (exposed for tests and benchmarks).
-  /// Updates the route and the detour guide's remembered sides.
+  /// Stages 1 and 2: the problem plan() would solve (exposed for tests and
+  /// benchmarks). Updates the route and the detour guide's remembered sides.
   MpcProblemData buildProblem(Slot k, const Pose& estimate, const std::vector<Obstacle>& obstacles_now);
 
   long fallbacks() const { return fallbacks_; }
   const MpcOptions& options() const { return options_; }
 
  private:
-  std::vector<Input> shiftedIntervalInputs() const;
-  std::vector<Input> shiftedSlotInputs() const;
-
   MpcOptions options_;
   ReferenceTrajectory reference_;
   std::vector<int> grid_;                ///< M_i in use
   std::vector<int> node_offsets_;        ///< slots from k to node i (K+1)
   RoutePlanner route_;
-  DetourGuide guide_;
+  DetourGuide detour_;
   std::vector<Input> last_slot_inputs_;  ///< U*_{k-1}, empty before the first plan
   long fallbacks_ = 0;
 };

@@ -40,10 +40,8 @@ void obstacles(unsigned /*m*/, double* g, unsigned /*n*/, const double* z, doubl
   static_cast<CallbackContext*>(data)->problem->obstacleConstraints(z, g, jac);
 }
 
-}  // namespace
-
-SlsqpResult solveSlsqp(const MpcProblem& problem, std::vector<double> z0,
-                       const SlsqpOptions& options) {
+// One SLSQP run, no polish, no acceptance.
+SlsqpResult runSlsqp(const MpcProblem& problem, std::vector<double> z0, const SlsqpOptions& options) {
   const int n = problem.numVariables();
   const int intervals = problem.data().intervals();
   std::vector<double> lower(n, -HUGE_VAL), upper(n, HUGE_VAL);
@@ -103,6 +101,26 @@ SlsqpResult solveSlsqp(const MpcProblem& problem, std::vector<double> z0,
                       std::all_of(result.z.begin(), result.z.end(),
                                   [](double v) { return std::isfinite(v); });
   if (!finite) result.status = SlsqpStatus::kFailed;
+  return result;
+}
+
+}  // namespace
+
+SlsqpResult solveSlsqp(const MpcProblem& problem, std::vector<double> z0, const SlsqpOptions& options) {
+  SlsqpResult result = runSlsqp(problem, std::move(z0), options);
+  const int remaining = options.max_evaluations - result.evaluations;
+  if (options.polish && result.status == SlsqpStatus::kConverged && remaining > 0 &&
+      problem.maxViolation(result.z.data()) > options.acceptance_tolerance) {
+    SlsqpOptions tight = options;
+    tight.relative_tolerance = options.polish_relative_tolerance;
+    tight.max_evaluations = remaining;
+    const int used = result.evaluations;
+    result = runSlsqp(problem, result.z, tight);
+    result.evaluations += used;
+    result.polished = true;
+  }
+  result.max_violation = result.status == SlsqpStatus::kFailed ? HUGE_VAL : problem.maxViolation(result.z.data());
+  result.accepted = result.max_violation <= options.acceptance_tolerance;
   return result;
 }
 

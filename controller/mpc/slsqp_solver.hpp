@@ -1,5 +1,9 @@
-// Solves an MpcProblem with NLopt's SLSQP, using the problem's analytic
-// gradients and Jacobians.
+// Solving, the MPC's fourth stage: an MpcProblem by NLopt's SLSQP, using the
+// problem's analytic gradients and Jacobians, then (an option) a polish pass.
+//
+// SLSQP's cost-change test can stop a few millimetres short of feasibility;
+// a second pass from there with a tight tolerance and the remaining
+// evaluation budget usually closes the gap, and is cheaper than a fallback.
 //
 // Only deterministic caps (function evaluations) are used unless a time cap is
 // set explicitly: a wall-clock cap would make results depend on machine load,
@@ -28,6 +32,10 @@ struct SlsqpOptions {
   /// A result is accepted (feasible) when every constraint holds within
   /// this, metres of penetration or of dynamics defect, radians.
   double acceptance_tolerance = 1e-3;
+  /// Polish a converged result that is not accepted: solve again from it
+  /// with polish_relative_tolerance, within the same evaluation cap.
+  bool polish = true;
+  double polish_relative_tolerance = 1e-10;
 };
 
 enum class SlsqpStatus {
@@ -44,13 +52,19 @@ struct SlsqpResult {
   SlsqpStatus status = SlsqpStatus::kFailed;
   std::vector<double> z;  ///< final iterate (size n); meaningful unless kFailed
   double cost = 0.0;
-  int evaluations = 0;    ///< objective evaluations
+  int evaluations = 0;    ///< objective evaluations, both passes
   int nlopt_code = 0;     ///< raw nlopt_result, for logs
+  /// problem.maxViolation(z), infinite when kFailed.
+  double max_violation = 0.0;
+  bool polished = false;  ///< the polish pass ran
+  /// Every constraint holds within the options' acceptance_tolerance.
+  bool accepted = false;
 };
 
 /// Runs SLSQP from z0 (size problem.numVariables()) within the input bounds
-/// of problem.data().limits (z0 is clamped into them). Thread-compatible: no
-/// shared state; each call builds its own NLopt object.
+/// of problem.data().limits (z0 is clamped into them), and the polish pass
+/// when asked for and needed. Thread-compatible: no shared state; each call
+/// builds its own NLopt object.
 SlsqpResult solveSlsqp(const MpcProblem& problem, std::vector<double> z0,
                        const SlsqpOptions& options);
 

@@ -6,13 +6,31 @@
 
 namespace ugv {
 
-std::vector<std::vector<Input>> warmStartCandidates(const MpcProblemData& data,
-                                                    const std::vector<Input>& shifted_plan,
-                                                    const WarmStartOptions& options) {
+std::vector<Input> shiftedIntervalInputs(const std::vector<Input>& previous, const std::vector<int>& interval_slots) {
+  std::vector<Input> inputs;
+  if (previous.empty()) return inputs;
+  const size_t last = previous.size() - 1;
+  size_t first_slot = 0;  // of interval i, from slot k
+  for (int m : interval_slots) {
+    inputs.push_back(previous[std::min<size_t>(1 + first_slot, last)]);
+    first_slot += static_cast<size_t>(m);
+  }
+  return inputs;
+}
+
+std::vector<Input> shiftedSlotInputs(const std::vector<Input>& previous, int horizon_slots) {
+  if (previous.empty()) return std::vector<Input>(horizon_slots, Input{});
+  std::vector<Input> inputs(previous.begin() + 1, previous.end());
+  inputs.push_back(Input{});  // the plan runs out: end it stopped
+  return inputs;
+}
+
+std::vector<std::vector<Input>> candidateInputs(const MpcProblemData& data, const std::vector<Input>& shifted_plan,
+                                                bool motion_primitives) {
   std::vector<std::vector<Input>> candidates;
   if (!shifted_plan.empty()) candidates.push_back(shifted_plan);
   candidates.push_back(data.reference_inputs);
-  if (!options.motion_primitives) return candidates;
+  if (!motion_primitives) return candidates;
 
   const int k = data.intervals();
   const InputLimits& limits = data.limits;
@@ -55,28 +73,27 @@ std::vector<std::vector<Input>> warmStartCandidates(const MpcProblemData& data,
   return candidates;
 }
 
-double scoreRollout(const MpcProblem& problem, const std::vector<double>& z,
-                    const WarmStartOptions& options) {
+double scoreRollout(const MpcProblem& problem, const std::vector<double>& z, const CandidateScoring& scoring) {
   double penetration_sq = 0.0;
   for (const NodeObstacleConstraint& o : problem.data().obstacles) {
     const double* s = z.data() + MpcProblem::stateOffset(o.node);
     const double depth = o.min_distance - std::hypot(s[0] - o.x, s[1] - o.y);
     if (depth > 0.0) penetration_sq += depth * depth;
   }
-  return problem.cost(z.data(), nullptr) + options.penetration_penalty * penetration_sq;
+  return problem.cost(z.data(), nullptr) + scoring.penetration_penalty * penetration_sq;
 }
 
-WarmStart bestWarmStart(const MpcProblem& problem, const std::vector<Input>& shifted_plan,
-                        const WarmStartOptions& options) {
-  const auto candidates = warmStartCandidates(problem.data(), shifted_plan, options);
-  WarmStart best;
+BestCandidate bestCandidate(const MpcProblem& problem, const std::vector<Input>& shifted_plan, bool motion_primitives,
+                            const CandidateScoring& scoring) {
+  const auto candidates = candidateInputs(problem.data(), shifted_plan, motion_primitives);
+  BestCandidate best;
   best.z = problem.rollout(candidates.front());
   best.is_shifted_plan = !shifted_plan.empty();
   double best_score = std::numeric_limits<double>::infinity();
   for (std::size_t c = 0; c < candidates.size(); ++c) {
     std::vector<double> z = problem.rollout(candidates[c]);
     const bool shifted = c == 0 && !shifted_plan.empty();
-    const double score = scoreRollout(problem, z, options) * (shifted ? 1.0 - options.shifted_plan_preference : 1.0);
+    const double score = scoreRollout(problem, z, scoring) * (shifted ? 1.0 - scoring.shifted_plan_preference : 1.0);
     if (score < best_score) {
       best_score = score;
       best.z = std::move(z);

@@ -1,4 +1,4 @@
-// Initial guesses for the MPC's SQP.
+// Warm starts, the MPC's third stage: the initial guess for SQP.
 //
 // SQP only finds a local optimum near its starting point, and a unicycle that
 // faces an obstacle sitting on the straight line to its goal has a symmetric
@@ -8,10 +8,13 @@
 // best one seeds SQP:
 //   - the previous optimal plan, shifted by one slot (the usual warm start);
 //   - the reference feed-forward inputs;
-//   - motion primitives: a turn at a few yaw rates and speeds for the first
-//     half of the horizon, then straight on. These break the symmetry, since
-//     a feasible detour to either side scores better than standing still.
-// All of this is deterministic and costs a few dozen rollouts per slot.
+//   - motion primitives: face the goal (or its opposite) and drive, and a
+//     turn at a few yaw rates and speeds for the first half of the horizon,
+//     then straight on. These break the symmetry, since a feasible detour to
+//     either side scores better than standing still.
+// The same candidates, scored the same way, are the fallback pool of plan
+// selection (plan_selection.hpp), which has its own switch for the
+// primitives. All of this is deterministic and costs a few dozen rollouts.
 #pragma once
 
 #include <vector>
@@ -20,10 +23,9 @@
 
 namespace ugv {
 
-struct WarmStartOptions {
-  /// Try motion primitives besides the shifted plan and the feed-forward.
-  bool motion_primitives = true;
-  /// Penalty per squared metre of obstacle penetration when scoring.
+/// How candidates are scored, by the warm start and the fallback pool alike.
+struct CandidateScoring {
+  /// Penalty per squared metre of obstacle penetration.
   double penetration_penalty = 1e5;
   /// Another candidate replaces the shifted plan only if it scores this
   /// fraction better: near a symmetric obstacle, ways round either side
@@ -31,18 +33,31 @@ struct WarmStartOptions {
   double shifted_plan_preference = 0.2;
 };
 
+struct WarmStartOptions {
+  /// Try motion primitives besides the shifted plan and the feed-forward.
+  bool motion_primitives = true;
+  CandidateScoring scoring;
+};
+
+/// U*_{k-1} (slot inputs) shifted by one slot onto the K intervals of
+/// `interval_slots`: interval i takes the input of its first slot. Empty
+/// when `previous` is.
+std::vector<Input> shiftedIntervalInputs(const std::vector<Input>& previous, const std::vector<int>& interval_slots);
+
+/// U*_{k-1} shifted by one slot and ended stopped (the plan runs out), or
+/// `horizon_slots` stops when there is none.
+std::vector<Input> shiftedSlotInputs(const std::vector<Input>& previous, int horizon_slots);
+
 /// The candidate input sequences (K inputs each), in a fixed order, within
-/// data.limits.
-/// `shifted_plan` may be empty (first slot, or after a reset).
-std::vector<std::vector<Input>> warmStartCandidates(const MpcProblemData& data,
-                                                    const std::vector<Input>& shifted_plan,
-                                                    const WarmStartOptions& options);
+/// data.limits: the shifted plan (when not empty), the feed-forward, then
+/// the primitives when asked for.
+std::vector<std::vector<Input>> candidateInputs(const MpcProblemData& data, const std::vector<Input>& shifted_plan,
+                                                bool motion_primitives);
 
 /// Cost of the rolled-out candidate plus the penetration penalty.
-double scoreRollout(const MpcProblem& problem, const std::vector<double>& z,
-                    const WarmStartOptions& options);
+double scoreRollout(const MpcProblem& problem, const std::vector<double>& z, const CandidateScoring& scoring);
 
-struct WarmStart {
+struct BestCandidate {
   std::vector<double> z;          ///< rollout of the best-scoring candidate
   bool is_shifted_plan = false;   ///< it is the shifted previous plan
   bool scored = false;            ///< some candidate had a finite score
@@ -51,7 +66,13 @@ struct WarmStart {
 /// The best-scoring candidate (first one wins ties; the shifted plan, when
 /// given, is favoured by shifted_plan_preference). If no score is finite (a
 /// non-finite state), the first candidate, unscored.
-WarmStart bestWarmStart(const MpcProblem& problem, const std::vector<Input>& shifted_plan,
-                        const WarmStartOptions& options);
+BestCandidate bestCandidate(const MpcProblem& problem, const std::vector<Input>& shifted_plan, bool motion_primitives,
+                            const CandidateScoring& scoring);
+
+/// The warm start: bestCandidate with the warm start's options.
+inline BestCandidate bestWarmStart(const MpcProblem& problem, const std::vector<Input>& shifted_plan,
+                                   const WarmStartOptions& options) {
+  return bestCandidate(problem, shifted_plan, options.motion_primitives, options.scoring);
+}
 
 }  // namespace ugv

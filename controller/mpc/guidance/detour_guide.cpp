@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "common/angles.hpp"
+#include "common/obstacle_motion.hpp"
 
 namespace ugv {
 
@@ -80,6 +81,21 @@ Pose DetourGuide::guide(const Pose& robot, const Pose& target, const std::vector
   side_[d.id] = side;
   used_this_slot_[d.id] = true;
   return waypoint(side);
+}
+
+void DetourGuide::shape(const ShapingContext& context, std::vector<Pose>& node_targets) {
+  for (int i = context.nodes() - 1; i >= 0; --i) {  // farthest first: it picks the side
+    std::vector<GuideDisc> discs;
+    for (const Obstacle& o : context.obstacles) {
+      const Obstacle predicted = predictObstacle(o, context.nodeLead(i));
+      discs.push_back(GuideDisc{o.id, predicted.x, predicted.y, safety_radius_ + o.radius});
+    }
+    Pose& target = node_targets[i];
+    const Pose aim = guide(context.robot, target, discs);
+    target.x = aim.x;
+    target.y = aim.y;
+  }
+  endSlot();
 }
 
 void DetourGuide::endSlot() {

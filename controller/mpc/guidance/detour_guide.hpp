@@ -18,6 +18,10 @@
 // by the first query for that obstacle; callers should ask for the farthest
 // node first, since its target says best where the way leads.
 //
+// As a TargetShaper it guides every node's target around the obstacles'
+// predicted discs (safety radius + obstacle radius at the node's time),
+// farthest node first, then forgets the sides no longer used.
+//
 // Owns the remembered sides; copyable.
 #pragma once
 
@@ -25,6 +29,7 @@
 #include <vector>
 
 #include "common/types.hpp"
+#include "controller/mpc/guidance/target_shaper.hpp"
 
 namespace ugv {
 
@@ -51,9 +56,13 @@ struct GuideDisc {
   double radius = 0.0;  ///< safety radius + obstacle radius
 };
 
-class DetourGuide {
+class DetourGuide final : public TargetShaper {
  public:
-  explicit DetourGuide(const DetourGuideOptions& options = {}) : options_(options) {}
+  /// Discs are inflated by `safety_radius` (metres, robot radius included).
+  explicit DetourGuide(const DetourGuideOptions& options = {}, double safety_radius = 0.54)
+      : options_(options), safety_radius_(safety_radius) {}
+
+  void shape(const ShapingContext& context, std::vector<Pose>& node_targets) override;
 
   /// The position the robot at `robot` should aim for instead of `target`
   /// given `discs`; `target` itself when nothing blocks the way.
@@ -64,6 +73,7 @@ class DetourGuide {
 
  private:
   DetourGuideOptions options_;
+  double safety_radius_;
   std::map<std::int32_t, int> side_;          ///< obstacle id -> +1 ccw, -1 cw
   std::map<std::int32_t, bool> used_this_slot_;  ///< obstacles whose side is settled this slot
 };

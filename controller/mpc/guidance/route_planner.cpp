@@ -71,6 +71,15 @@ const std::optional<Route>& RoutePlanner::update(Slot k, double t_s, const Pose&
   return route_;
 }
 
+void RoutePlanner::shape(const ShapingContext& context, std::vector<Pose>& node_targets) {
+  update(context.k, static_cast<double>(context.k) * context.ts_s, context.robot, context.obstacles);
+  for (int i = 0; i < context.nodes(); ++i) {
+    const Pose target = routeTarget(context.nodeTime(i), node_targets[i]);
+    node_targets[i].x = target.x;
+    node_targets[i].y = target.y;
+  }
+}
+
 Pose RoutePlanner::routeTarget(double t, const Pose& reference) const {
   if (!route_) return reference;
   const Pose p = route_->at(t);

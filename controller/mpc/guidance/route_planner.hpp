@@ -21,6 +21,9 @@
 // leaves the reference by more than deviation_m (routeTarget), so the grid's
 // resolution does not blur ordinary tracking.
 //
+// As a TargetShaper it brings the route up to the slot and moves each node's
+// target onto it (routeTarget).
+//
 // Deterministic: no clock, no random draws. Owns the last route; copyable.
 #pragma once
 
@@ -29,6 +32,7 @@
 
 #include "common/reference.hpp"
 #include "common/types.hpp"
+#include "controller/mpc/guidance/target_shaper.hpp"
 
 namespace ugv {
 
@@ -79,11 +83,13 @@ struct Route {
   Pose at(double t) const;
 };
 
-class RoutePlanner {
+class RoutePlanner final : public TargetShaper {
  public:
   /// The route's point robot moves at most limits.max_speed.
   RoutePlanner(const RoutePlannerOptions& options, const ReferenceTrajectory& reference,
                double safety_radius, const InputLimits& limits);
+
+  void shape(const ShapingContext& context, std::vector<Pose>& node_targets) override;
 
   /// Brings the route up to slot k (time t_s) for the robot at `robot`,
   /// given the obstacles' states at t_s (predicted at constant velocity).
