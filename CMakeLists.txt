@@ -68,7 +68,9 @@ endif()
 
 if(UGV_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/idl/CMakeLists.txt)
   add_subdirectory(idl)
-  ugv_library(ugv_dds common/dds DEPS ugv_common ugv_idl fastrtps)
+  # OpenSSL: the security material is checked before a secure participant exists.
+  find_package(OpenSSL REQUIRED)
+  ugv_library(ugv_dds common/dds DEPS ugv_common ugv_idl fastrtps OpenSSL::Crypto)
   # Shell of the distributed processes: CLI, peers, start-up, liveness,
   # packet checks, per-slot parts. The default profile is also looked up in
   # this source tree.

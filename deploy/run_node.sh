@@ -5,8 +5,9 @@
 #
 #   deploy/run_node.sh sensor|channel|controller|actuator SCENARIO.yaml [options of ugv_<role>]
 #
-# Options are passed through (see ugv_<role> --help); --out defaults to
-# results/<scenario>-dds. Afterwards gather every host's parts and
+# Options are passed through (see ugv_<role> --help), --secure PKI included
+# (DDS-Security with the role's identity from deploy/security/make_pki.sh);
+# --out defaults to results/<scenario>-dds. Afterwards gather every host's parts and
 # *.stats.yaml in one folder and run deploy/merge_run.sh.
 # Binaries come from ${UGV_BUILD_DIR:-<repo>/build}.
 set -euo pipefail

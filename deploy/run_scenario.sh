@@ -4,14 +4,19 @@
 # into trajectory.csv, timing.csv, obstacles.csv and metrics.yaml.
 #
 #   deploy/run_scenario.sh SCENARIO.yaml [--mode lockstep|realtime] [--domain ID]
-#                          [--set key=value]... [--seed N] [--out DIR]
+#                          [--set key=value]... [--seed N] [--out DIR] [--secure PKI]
 #
 # --out defaults to results/<scenario>-dds; each process's log is in
 # DIR/logs/<role>.log, its parts and <role>.stats.yaml in DIR. --domain
 # defaults to $UGV_DOMAIN or 0: concurrent runs need different domains.
+# --secure PKI runs with DDS-Security, each process with its role's identity
+# and permissions from PKI (made by deploy/security/make_pki.sh).
 # Binaries come from ${UGV_BUILD_DIR:-<repo>/build}. Ctrl-C stops every
 # process cleanly. Exit status: 0 if every process finished and the merge
-# succeeded; otherwise 1, after naming each process that failed and why.
+# succeeded; 5 if a role was contested (the finished slots are merged,
+# metrics.yaml has dds.role_contested: true); 2 if a process refused its
+# configuration or security material; otherwise 1, after naming each process
+# that failed and why.
 set -uo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -25,6 +30,7 @@ shift
 domain=${UGV_DOMAIN:-0}
 out=""
 scenario_args=()  # what both the processes and ugv_merge must get
+node_args=()      # what only the processes get
 while [[ $# -gt 0 ]]; do
   case $1 in
     --mode) [[ $# -ge 2 ]] || usage; scenario_args+=(--set "run.mode=$2"); shift 2 ;;
@@ -32,6 +38,7 @@ while [[ $# -gt 0 ]]; do
     --set) [[ $# -ge 2 ]] || usage; scenario_args+=(--set "$2"); shift 2 ;;
     --seed) [[ $# -ge 2 ]] || usage; scenario_args+=(--seed "$2"); shift 2 ;;
     --out) [[ $# -ge 2 ]] || usage; out=$2; shift 2 ;;
+    --secure) [[ $# -ge 2 ]] || usage; node_args+=(--secure "$2"); shift 2 ;;
     -h|--help) usage ;;
     *) echo "run_scenario.sh: unknown argument '$1'" >&2; usage ;;
   esac
@@ -46,7 +53,7 @@ done
 mkdir -p "$out/logs"
 declare -A pids
 for role in "${roles[@]}"; do
-  "$build/ugv_$role" --config "$scenario" "${scenario_args[@]}" --domain "$domain" --out "$out" \
+  "$build/ugv_$role" --config "$scenario" "${scenario_args[@]}" "${node_args[@]}" --domain "$domain" --out "$out" \
     >"$out/logs/$role.log" 2>&1 &
   pids[$role]=$!
 done
@@ -58,11 +65,14 @@ meaning() {
     2) echo "configuration error" ;;
     3) echo "start-up timeout" ;;
     4) echo "lost a peer" ;;
+    5) echo "role contested" ;;
     *) if (( $1 > 128 )); then echo "stopped by signal $(( $1 - 128 ))"; else echo "failed"; fi ;;
   esac
 }
 
 failed=0
+contested=0
+config_error=0
 for role in "${roles[@]}"; do
   pid=${pids[$role]}
   while :; do
@@ -70,14 +80,22 @@ for role in "${roles[@]}"; do
     rc=$?
     kill -0 "$pid" 2>/dev/null || break  # a trapped signal interrupted wait: wait again
   done
+  (( rc != 5 )) || contested=1
+  (( rc != 2 )) || config_error=1
   if (( rc != 0 )); then
     failed=1
     reason=$(grep -E '\[(error|critical)\]' "$out/logs/$role.log" | tail -n 1 | sed 's/^.*\] //')
     echo "run_scenario.sh: ugv_$role exited $rc ($(meaning "$rc")): ${reason:-see $out/logs/$role.log}" >&2
   fi
 done
+if (( contested )); then
+  echo "run_scenario.sh: a role was contested (someone else claimed it: only --secure authenticates); merging the finished slots" >&2
+  "$build/ugv_merge" --config "$scenario" "${scenario_args[@]}" --run "$out" --log-level error
+  exit 5
+fi
 if (( failed )); then
   echo "run_scenario.sh: run failed; parts and logs are in $out (ugv_merge can merge the finished slots)" >&2
+  (( config_error )) && exit 2
   exit 1
 fi
 

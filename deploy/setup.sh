@@ -9,6 +9,7 @@ build="${UGV_BUILD_DIR:-$repo/build}"
 packages=(
   build-essential cmake
   libfastrtps-dev fastddsgen fastdds-tools
+  libssl-dev openssl
   libeigen3-dev libnlopt-cxx-dev libspdlog-dev libyaml-cpp-dev libcli11-dev
   googletest libgtest-dev libgmock-dev
   python3 python3-matplotlib python3-numpy python3-pil python3-yaml

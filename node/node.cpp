@@ -47,7 +47,9 @@ NodeAbort stopped(int signal_number, const std::string& when) {
                    "stopped by signal " + std::to_string(signal_number) + " (" + strsignal(signal_number) + ") " + when);
 }
 
-ParticipantOptions participantOptions(const NodeOptions& options) {
+/// The participant of `role`; checks its security material (ConfigError
+/// naming the file and the problem) so that bad material fails before DDS.
+ParticipantOptions participantOptions(const NodeOptions& options, const Role& role) {
   ParticipantOptions dds;
   const std::optional<std::string> profile = resolveProfile(options.profile);
   if (!profile) {
@@ -59,6 +61,13 @@ ParticipantOptions participantOptions(const NodeOptions& options) {
   dds.profile_name = options.profile_name.empty() ? firstParticipantProfile(*profile) : options.profile_name;
   if (dds.profile_name.empty()) throw ConfigError(*profile, "--profile", "a file with a <participant> profile");
   dds.domain_id = options.domain;
+  if (!options.secure_dir.empty()) {
+    dds.security = securityFilesFor(options.secure_dir, role.identity);
+    if (const std::optional<std::string> problem = checkSecurityFiles(*dds.security)) {
+      throw ConfigError(options.secure_dir, "--secure", "DDS-Security material of the " + role.identity + ": " +
+                                                            *problem);
+    }
+  }
   return dds;
 }
 
@@ -91,14 +100,20 @@ void Node::start(const std::vector<WriterTo>& writers, const std::vector<ReaderF
       spdlog::debug("endpoints matched after {:.2f} s", std::chrono::duration<double>(Clock::now() - begin).count());
     }
     std::vector<std::string> missing = peers_->notReady();
+    checkContest();
     if (own.empty() && missing.empty()) break;
     // Own endpoints tell more only once every peer is there.
     if (missing.empty()) missing = own;
     if (const int signal_number = stopSignal()) throw stopped(signal_number, "while waiting for peers");
     const auto now = Clock::now();
     if (now >= deadline) {
-      throw NodeAbort(kExitStartupTimeout, fmt::format("start-up timeout after {} s (run.startup_timeout_s); missing: {}",
-                                                       config_.run.startup_timeout_s, join(missing)));
+      const long refused = participant_.authenticationFailures();
+      throw NodeAbort(kExitStartupTimeout,
+                      fmt::format("start-up timeout after {} s (run.startup_timeout_s); missing: {}{}",
+                                  config_.run.startup_timeout_s, join(missing),
+                                  refused == 0 ? std::string() :
+                                  fmt::format("; {} participants failed DDS-Security authentication (certificates "
+                                              "of another CA, expired, or no security)", refused)));
     }
     if (now >= next_report) {
       spdlog::info("still waiting for: {}", join(missing));
@@ -141,9 +156,18 @@ void Node::beginSlot(Slot k) {
   pulse();
 }
 
+void Node::checkContest() {
+  if (!peers_->contested() || contest_reported_) return;
+  if (!realtime()) throw NodeAbort(kExitRoleContested, "role contested: " + *peers_->contested());
+  contest_reported_ = true;
+  spdlog::error("role contested at slot {}: {}; the actuator stops safely and the run is flagged", slot_,
+                *peers_->contested());
+}
+
 void Node::pulse() {
   if (const int signal_number = stopSignal()) throw stopped(signal_number, "at slot " + std::to_string(slot_));
   peers_->poll();
+  checkContest();
   if (realtime()) {
     for (const std::string& lost : peers_->newlyLost()) spdlog::warn("lost peer {} at slot {}; going on", lost, slot_);
   } else if (const std::optional<std::string> lost = peers_->lostPeer()) {
@@ -185,7 +209,7 @@ int nodeMain(int argc, char** argv, const NodeSpec& spec) {
   try {
     config = loadScenario(options.scenario);
     run_id = scenarioRunId(options.scenario, config.seed);
-    dds = participantOptions(options);
+    dds = participantOptions(options, role);
   } catch (const ConfigError& e) {
     spdlog::error("config error: {}", e.what());
     return kConfigErrorExitCode;
@@ -220,6 +244,13 @@ int nodeMain(int argc, char** argv, const NodeSpec& spec) {
     stats.slots = node->slotsDone();
     stats.rejected = node->rejections().counts();
     stats.counters = node->counters();
+    stats.secure = node->participant().secure();
+    stats.role_contested = node->peers().contested().has_value();
+    if (node->participant().secure()) stats.counters["unauthenticated_participants"] = node->participant().authenticationFailures();
+    if (stats.role_contested && stats.exit_code == 0) {
+      stats.exit_code = kExitRoleContested;
+      stats.outcome += "; role contested: " + *node->peers().contested();
+    }
     if (node->realtime()) stats.figures = node->figures().summary(node->slotsDone() - node->firstSlot());
     if (node->rejections().total() > 0) {
       spdlog::warn("refused {} packets in all (see {})", node->rejections().total(), statsFileName(role.name));

@@ -78,8 +78,12 @@ class Node {
   /// Slot k is finished and its rows written.
   void endSlot(Slot k) { slots_done_ = k + 1; }
   /// Called between waits: throws NodeAbort on a stop signal
-  /// (128 + signal) or a lost peer (kExitPeerLost).
+  /// (128 + signal), a lost peer (kExitPeerLost) or, in lock-step, a
+  /// contested role (kExitRoleContested).
   void pulse();
+  /// A role is contested (PeerSet::contested()): in real time the actuator
+  /// stops safely from then on, and the process exits kExitRoleContested.
+  bool roleContested() const { return peers_->contested().has_value(); }
   /// Waits (up to 5 s each) until the peers acknowledged everything the
   /// writers sent, then announces DONE.
   void finish(const std::vector<WriterTo>& writers);
@@ -108,6 +112,10 @@ class Node {
   std::unique_ptr<PeerSet> peers_;
   /// Real time: waits for (or, as the plant, sets) the start epoch.
   void startClock(std::chrono::steady_clock::time_point deadline);
+  /// Lock-step: throws NodeAbort(kExitRoleContested) once a role is
+  /// contested; real time: logs it once.
+  void checkContest();
+  bool contest_reported_ = false;
 
   long slots_done_ = 0;
   Slot slot_ = 0;

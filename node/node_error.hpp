@@ -5,8 +5,13 @@
 //   0    the run finished
 //   1    runtime failure (anything not listed below)
 //   2    configuration error (kConfigErrorExitCode, as ugv_sim)
-//   3    start-up timeout: a peer did not show up within run.startup_timeout_s
+//   3    start-up failure: a peer did not show up within run.startup_timeout_s
+//        (under --secure, e.g. because it failed to authenticate: the reason
+//        says how many did), or DDS-Security refused this participant
 //   4    a peer was lost mid-run (silent for kPeerSilenceLimit)
+//   5    a role was contested: a second participant claimed a bound role or
+//        this process's own (PeerSet::contested()); lock-step ends at once,
+//        real time runs on with the actuator safely stopped
 //   128+n  stopped by signal n (SIGINT 130, SIGTERM 143), files complete
 #pragma once
 
@@ -18,6 +23,7 @@ namespace ugv {
 inline constexpr int kExitRuntimeFailure = 1;
 inline constexpr int kExitStartupTimeout = 3;
 inline constexpr int kExitPeerLost = 4;
+inline constexpr int kExitRoleContested = 5;
 inline constexpr int kExitSignalBase = 128;
 
 /// Ends a process's run with `exitCode()`; what() is the reason, logged and

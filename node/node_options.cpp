@@ -42,6 +42,9 @@ void addNodeOptions(CLI::App& app, NodeOptions& options) {
   app.add_option("--log-level", options.log_level, "trace, debug, info, warn, error, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
       ->capture_default_str();
+  app.add_option("--secure", options.secure_dir,
+                 "DDS-Security: authenticate, authorise and encrypt with this role's identity and permissions "
+                 "from a deploy/security/make_pki.sh folder");
 }
 
 ScenarioConfig loadScenario(const ScenarioArgs& args) {

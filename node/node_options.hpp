@@ -27,12 +27,14 @@ struct NodeOptions {
   std::string profile_name;  ///< empty: the file's first participant profile
   std::string out_dir;
   std::string log_level = "info";
+  /// --secure: a deploy/security/make_pki.sh folder; empty: no DDS-Security.
+  std::string secure_dir;
 };
 
 /// Adds --config, --set, --seed to `app`.
 void addScenarioOptions(CLI::App& app, ScenarioArgs& args);
 /// Adds the scenario options and --domain, --profile, --profile-name, --out,
-/// --log-level.
+/// --log-level, --secure.
 void addNodeOptions(CLI::App& app, NodeOptions& options);
 
 /// loadScenario() of `args`; throws ConfigError.

@@ -17,6 +17,8 @@ void writeNodeStats(const std::string& directory, const NodeStats& stats) {
   out << YAML::Key << "exit_code" << YAML::Value << stats.exit_code;
   out << YAML::Key << "outcome" << YAML::Value << YAML::DoubleQuoted << stats.outcome;
   out << YAML::Key << "slots" << YAML::Value << stats.slots;
+  out << YAML::Key << "secure" << YAML::Value << stats.secure;
+  out << YAML::Key << "role_contested" << YAML::Value << stats.role_contested;
   out << YAML::Key << "rejected" << YAML::Value << YAML::BeginMap;
   for (const auto& [topic, reasons] : stats.rejected) {
     out << YAML::Key << topic << YAML::Value << YAML::BeginMap;
@@ -48,6 +50,8 @@ NodeStats readNodeStats(const std::string& path) {
     stats.exit_code = root["exit_code"].as<int>();
     stats.outcome = root["outcome"].as<std::string>();
     stats.slots = root["slots"].as<long>();
+    stats.secure = root["secure"].as<bool>();
+    stats.role_contested = root["role_contested"].as<bool>();
     for (const auto& topic : root["rejected"]) {
       for (const auto& reason : topic.second) {
         stats.rejected[topic.first.as<std::string>()][reason.first.as<std::string>()] = reason.second.as<long>();

@@ -20,6 +20,11 @@ struct NodeStats {
   long slots = 0;  ///< slots finished (rows in the process's parts)
   RejectionLog::Counts rejected;
   std::map<std::string, long> counters;
+  /// Ran with DDS-Security (--secure).
+  bool secure = false;
+  /// A second participant claimed a bound role, or this process's own
+  /// (PeerSet::contested()).
+  bool role_contested = false;
   /// Real-time figures (slot_clock.hpp: RealtimeFigures::summary); empty in lock-step.
   std::map<std::string, double> figures;
 };

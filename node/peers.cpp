@@ -39,13 +39,22 @@ const char* hopFrom(Duty producer) {
   return "unknown";
 }
 
+const std::vector<std::string>& roleIdentities() {
+  static const std::vector<std::string> identities = {"sensor", "channel", "controller", "actuator"};
+  return identities;
+}
+
+std::string statusTopic(const std::string& identity) {
+  return std::string(TopicTraits<ugv_msgs::PeerStatus>::kDefaultTopic) + "/" + identity;
+}
+
 std::optional<Role> knownRole(const std::string& name) {
-  static const Role roles[] = {{"sensor", {Duty::kSensor}},
-                               {"channel", {Duty::kS2cLink, Duty::kC2aLink}},
-                               {"channel-s2c", {Duty::kS2cLink}},
-                               {"channel-c2a", {Duty::kC2aLink}},
-                               {"controller", {Duty::kController}},
-                               {"actuator", {Duty::kActuator}}};
+  static const Role roles[] = {{"sensor", {Duty::kSensor}, "sensor"},
+                               {"channel", {Duty::kS2cLink, Duty::kC2aLink}, "channel"},
+                               {"channel-s2c", {Duty::kS2cLink}, "channel"},
+                               {"channel-c2a", {Duty::kC2aLink}, "channel"},
+                               {"controller", {Duty::kController}, "controller"},
+                               {"actuator", {Duty::kActuator}, "actuator"}};
   for (const Role& role : roles) {
     if (role.name == name) return role;
   }
@@ -59,9 +68,11 @@ PeerSet::PeerSet(const DdsParticipant& participant, Role self, std::uint64_t run
       run_id_(run_id),
       rejections_(rejections),
       allow_rebind_(allow_rebind),
-      writer_(participant),
-      reader_(participant),
+      writer_(participant, statusTopic(self_.identity)),
       stamper_(run_id) {
+  for (const std::string& identity : roleIdentities()) {
+    readers_.push_back(std::make_unique<Reader<ugv_msgs::PeerStatus>>(participant, statusTopic(identity)));
+  }
   publish();
   heartbeat_ = std::thread([this] { heartbeatLoop(); });
 }
@@ -106,13 +117,26 @@ void PeerSet::announce(ugv_msgs::PeerState state) {
 }
 
 void PeerSet::poll() {
-  for (const Received<ugv_msgs::PeerStatus>& status : reader_.takeAllWithSenders()) accept(status);
+  for (std::size_t i = 0; i < readers_.size(); ++i) {
+    for (const Received<ugv_msgs::PeerStatus>& status : readers_[i]->takeAllWithSenders()) {
+      accept(status, readers_[i]->topicName(), roleIdentities()[i]);
+    }
+  }
 }
 
-void PeerSet::accept(const Received<ugv_msgs::PeerStatus>& received) {
+void PeerSet::refuseClaim(const std::string& topic, Duty duty, const std::string& claim) {
+  rejections_.reject(topic, {Rejection::kForeignSender, claim});
+  const Peer* holder = peerFor(duty);  // nullptr: the duty is this process's own
+  const bool holder_alive = holder == nullptr || Clock::now() - holder->last_heard <= kContestWindow;
+  if (contested_ || !holder_alive || (holder != nullptr && holder->state == ugv_msgs::DONE)) return;
+  contested_ = claim + (holder == nullptr ? " (this process's own role)" : "");
+  spdlog::error("role contested: {}; only --secure authenticates who is who", *contested_);
+}
+
+void PeerSet::accept(const Received<ugv_msgs::PeerStatus>& received, const std::string& topic,
+                     const std::string& identity) {
   const ugv_msgs::PeerStatus& status = received.sample;
   if (received.sender.sameParticipant(own_id_)) return;
-  const std::string& topic = reader_.topicName();
   const std::string role_name = status.role().to_string();
   if (status.header().run_id() != run_id_) {
     rejections_.reject(topic, {Rejection::kWrongRun, "status of a '" + role_name + "' of another run"});
@@ -121,6 +145,11 @@ void PeerSet::accept(const Received<ugv_msgs::PeerStatus>& received) {
   const std::optional<Role> role = knownRole(role_name);
   if (!role) {
     spdlog::debug("ignoring the status of a participant with role '{}'", role_name);
+    return;
+  }
+  if (role->identity != identity) {
+    rejections_.reject(topic, {Rejection::kNotPermitted, "a claim to be the " + role_name + " on the " + identity +
+                                                             "'s status topic"});
     return;
   }
   auto peer = std::find_if(peers_.begin(), peers_.end(),
@@ -133,8 +162,7 @@ void PeerSet::accept(const Received<ugv_msgs::PeerStatus>& received) {
   } else if (peer == peers_.end()) {
     for (Duty duty : role->duties) {
       if (covers(self_, duty) || bound_.count(duty) != 0) {
-        rejections_.reject(topic, {Rejection::kForeignSender, "a second participant claims to be the " +
-                                                                  std::string(toString(duty))});
+        refuseClaim(topic, duty, "a second participant claims to be the " + std::string(toString(duty)));
         return;
       }
     }
@@ -143,8 +171,7 @@ void PeerSet::accept(const Received<ugv_msgs::PeerStatus>& received) {
     spdlog::info("found the {}", role_name);
     peer = std::prev(peers_.end());
   } else if (peer->role != role_name) {
-    rejections_.reject(topic, {Rejection::kForeignSender, "the " + peer->role + " now claims to be a " +
-                                                              role_name});
+    refuseClaim(topic, role->duties.front(), "the " + peer->role + " now claims to be a " + role_name);
     return;
   }
   if (peer->validator.check(status.header()) != HeaderVerdict::kOk) {

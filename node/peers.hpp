@@ -5,16 +5,24 @@
 // more of them: "sensor", "channel" (both links), "channel-s2c",
 // "channel-c2a", "controller", "actuator".
 //
-// Every process announces its role on the PeerStatus topic: at once, then
-// every kHeartbeatPeriod from a background thread (so a process busy
-// computing still sounds alive), and whenever its state changes. The first
-// participant heard claiming a duty is bound to it: from then on only packets
-// written by that participant count as the duty's (isFrom), and anyone else
-// claiming it is refused as a foreign sender. Statuses of another run (run
-// id) are refused too. With rebinding allowed (real-time mode), a new
+// Every process announces its role on the status topic of its identity
+// (statusTopic(): one per certificate of deploy/security/make_pki.sh, so that
+// under --secure DDS access control lets only the holder of a role's
+// certificate write its claims): at once, then every kHeartbeatPeriod from a
+// background thread (so a process busy computing still sounds alive), and
+// whenever its state changes. A role claimed on another identity's topic is
+// refused (not_permitted) and never binds. The first participant heard
+// claiming a duty is bound to it: from then on only packets written by that
+// participant count as the duty's (isFrom). Anyone else claiming a bound duty
+// (or this process's own) while its holder is alive is refused as a foreign
+// sender and makes the role contested (contested()): two participants claim
+// it, so nobody can tell which is the launcher's. Statuses of another run
+// (run id) are refused too. With rebinding allowed (real-time mode), a new
 // participant of the same role takes over a duty whose bound peer is lost
-// (silent for over kSilenceLimit): a restarted process rejoins the run.
-// The plant's statuses carry the run's start epoch in real-time mode.
+// (silent for over kSilenceLimit): a restarted process rejoins the run; its
+// claims before then, with the old holder silent for over kContestWindow,
+// are refused but contest nothing. The plant's statuses carry the run's start
+// epoch in real-time mode.
 //
 // Not copyable. poll(), notReady(), lostPeer() and isFrom() belong to the
 // owner's thread; the heartbeat thread only publishes.
@@ -24,6 +32,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -49,7 +58,16 @@ const char* hopFrom(Duty producer);
 struct Role {
   std::string name;
   std::vector<Duty> duties;
+  /// Whose certificate the role runs under (make_pki.sh): "sensor",
+  /// "channel" (for the split links too), "controller", "actuator".
+  std::string identity;
 };
+
+/// The identities of the roles, each with a status topic.
+const std::vector<std::string>& roleIdentities();
+/// "ugv/peer_status/<identity>": where the roles of `identity` announce
+/// themselves (deploy/security/make_pki.sh grants its write to that identity).
+std::string statusTopic(const std::string& identity);
 
 /// The role called `name`, or nullopt if no such role exists.
 std::optional<Role> knownRole(const std::string& name);
@@ -59,6 +77,9 @@ class PeerSet {
   static constexpr std::chrono::milliseconds kHeartbeatPeriod{200};
   /// A running peer not heard from for this long is lost.
   static constexpr std::chrono::milliseconds kSilenceLimit{2500};
+  /// A second claim of a duty contests it when the duty's holder was heard
+  /// within this long (five heartbeats): both are there.
+  static constexpr std::chrono::milliseconds kContestWindow{1000};
 
   PeerSet(const DdsParticipant& participant, Role self, std::uint64_t run_id, RejectionLog& rejections,
           bool allow_rebind = false);
@@ -90,6 +111,9 @@ class PeerSet {
   bool isFrom(Duty duty, const SenderId& sender) const;
   /// The participant bound to `duty` (a SenderId of it); nullptr if none.
   const SenderId* participantOf(Duty duty) const;
+  /// The first contested claim heard, e.g. "a second participant claims to
+  /// be the controller"; nullopt if none. Once set it stays set.
+  const std::optional<std::string>& contested() const { return contested_; }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -105,7 +129,11 @@ class PeerSet {
 
   void publish();
   void heartbeatLoop();
-  void accept(const Received<ugv_msgs::PeerStatus>& status);
+  void accept(const Received<ugv_msgs::PeerStatus>& status, const std::string& topic,
+              const std::string& identity);
+  /// Refuses `claim` of `duty` by a participant that is not its holder;
+  /// contests the duty when the holder is alive.
+  void refuseClaim(const std::string& topic, Duty duty, const std::string& claim);
   const Peer* peerFor(Duty duty) const;
   bool isLost(const Peer& peer, Clock::time_point now) const;
   /// The peer `role` may replace: bound to one of its duties, same role, lost.
@@ -117,7 +145,9 @@ class PeerSet {
   RejectionLog& rejections_;
   bool allow_rebind_;
   Writer<ugv_msgs::PeerStatus> writer_;
-  Reader<ugv_msgs::PeerStatus> reader_;
+  /// One per identity, in roleIdentities() order.
+  std::vector<std::unique_ptr<Reader<ugv_msgs::PeerStatus>>> readers_;
+  std::optional<std::string> contested_;
   std::vector<Peer> peers_;       ///< one per participant bound to a duty
   std::map<Duty, std::size_t> bound_;  ///< duty -> index in peers_
 

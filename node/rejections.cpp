@@ -12,6 +12,7 @@ const char* toString(Rejection why) {
     case Rejection::kWrongSlot: return "wrong_slot";
     case Rejection::kBadLength: return "bad_length";
     case Rejection::kBadValue: return "bad_value";
+    case Rejection::kNotPermitted: return "not_permitted";
   }
   return "unknown";
 }

@@ -18,7 +18,8 @@ enum class Rejection {
   kReplay,         ///< sequence number not above the sender's last one
   kWrongSlot,      ///< slot outside the window expected now
   kBadLength,      ///< a sequence with the wrong number of elements
-  kBadValue        ///< a non-finite or out-of-range value
+  kBadValue,       ///< a non-finite or out-of-range value
+  kNotPermitted    ///< a role claimed on another identity's status topic
 };
 
 /// snake_case name, as in the stats files and metrics.yaml.

@@ -12,7 +12,8 @@
 // Give the scenario exactly as the run got it (--config, --set, --seed):
 // its run id must match the one the processes recorded. A run that ended
 // early is merged up to the last slot every part finished (dds.complete
-// false).
+// false). dds.secure: every process ran with --secure; dds.role_contested:
+// a process saw a role claimed twice (node/peers.hpp).
 // Exit status: 0 merged, 1 runtime failure (missing or malformed part),
 // 2 configuration error (including a run id mismatch).
 #include <CLI/CLI.hpp>
@@ -118,13 +119,21 @@ std::vector<NodeStats> readAllStats(const std::string& dir) {
 std::string ddsSection(const std::vector<NodeStats>& stats, const std::string& run_id, bool complete,
                        std::size_t slots) {
   long rejected = 0;
-  for (const NodeStats& s : stats) rejected += totalRejected(s);
+  bool contested = false;
+  bool secure = !stats.empty();
+  for (const NodeStats& s : stats) {
+    rejected += totalRejected(s);
+    contested = contested || s.role_contested;
+    secure = secure && s.secure;
+  }
   YAML::Emitter out;
   out << YAML::BeginMap << YAML::Key << "dds" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "run_id" << YAML::Value << YAML::DoubleQuoted << run_id;
   out << YAML::Key << "complete" << YAML::Value << complete;
   out << YAML::Key << "slots_merged" << YAML::Value << slots;
   out << YAML::Key << "rejected_packets" << YAML::Value << rejected;
+  out << YAML::Key << "secure" << YAML::Value << secure;
+  out << YAML::Key << "role_contested" << YAML::Value << contested;
   out << YAML::Key << "processes" << YAML::Value << YAML::BeginMap;
   for (const NodeStats& s : stats) {
     out << YAML::Key << s.role << YAML::Value << YAML::BeginMap;
@@ -212,6 +221,9 @@ int merge(const ScenarioArgs& args, const std::string& run_dir) {
   outputs.writeMetrics(metricsYaml(metrics, config) + ddsSection(stats, run_id, complete, slots) +
                        (realtime ? realtimeSection(stats, parts.controller) : ""));
   if (!complete) spdlog::warn("incomplete run: merged {} of {} slots", slots, config.totalSlots());
+  for (const NodeStats& s : stats) {
+    if (s.role_contested) spdlog::warn("the {} saw its role or a peer's contested: {}", s.role, s.outcome);
+  }
   spdlog::info("merged {} slots of run {} in {}: mean position error {:.4f} m, collisions {}", slots, run_id,
                run_dir, metrics.mean_position_error_m, metrics.collisions);
   return 0;

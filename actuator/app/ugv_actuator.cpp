@@ -4,7 +4,8 @@
 // slot k to the plant. In real time it takes every frame that arrives until
 // the actuation point of slot k (0.8 Ts; later ones count for k + 1, which
 // shows as C->A age), actuates then and publishes; one published after the
-// slot's end is a deadline miss. Writes actuator.csv. Options and exit
+// slot's end is a deadline miss. Once a role is contested (real time) it
+// stops safely for the rest of the run. Writes actuator.csv. Options and exit
 // statuses: node/node.hpp, node_error.hpp; --help.
 #include "actuator/actuator_logic.hpp"
 #include "common/dds/converters.hpp"
@@ -23,6 +24,14 @@ ugv_msgs::AppliedInputPacket appliedPacket(const ActuationResult& result, const 
   packet.sequence_age(result.sequence_age ? static_cast<std::int32_t>(*result.sequence_age) : -1);
   packet.buffer_exhausted(result.buffer_exhausted);
   return packet;
+}
+
+/// The safe stop of a slot with a contested role: v = omega = 0, counted as
+/// a slot without a usable sequence (safe_stop_slots).
+ActuationResult contestedStop() {
+  ActuationResult stop;
+  stop.buffer_exhausted = true;
+  return stop;
 }
 
 using FrameInbox = Inbox<ugv_msgs::ControlFrame>;
@@ -47,6 +56,7 @@ void runActuator(Node& node) {
   PartWriter<ActuatorPart> part(node.outDir());
 
   const WriterTo sink{&out, Duty::kSensor};
+  long contested_stop_slots = 0;
   node.start({sink}, {frames.source()});
   node.runSlots({sink}, [&](Slot k) {
     int delivered = 0;
@@ -54,11 +64,15 @@ void runActuator(Node& node) {
       for (const ugv_msgs::DelayedControlPacket& delayed : frame.packets()) actuator.offer(fromMsg(delayed.packet()), k);
       delivered += static_cast<int>(frame.packets().size());
     }
-    const ActuationResult result = actuator.actuate(k);
+    // A contested role (real time: lock-step has ended by now) means the
+    // controller's packets may be anyone's: stop safely instead.
+    const ActuationResult result = node.roleContested() ? contestedStop() : actuator.actuate(k);
+    contested_stop_slots += node.roleContested() ? 1 : 0;
     out.writeOrThrow(appliedPacket(result, stamper.next(k)), "the applied input of slot " + std::to_string(k));
     if (node.realtime() && systemClockNs() > node.clock().at(k + 1)) node.figures().countMiss();
     part.write(actuatorRecord(k, result, delivered));
     node.setReceiverCounters("sequences", actuator.invalidSequences(), actuator.receiver());
+    node.setCounter("contested_stop_slots", contested_stop_slots);
   });
 }
 

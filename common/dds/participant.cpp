@@ -9,6 +9,8 @@
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
@@ -20,7 +22,41 @@ namespace {
 using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
 constexpr int kMaxDomainId = 232;
 
-fdds::DomainParticipant* createParticipant(const ParticipantOptions& options) {
+/// The builtin DDS-Security plugins with `files` (Fast DDS property names).
+void addSecurityProperties(fdds::DomainParticipantQos& qos, const SecurityFiles& files) {
+  const auto uri = [](const std::string& path) { return "file://" + path; };
+  const std::pair<std::string, std::string> properties[] = {
+      {"dds.sec.auth.plugin", "builtin.PKI-DH"},
+      {"dds.sec.auth.builtin.PKI-DH.identity_ca", uri(files.identity_ca)},
+      {"dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(files.certificate)},
+      {"dds.sec.auth.builtin.PKI-DH.private_key", uri(files.private_key)},
+      {"dds.sec.access.plugin", "builtin.Access-Permissions"},
+      {"dds.sec.access.builtin.Access-Permissions.permissions_ca", uri(files.permissions_ca)},
+      {"dds.sec.access.builtin.Access-Permissions.governance", uri(files.governance)},
+      {"dds.sec.access.builtin.Access-Permissions.permissions", uri(files.permissions)},
+      {"dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC"},
+  };
+  for (const auto& [name, value] : properties) qos.properties().properties().emplace_back(name, value);
+}
+
+}  // namespace
+
+namespace detail {
+
+struct ParticipantHandle::AuthenticationWatch : fdds::DomainParticipantListener {
+  void onParticipantAuthentication(fdds::DomainParticipant*,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    if (info.status == eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT) ++failures;
+  }
+  std::atomic<long> failures{0};
+};
+
+}  // namespace detail
+
+namespace {
+
+fdds::DomainParticipant* createParticipant(const ParticipantOptions& options,
+                                           detail::ParticipantHandle::AuthenticationWatch* watch) {
   const std::string where =
       "profile '" + options.profile_name + "' of '" + options.profile_file + "'";
   if (options.domain_id < 0 || options.domain_id > kMaxDomainId) {
@@ -52,11 +88,18 @@ fdds::DomainParticipant* createParticipant(const ParticipantOptions& options) {
       ReturnCode::RETCODE_OK) {
     throw std::runtime_error("no participant " + where);
   }
-  fdds::DomainParticipant* participant = factory->create_participant_with_profile(
-      static_cast<fdds::DomainId_t>(options.domain_id), options.profile_name);
+  const auto domain = static_cast<fdds::DomainId_t>(options.domain_id);
+  fdds::DomainParticipant* participant = nullptr;
+  if (options.security) {
+    addSecurityProperties(probe, *options.security);
+    participant = factory->create_participant(domain, probe, watch, fdds::StatusMask::none());
+  } else {
+    participant = factory->create_participant_with_profile(domain, options.profile_name);
+  }
   if (participant == nullptr) {
     throw std::runtime_error("cannot create a DDS participant from " + where +
-                             " in domain " + std::to_string(options.domain_id));
+                             " in domain " + std::to_string(options.domain_id) +
+                             (options.security ? " with DDS-Security (see the log above)" : ""));
   }
   return participant;
 }
@@ -65,8 +108,11 @@ fdds::DomainParticipant* createParticipant(const ParticipantOptions& options) {
 
 namespace detail {
 
-ParticipantHandle::ParticipantHandle(fdds::DomainParticipant* participant, int domain_id)
-    : participant_(participant), domain_id_(domain_id) {}
+ParticipantHandle::ParticipantHandle(fdds::DomainParticipant* participant, int domain_id,
+                                     std::unique_ptr<AuthenticationWatch> watch)
+    : watch_(std::move(watch)), participant_(participant), domain_id_(domain_id) {}
+
+long ParticipantHandle::authenticationFailures() const { return watch_->failures; }
 
 ParticipantHandle::~ParticipantHandle() {
   participant_->delete_contained_entities();
@@ -100,10 +146,11 @@ fdds::Topic* ParticipantHandle::topic(const std::string& name,
 
 }  // namespace detail
 
-DdsParticipant::DdsParticipant(const ParticipantOptions& options)
-    : options_(options),
-      handle_(std::make_shared<detail::ParticipantHandle>(createParticipant(options),
-                                                          options.domain_id)) {}
+DdsParticipant::DdsParticipant(const ParticipantOptions& options) : options_(options) {
+  auto watch = std::make_unique<detail::ParticipantHandle::AuthenticationWatch>();
+  fdds::DomainParticipant* participant = createParticipant(options, watch.get());
+  handle_ = std::make_shared<detail::ParticipantHandle>(participant, options.domain_id, std::move(watch));
+}
 
 SenderId DdsParticipant::id() const {
   const auto& guid = handle_->get()->guid();

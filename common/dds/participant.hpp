@@ -1,10 +1,12 @@
 // DdsParticipant: one Fast DDS DomainParticipant configured by an XML profile.
 //
 // The transport and discovery set-up (loopback only, several hosts, discovery
-// server) lives entirely in the XML profiles of deploy/profiles/; code never
-// edits participant QoS. This matters: Fast DDS ignores the XML profile when
-// a participant is created from a modified copy of PARTICIPANT_QOS_DEFAULT,
-// so the participant is always created with create_participant_with_profile.
+// server) lives entirely in the XML profiles of deploy/profiles/. This
+// matters: Fast DDS ignores the XML profile when a participant is created
+// from a modified copy of PARTICIPANT_QOS_DEFAULT, so a plain participant is
+// created with create_participant_with_profile, and a secure one from the
+// profile's own QoS (get_participant_qos_from_profile) plus the DDS-Security
+// properties of ParticipantOptions::security, nothing else changed.
 //
 // Endpoint QoS (reliable, keep-all) is fixed in code by Writer/Reader
 // (common/dds/endpoints.hpp); data_writer/data_reader XML profiles are not
@@ -16,10 +18,13 @@
 #pragma once
 
 #include <memory>
+#include <atomic>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <unordered_map>
 
+#include "common/dds/security.hpp"
 #include "common/dds/topics.hpp"
 
 namespace eprosima::fastdds::dds {
@@ -43,6 +48,10 @@ struct ParticipantOptions {
   /// DDS domain, 0..232 (higher ids overflow the UDP port range). Processes
   /// see each other only within one domain. Default: 0.
   int domain_id = 0;
+  /// DDS-Security material (checked beforehand: checkSecurityFiles); when
+  /// set, the builtin plugins authenticate, authorise and encrypt with it.
+  /// Default: none, a plain participant.
+  std::optional<SecurityFiles> security;
 };
 
 namespace detail {
@@ -52,13 +61,20 @@ namespace detail {
 /// Thread-safe.
 class ParticipantHandle {
  public:
-  ParticipantHandle(fdds::DomainParticipant* participant, int domain_id);
+  /// Counts the remote participants that failed to authenticate with a
+  /// secure participant (Fast DDS threads); given to create_participant.
+  struct AuthenticationWatch;
+
+  ParticipantHandle(fdds::DomainParticipant* participant, int domain_id,
+                    std::unique_ptr<AuthenticationWatch> watch);
   ~ParticipantHandle();
   ParticipantHandle(const ParticipantHandle&) = delete;
   ParticipantHandle& operator=(const ParticipantHandle&) = delete;
 
   fdds::DomainParticipant* get() const { return participant_; }
   int domainId() const { return domain_id_; }
+  /// Remote participants refused by authentication so far (0 if not secure).
+  long authenticationFailures() const;
 
   /// The topic `name`, created on first use with the type made by
   /// `new_type` (registered once per participant). Throws
@@ -66,6 +82,7 @@ class ParticipantHandle {
   fdds::Topic* topic(const std::string& name, fdds::TopicDataType* (*new_type)());
 
  private:
+  std::unique_ptr<AuthenticationWatch> watch_;  ///< outlives participant_
   fdds::DomainParticipant* participant_;
   int domain_id_;
   std::mutex mutex_;
@@ -88,6 +105,11 @@ class DdsParticipant {
   /// This participant's GUID as a SenderId: SenderId::sameParticipant() with
   /// it tells whether a sample was written by this participant.
   SenderId id() const;
+  bool secure() const { return options_.security.has_value(); }
+  /// Remote participants that failed DDS-Security authentication with this
+  /// one so far (another CA, an expired or tampered certificate, no
+  /// security at all); 0 for a plain participant.
+  long authenticationFailures() const { return handle_->authenticationFailures(); }
 
   /// For Writer/Reader: shared ownership of the Fast DDS participant.
   const std::shared_ptr<detail::ParticipantHandle>& handle() const { return handle_; }

@@ -141,12 +141,15 @@ inline std::vector<std::string> scenarioArgs(const std::string& name, const std:
   return args;
 }
 
-/// Starts `roles` of a distributed run of `name` in `domain`, parts in `dir`.
+/// Starts `roles` of a distributed run of `name` in `domain`, parts in `dir`;
+/// `extra` goes to every process (e.g. --secure PKI).
 inline void startRoles(Children& children, const std::vector<std::string>& roles, const std::string& name,
-                       const std::vector<std::string>& sets, int domain, const std::string& dir) {
+                       const std::vector<std::string>& sets, int domain, const std::string& dir,
+                       const std::vector<std::string>& extra = {}) {
   for (const std::string& role : roles) {
     std::vector<std::string> args = scenarioArgs(name, sets);
     args.insert(args.end(), {"--domain", std::to_string(domain), "--out", dir});
+    args.insert(args.end(), extra.begin(), extra.end());
     children.launch(role, binary("ugv_" + role), args, dir + "/" + role + ".log");
   }
 }

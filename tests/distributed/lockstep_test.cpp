@@ -6,41 +6,17 @@
 
 #include "node/node_stats.hpp"
 #include "tests/distributed/harness.hpp"
+#include "tests/distributed/run_checks.hpp"
 
 namespace ugv {
 namespace {
 
 using namespace std::chrono_literals;
 using test::Children;
+using test::finishAndMerge;
+using test::simTrajectory;
 
 const std::vector<std::string> kShort = {"duration_s=3"};
-
-/// ugv_sim's trajectory.csv for `name` with `sets`.
-std::string simTrajectory(const std::string& name, const std::vector<std::string>& sets, const std::string& dir) {
-  std::vector<std::string> args = test::scenarioArgs(name, sets);
-  args.insert(args.end(), {"--out", dir + "/sim", "--log-level", "warn"});
-  EXPECT_EQ(test::runToEnd(test::binary("ugv_sim"), args, dir + "/sim.log"), 0);
-  return test::readText(dir + "/sim/trajectory.csv");
-}
-
-/// Waits for every role of a run and merges it; false (with a message) if
-/// any process or the merge failed.
-::testing::AssertionResult finishAndMerge(Children& children, const std::string& name,
-                                          const std::vector<std::string>& sets, const std::string& dir) {
-  for (const std::string& role : test::kRoles) {
-    const std::optional<int> status = children.wait(role, 60s);
-    if (status != 0) {
-      return ::testing::AssertionFailure() << "ugv_" << role << " exit " << (status ? *status : -1) << ":\n"
-                                           << test::readText(dir + "/" + role + ".log");
-    }
-  }
-  std::vector<std::string> args = test::scenarioArgs(name, sets);
-  args.insert(args.end(), {"--run", dir});
-  if (test::runToEnd(test::binary("ugv_merge"), args, dir + "/merge.log") != 0) {
-    return ::testing::AssertionFailure() << "ugv_merge failed:\n" << test::readText(dir + "/merge.log");
-  }
-  return ::testing::AssertionSuccess();
-}
 
 long rejectedIn(const std::string& dir) {
   long total = 0;

@@ -1,20 +1,21 @@
 // A rogue participant on the run's domain, there before the run starts and
 // knowing its run id, floods every topic while a lock-step run is going: NaNs, wrong lengths, stale and
 // future slots, oversized frames, verbatim replays of the run's own packets,
-// packets of another run and a second claim to the controller's role. The
-// run must still equal ugv_sim, and the processes must have counted what
-// they refused. (That each kind is refused for its own reason when it comes
+// packets of another run and claims to be the controller on the sensor's
+// status topic. The run must still equal ugv_sim, and the processes must
+// have counted what they refused. (A claim on the controller's own topic
+// contests the role and ends the run: contest_test.cpp.) (That each kind is refused for its own reason when it comes
 // from the bound peer is checked in packet_checks_test.cpp.)
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
-#include <set>
 
 #include "common/dds/endpoints.hpp"
 #include "node/node_options.hpp"
 #include "node/node_stats.hpp"
 #include "tests/distributed/harness.hpp"
+#include "tests/distributed/status_watch.hpp"
 
 namespace ugv {
 namespace {
@@ -29,17 +30,7 @@ class Rogue {
   Rogue(int domain, std::uint64_t run_id) : participant_(options(domain)), run_id_(run_id) {}
 
   /// Waits until every role of the run announced RUNNING.
-  bool waitUntilRunning(std::chrono::seconds timeout) {
-    std::set<std::string> running;
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (running.size() < test::kRoles.size() && std::chrono::steady_clock::now() < deadline) {
-      status_in_.waitForData(50ms);
-      for (const auto& status : status_in_.takeAll()) {
-        if (status.state() == ugv_msgs::RUNNING) running.insert(status.role().to_string());
-      }
-    }
-    return running.size() == test::kRoles.size();
-  }
+  bool waitUntilRunning(std::chrono::seconds timeout) { return status_in_.waitUntilRunning(timeout); }
 
   /// One round of bad packets on every topic.
   void attack() {
@@ -85,10 +76,7 @@ class Rogue {
         applied.header(h);
         applied.v(kNaN);
         applied_out_.write(applied);
-        ugv_msgs::PeerStatus claim;
-        claim.header(h);
-        claim.role("controller");
-        claim.state(ugv_msgs::RUNNING);
+        ugv_msgs::PeerStatus claim = test::claimOf("controller", run, h.sequence_number());
         status_out_.write(claim);
       }
     }
@@ -120,10 +108,10 @@ class Rogue {
   Writer<ugv_msgs::ControlPacket> control_out_{participant_, fast_};
   Writer<ugv_msgs::ControlFrame> control_frame_out_{participant_, fast_};
   Writer<ugv_msgs::AppliedInputPacket> applied_out_{participant_, fast_};
-  Writer<ugv_msgs::PeerStatus> status_out_{participant_, fast_};
+  Writer<ugv_msgs::PeerStatus> status_out_{participant_, statusTopic("sensor"), fast_};
   Reader<ugv_msgs::ControlPacket> control_in_{participant_};
   Reader<ugv_msgs::SensorFrame> frame_in_{participant_};
-  Reader<ugv_msgs::PeerStatus> status_in_{participant_};
+  test::StatusWatch status_in_{participant_};
 };
 
 TEST(Rogue, FloodedRunStillEqualsSimAndCountsWhatItRefused) {
@@ -168,6 +156,7 @@ TEST(Rogue, FloodedRunStillEqualsSimAndCountsWhatItRefused) {
   }
   EXPECT_GT(by_reason["wrong_run"], 0);
   EXPECT_GT(by_reason["foreign_sender"], 0);
+  EXPECT_GT(by_reason["not_permitted"], 0);
   EXPECT_NE(test::readText(dir + "/metrics.yaml").find("rejected_packets: "), std::string::npos);
 }
 

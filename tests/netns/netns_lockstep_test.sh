@@ -6,7 +6,8 @@
 # deploy/profiles/multihost.xml (this host = its address, peers = the other
 # three) and runs through deploy/run_node.sh; the parts are gathered, merged
 # with deploy/merge_run.sh, and trajectory.csv must equal ugv_sim's byte for
-# byte.
+# byte. Arguments, if any, go to every process (netns_secure_lockstep_test.sh
+# passes --secure PKI).
 # Set-up, isolation and clean-up: netns_lib.sh (skips with exit 77 without root).
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/netns_lib.sh"
@@ -28,7 +29,7 @@ for i in 1 2 3 4; do
   netns_multihost_profile "$i" "$work/multihost_$i.xml"
   netns_run "$i" "$process_timeout" "$work/$role.log" \
     "$NETNS_REPO/deploy/run_node.sh" "$role" "$scenario" "${scenario_args[@]}" \
-    --profile "$work/multihost_$i.xml" --domain "$domain" --out "$work/parts/$role"
+    --profile "$work/multihost_$i.xml" --domain "$domain" --out "$work/parts/$role" "$@"
   pids+=($!)
 done
 
