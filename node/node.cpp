@@ -112,8 +112,8 @@ void Node::start(const std::vector<WriterTo>& writers, const std::vector<ReaderF
                       fmt::format("start-up timeout after {} s (run.startup_timeout_s); missing: {}{}",
                                   config_.run.startup_timeout_s, join(missing),
                                   refused == 0 ? std::string() :
-                                  fmt::format("; {} participants failed DDS-Security authentication (certificates "
-                                              "of another CA, expired, or no security)", refused)));
+                                  fmt::format("; {} authentication attempts of other participants failed "
+                                              "DDS-Security (a certificate of another CA?)", refused)));
     }
     if (now >= next_report) {
       spdlog::info("still waiting for: {}", join(missing));
@@ -158,7 +158,16 @@ void Node::beginSlot(Slot k) {
 
 void Node::checkContest() {
   if (!peers_->contested() || contest_reported_) return;
-  if (!realtime()) throw NodeAbort(kExitRoleContested, "role contested: " + *peers_->contested());
+  if (!realtime()) {
+    // Stop here, but stay one contest window, heartbeats going on, so that
+    // every peer hears this process's claim too and fails the same way.
+    const auto until = Clock::now() + PeerSet::kContestWindow;
+    while (Clock::now() < until && stopSignal() == 0) {
+      peers_->poll();
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    throw NodeAbort(kExitRoleContested, "role contested: " + *peers_->contested());
+  }
   contest_reported_ = true;
   spdlog::error("role contested at slot {}: {}; the actuator stops safely and the run is flagged", slot_,
                 *peers_->contested());

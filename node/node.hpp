@@ -112,8 +112,9 @@ class Node {
   std::unique_ptr<PeerSet> peers_;
   /// Real time: waits for (or, as the plant, sets) the start epoch.
   void startClock(std::chrono::steady_clock::time_point deadline);
-  /// Lock-step: throws NodeAbort(kExitRoleContested) once a role is
-  /// contested; real time: logs it once.
+  /// Lock-step: once a role is contested, waits a contest window (still
+  /// announcing itself) and throws NodeAbort(kExitRoleContested); real time:
+  /// logs it once.
   void checkContest();
   bool contest_reported_ = false;
 

@@ -57,9 +57,13 @@ void runController(Node& node) {
   });
 
   const WriterTo sink{&out, Duty::kC2aLink};
+  // Lock-step: the part exists before start-up, so that a run that fails
+  // there (a contested role) still has every part to merge, with no slot.
+  std::optional<PartWriter<ControllerPart>> part;
+  if (!node.realtime()) part.emplace(node.outDir());
   node.start({sink}, {frames.source()});
+  if (!part) part.emplace(node.outDir(), node.firstSlot() > 0);
   ControllerStation station(controllerFor(node));
-  PartWriter<ControllerPart> part(node.outDir(), node.firstSlot() > 0);
   node.runSlots({sink}, [&](Slot k) {
     std::vector<SensorReading> readings;
     for (const ugv_msgs::SensorFrame& frame : framesAt(node, frames, k)) {
@@ -71,7 +75,7 @@ void runController(Node& node) {
     out.writeOrThrow(toMsg(decision.decision.sequence, stamper.next(k), solver),
                      "the control packet of slot " + std::to_string(k));
     if (node.realtime() && systemClockNs() > node.clock().at(k, kActuationPoint)) node.figures().countMiss();
-    part.write(controllerRecord(k, decision, delivered));
+    part->write(controllerRecord(k, decision, delivered));
     node.setReceiverCounters("readings", station.invalidReadings(), station.receiver());
   });
 }
