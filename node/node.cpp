@@ -62,6 +62,9 @@ ParticipantOptions participantOptions(const NodeOptions& options, const Role& ro
   if (dds.profile_name.empty()) throw ConfigError(*profile, "--profile", "a file with a <participant> profile");
   dds.domain_id = options.domain;
   if (!options.secure_dir.empty()) {
+    if (const std::optional<std::string> problem = secureProfileProblem(dds)) {
+      throw ConfigError(dds.profile_file, "--secure", *problem);
+    }
     dds.security = securityFilesFor(options.secure_dir, role.identity);
     if (const std::optional<std::string> problem = checkSecurityFiles(*dds.security)) {
       throw ConfigError(options.secure_dir, "--secure", "DDS-Security material of the " + role.identity + ": " +

@@ -106,6 +106,22 @@ fdds::DomainParticipant* createParticipant(const ParticipantOptions& options,
 
 }  // namespace
 
+std::optional<std::string> secureProfileProblem(const ParticipantOptions& options) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos qos;
+  if (factory->load_XML_profiles_file(options.profile_file) != ReturnCode::RETCODE_OK ||
+      factory->get_participant_qos_from_profile(options.profile_name, qos) != ReturnCode::RETCODE_OK) {
+    return std::nullopt;
+  }
+  using eprosima::fastrtps::rtps::DiscoveryProtocol_t;
+  if (qos.wire_protocol().builtin.discovery_config.discoveryProtocol != DiscoveryProtocol_t::SIMPLE) {
+    return "profile '" + options.profile_name +
+           "' uses a discovery server, which Fast DDS 2.9 cannot secure; use SIMPLE discovery "
+           "(loopback.xml, multihost.xml)";
+  }
+  return std::nullopt;
+}
+
 namespace detail {
 
 ParticipantHandle::ParticipantHandle(fdds::DomainParticipant* participant, int domain_id,

@@ -91,6 +91,13 @@ class ParticipantHandle {
 
 }  // namespace detail
 
+/// Why `options.profile_name` of `options.profile_file` cannot carry
+/// DDS-Security, or nullopt if it can (or the profile cannot be loaded: the
+/// DdsParticipant constructor says so). Fast DDS 2.9 has no secure discovery
+/// server (it came with 2.10): its clients and servers abort or never
+/// discover each other, so profiles that use one are refused.
+std::optional<std::string> secureProfileProblem(const ParticipantOptions& options);
+
 /// A DDS participant created from an XML profile. Movable (a moved-from
 /// object may only be destroyed or assigned to), not copyable.
 class DdsParticipant {

@@ -12,8 +12,11 @@
 #                                   exactly the topics the role writes and reads
 #
 # Governance: unauthenticated participants refused, join access control on,
-# read and write access control on every topic, discovery, liveliness, RTPS
-# messages and data encrypted (AES-GCM), on every domain 0..232.
+# read and write access control on every topic; discovery, liveliness, each
+# submessage (metadata) and each payload (data) encrypted with AES-GCM, on
+# every domain 0..232. Whole-message RTPS protection stays off: on top of
+# the submessage protection it hides only the RTPS header, and it halves the
+# lock-step rate again (docs/distributed.md, "Secure runs").
 # Keys are ECDSA P-256; certificates are valid for --days (default 365).
 # An existing DIR with keys is never overwritten (exit 2) unless --force.
 # Exit: 0 done, 1 openssl failed, 2 usage error or keys already there.
@@ -96,7 +99,7 @@ cat >"$dir/governance.xml" <<'EOF'
       <enable_join_access_control>true</enable_join_access_control>
       <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
       <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
-      <rtps_protection_kind>ENCRYPT</rtps_protection_kind>
+      <rtps_protection_kind>NONE</rtps_protection_kind>
       <topic_access_rules>
         <topic_rule>
           <topic_expression>*</topic_expression>

@@ -219,6 +219,15 @@ TEST_F(SecureRun, APeerOfAnotherCaFailsAuthenticationAtStartUp) {
   EXPECT_NE(log.find("failed DDS-Security"), std::string::npos) << log;
 }
 
+TEST_F(SecureRun, TheDiscoveryServerProfileIsRefused) {
+  const std::string dir = test::freshDir("secure_ds");
+  std::vector<std::string> args = test::scenarioArgs("circle", kShort);
+  args.insert(args.end(), {"--out", dir, "--secure", pki(), "--profile", "deploy/profiles/discovery_server.xml"});
+  EXPECT_EQ(test::runToEnd(test::binary("ugv_sensor"), args, dir + "/sensor.log", 20s), 2);
+  EXPECT_NE(test::readText(dir + "/sensor.log").find("uses a discovery server"), std::string::npos)
+      << test::readText(dir + "/sensor.log");
+}
+
 TEST(MakePki, RefusesToOverwriteKeysUnlessForced) {
   const std::string dir = test::freshDir("make_pki") + "/pki";
   makePki(dir);

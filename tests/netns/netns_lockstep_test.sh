@@ -59,4 +59,5 @@ if ! cmp "$work/sim/trajectory.csv" "$work/merged/trajectory.csv"; then
   echo "FAILED: the four-host trajectory.csv differs from ugv_sim's" >&2
   exit 1
 fi
-echo "PASSED: $(( $(wc -l <"$work/merged/trajectory.csv") - 1 )) slots over four namespaces, trajectory.csv identical to ugv_sim's"
+secure=$(sed -n 's/^  secure: //p' "$work/merged/metrics.yaml")
+echo "PASSED: $(( $(wc -l <"$work/merged/trajectory.csv") - 1 )) slots over four namespaces (dds.secure: $secure), trajectory.csv identical to ugv_sim's"

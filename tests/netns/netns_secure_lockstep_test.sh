@@ -9,4 +9,7 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 pki_root=$(mktemp -d /tmp/ugv_netns_pki.XXXXXX)
 trap 'rm -rf "$pki_root"' EXIT
 bash "$here/../../deploy/security/make_pki.sh" "$pki_root/pki" >/dev/null
-bash "$here/netns_lockstep_test.sh" --secure "$pki_root/pki"
+rc=0
+bash "$here/netns_lockstep_test.sh" --secure "$pki_root/pki" | tee "$pki_root/out.log" || rc=$?
+(( rc == 0 )) || exit "$rc"
+grep -q "dds.secure: true" "$pki_root/out.log" || { echo "FAILED: the run was not secure (dds.secure)" >&2; exit 1; }
