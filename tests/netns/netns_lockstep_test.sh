@@ -6,7 +6,8 @@
 # deploy/profiles/multihost.xml (this host = its address, peers = the other
 # three) and runs through deploy/run_node.sh; the parts are gathered, merged
 # with deploy/merge_run.sh, and trajectory.csv must equal ugv_sim's byte for
-# byte.
+# byte. Arguments, if any, go to every process (netns_secure_lockstep_test.sh
+# passes --secure PKI).
 # Set-up, isolation and clean-up: netns_lib.sh (skips with exit 77 without root).
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/netns_lib.sh"
@@ -28,7 +29,7 @@ for i in 1 2 3 4; do
   netns_multihost_profile "$i" "$work/multihost_$i.xml"
   netns_run "$i" "$process_timeout" "$work/$role.log" \
     "$NETNS_REPO/deploy/run_node.sh" "$role" "$scenario" "${scenario_args[@]}" \
-    --profile "$work/multihost_$i.xml" --domain "$domain" --out "$work/parts/$role"
+    --profile "$work/multihost_$i.xml" --domain "$domain" --out "$work/parts/$role" "$@"
   pids+=($!)
 done
 
@@ -58,4 +59,5 @@ if ! cmp "$work/sim/trajectory.csv" "$work/merged/trajectory.csv"; then
   echo "FAILED: the four-host trajectory.csv differs from ugv_sim's" >&2
   exit 1
 fi
-echo "PASSED: $(( $(wc -l <"$work/merged/trajectory.csv") - 1 )) slots over four namespaces, trajectory.csv identical to ugv_sim's"
+secure=$(sed -n 's/^  secure: //p' "$work/merged/metrics.yaml")
+echo "PASSED: $(( $(wc -l <"$work/merged/trajectory.csv") - 1 )) slots over four namespaces (dds.secure: $secure), trajectory.csv identical to ugv_sim's"
