@@ -58,7 +58,7 @@ ugv_library(ugv_channel channel DEPS ugv_common)
 ugv_library(ugv_controller controller DEPS ugv_common ${UGV_NLOPT_TARGET})
 ugv_library(ugv_actuator actuator DEPS ugv_common)
 # Scenario YAML -> every component's Options; shared by all executables.
-ugv_library(ugv_scenario scenario DEPS ugv_sensor ugv_channel ugv_controller ugv_actuator yaml-cpp)
+ugv_library(ugv_scenario scenario DEPS ugv_sensor ugv_channel ugv_controller ugv_actuator yaml-cpp CLI11::CLI11)
 ugv_library(ugv_simcore sim/core DEPS ugv_scenario)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/ugv_sim.cpp)

@@ -1,4 +1,6 @@
-// The command line both benchmarks take: SCENARIO.yaml [key=value ...].
+// The command line both benchmarks take: SCENARIO.yaml [MORE.yaml ...]
+// [key=value ...]; later files override earlier ones key by key (as
+// --config A --config B), key=value arguments are --set overrides.
 #pragma once
 
 #include <cstdio>
@@ -15,12 +17,17 @@ namespace ugv {
 /// after printing why; `exit_code` is then what main() should return.
 inline std::optional<ScenarioConfig> benchScenario(int argc, char** argv, int& exit_code) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s SCENARIO.yaml [key=value ...]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s SCENARIO.yaml [MORE.yaml ...] [key=value ...]\n", argv[0]);
     exit_code = 2;
     return std::nullopt;
   }
   try {
-    return loadScenario(argv[1], std::vector<std::string>(argv + 2, argv + argc));
+    std::vector<std::string> files, overrides;
+    for (int i = 1; i < argc; ++i) {
+      const std::string arg = argv[i];
+      (arg.find('=') == std::string::npos ? files : overrides).push_back(arg);
+    }
+    return loadScenario(files, overrides);
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "config error: %s\n", e.what());
     exit_code = kConfigErrorExitCode;

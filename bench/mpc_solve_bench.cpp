@@ -1,7 +1,7 @@
 // Benchmark of the MPC's per-slot solve on a whole scenario run: prints the
 // median, p95, p99 and max of the controller's compute time and the evaluation
 // counts. Wall-clock figures are for docs/results.md, never for a test.
-//   mpc_solve_bench SCENARIO.yaml [key=value ...]
+//   mpc_solve_bench SCENARIO.yaml [MORE.yaml ...] [key=value ...]
 #include <cstdio>
 #include <optional>
 

@@ -3,7 +3,7 @@
 // obstacles where they are then; times each plan the planner decides to make
 // and prints the median, p95 and max. Wall-clock figures are for docs/results.md,
 // never for a test.
-//   route_plan_bench SCENARIO.yaml [key=value ...]
+//   route_plan_bench SCENARIO.yaml [MORE.yaml ...] [key=value ...]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>

@@ -22,6 +22,8 @@ void checkSnrAndRate(double snr_linear, double code_rate) {
 std::optional<LossModel> parseLossModel(std::string_view name) {
   if (name == "paper") return LossModel::kPaper;
   if (name == "outage") return LossModel::kOutage;
+  if (name == "gilbert_elliott") return LossModel::kGilbertElliott;
+  if (name == "trace") return LossModel::kTrace;
   return std::nullopt;
 }
 
@@ -31,6 +33,10 @@ const char* toString(LossModel model) {
       return "paper";
     case LossModel::kOutage:
       return "outage";
+    case LossModel::kGilbertElliott:
+      return "gilbert_elliott";
+    case LossModel::kTrace:
+      return "trace";
   }
   // Reached only for a value cast from an integer outside the enumerators.
   return "invalid";

@@ -10,6 +10,10 @@
 //  * kOutage: the textbook outage probability P(log(1 + gamma beta^2) < R),
 //    the infinite-blocklength limit, for comparison.
 //
+// Beyond the paper, a link can also lose packets by a Gilbert-Elliott chain
+// (channel/gilbert_elliott.hpp) or replay a measured trace
+// (channel/packet_trace.hpp); LinkEmulator applies them.
+//
 // All functions are pure; they throw std::invalid_argument on arguments
 // outside their documented domain.
 #pragma once
@@ -20,9 +24,15 @@
 namespace ugv {
 
 /// Which rule decides whether a packet is lost; see the file comment.
-enum class LossModel { kPaper, kOutage };
+enum class LossModel {
+  kPaper,           ///< "paper": the paper's Pe(1) at the mean SNR
+  kOutage,          ///< "outage": the block's outage, log(1 + gamma beta^2) < R
+  kGilbertElliott,  ///< "gilbert_elliott": bursty loss by a two-state chain
+  kTrace            ///< "trace": a measured trace replayed packet by packet
+};
 
-/// Parses the configuration spelling: "paper" or "outage" (case-sensitive).
+/// Parses the configuration spelling: "paper", "outage", "gilbert_elliott" or
+/// "trace" (case-sensitive).
 /// Returns empty for anything else, so the caller can report the bad value.
 std::optional<LossModel> parseLossModel(std::string_view name);
 

@@ -184,7 +184,7 @@ int nodeMain(int argc, char** argv, const NodeSpec& spec) {
   ParticipantOptions dds;
   try {
     config = loadScenario(options.scenario);
-    run_id = scenarioRunId(options.scenario, config.seed);
+    run_id = scenarioRunId(config);
     dds = participantOptions(options);
   } catch (const ConfigError& e) {
     spdlog::error("config error: {}", e.what());
@@ -194,6 +194,12 @@ int nodeMain(int argc, char** argv, const NodeSpec& spec) {
   std::filesystem::create_directories(options.out_dir, error);
   if (error) {
     spdlog::error("cannot create output folder {}: {}", options.out_dir, error.message());
+    return kExitRuntimeFailure;
+  }
+  try {
+    writeEffectiveConfig(options.out_dir, config);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
     return kExitRuntimeFailure;
   }
 

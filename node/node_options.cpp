@@ -22,14 +22,8 @@ std::string readText(const std::string& path) {
 
 }  // namespace
 
-void addScenarioOptions(CLI::App& app, ScenarioArgs& args) {
-  app.add_option("--config", args.config_file, "Scenario YAML")->required();
-  app.add_option("--set", args.overrides, "Override a key: --set key.path=value (repeatable)");
-  app.add_option("--seed", args.seed, "Replace the scenario's seed");
-}
-
 void addNodeOptions(CLI::App& app, NodeOptions& options) {
-  addScenarioOptions(app, options.scenario);
+  addScenarioOptions(app, options.scenario)->required();
   app.add_option("--domain", options.domain, "DDS domain of the run, 0..232")
       ->check(CLI::Range(0, 232))
       ->capture_default_str();
@@ -44,16 +38,7 @@ void addNodeOptions(CLI::App& app, NodeOptions& options) {
       ->capture_default_str();
 }
 
-ScenarioConfig loadScenario(const ScenarioArgs& args) {
-  return loadScenario(args.config_file, args.overrides, args.seed);
-}
-
-std::uint64_t scenarioRunId(const ScenarioArgs& args, std::uint64_t seed) {
-  std::string text = readText(args.config_file);
-  if (text.empty()) throw ConfigError(args.config_file, "", "cannot read the scenario file");
-  for (const std::string& override_text : args.overrides) text += "\n--set " + override_text;
-  return runId(text, seed);
-}
+std::uint64_t scenarioRunId(const ScenarioConfig& config) { return runId(config.effective_yaml, config.seed); }
 
 std::string runIdText(std::uint64_t run_id) { return fmt::format("{:016x}", run_id); }
 

@@ -1,5 +1,6 @@
-// The command line every distributed process shares (and ugv_merge's
-// scenario part of it), the scenario's run id, and where the DDS profile is.
+// The command line every distributed process shares (its scenario part is
+// scenario/scenario_args.hpp), the scenario's run id, and where the DDS
+// profile is.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -9,16 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "scenario/scenario_config.hpp"
+#include "scenario/scenario_args.hpp"
 
 namespace ugv {
-
-/// The scenario a run was started with: every process gets the same.
-struct ScenarioArgs {
-  std::string config_file;
-  std::vector<std::string> overrides;  ///< --set key=value, in order
-  std::optional<std::uint64_t> seed;
-};
 
 struct NodeOptions {
   ScenarioArgs scenario;
@@ -29,20 +23,16 @@ struct NodeOptions {
   std::string log_level = "info";
 };
 
-/// Adds --config, --set, --seed to `app`.
-void addScenarioOptions(CLI::App& app, ScenarioArgs& args);
 /// Adds the scenario options and --domain, --profile, --profile-name, --out,
 /// --log-level.
 void addNodeOptions(CLI::App& app, NodeOptions& options);
 
-/// loadScenario() of `args`; throws ConfigError.
-ScenarioConfig loadScenario(const ScenarioArgs& args);
-
-/// The run id of a scenario: runId() of the file's text plus every override,
-/// with the effective seed. Processes started with different files,
-/// overrides or seeds never accept each other's packets. Throws ConfigError
-/// if the file cannot be read.
-std::uint64_t scenarioRunId(const ScenarioArgs& args, std::uint64_t seed);
+/// The run id of a scenario: runId() of its effective configuration (every
+/// key as in force, the seed included). Processes whose configurations
+/// differ in any value never accept each other's packets; the same
+/// configuration given as layers, with --set or as a run's config.yaml is
+/// the same run.
+std::uint64_t scenarioRunId(const ScenarioConfig& config);
 /// A run id as 16 hex digits.
 std::string runIdText(std::uint64_t run_id);
 

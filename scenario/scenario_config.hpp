@@ -58,8 +58,8 @@ struct RunConfig {
 };
 
 struct ScenarioConfig {
-  std::string file;  ///< where it was read from, for messages
-  std::string name;  ///< label, defaults to the file's stem
+  std::vector<std::string> files;  ///< the layers it was read from, in order
+  std::string name;  ///< label, defaults to the first file's stem
   std::uint64_t seed = 1;
   double duration_s = 50.0;
   double ts_s = 0.01;
@@ -75,15 +75,32 @@ struct ScenarioConfig {
   ActuatorOptions actuator;
   RunConfig run;
 
+  /// The fully expanded effective configuration as YAML: every key with the
+  /// value in force (defaults included, the seed the run uses, paths
+  /// resolved). Loading it alone gives the same configuration bit for bit;
+  /// runs write it as config.yaml and the run id hashes it.
+  std::string effective_yaml;
+
   /// Number of slots simulated: round(duration_s / ts_s).
   Slot totalSlots() const;
 };
 
-/// Reads and validates a scenario. `overrides` are "key.path=value" strings
-/// applied before validation; `seed` (if given) replaces the file's seed.
-/// Throws ConfigError on any problem.
+/// Reads and validates a scenario layered from `files` (later files
+/// override earlier ones key by key, see loadLayers()). `overrides` are
+/// "key.path=value" strings applied after the files, before validation;
+/// `seed` (if given) replaces the files' seed. Throws ConfigError on any
+/// problem, naming the file (or --set) that introduced the key.
+ScenarioConfig loadScenario(const std::vector<std::string>& files, const std::vector<std::string>& overrides = {},
+                            std::optional<std::uint64_t> seed = std::nullopt);
+/// One file.
 ScenarioConfig loadScenario(const std::string& file, const std::vector<std::string>& overrides = {},
                             std::optional<std::uint64_t> seed = std::nullopt);
+
+/// The file every run folder gets: effective_yaml.
+inline constexpr const char* kEffectiveConfigFile = "config.yaml";
+/// Writes `config`'s effective_yaml to <directory>/config.yaml (atomically;
+/// several processes of one run may write the same, identical file).
+void writeEffectiveConfig(const std::string& directory, const ScenarioConfig& config);
 
 const char* toString(ControllerAlgorithm algorithm);
 const char* toString(RunMode mode);

@@ -5,6 +5,8 @@
 #include <filesystem>
 
 #include "common/angles.hpp"
+#include "common/atomic_file.hpp"
+#include "scenario/link_section.hpp"
 #include "scenario/scenario_config.hpp"
 #include "scenario/yaml_section.hpp"
 
@@ -47,23 +49,6 @@ std::vector<Obstacle> readObstacles(const YamlSection& s) {
   }
   s.finish();
   return obstacles;
-}
-
-LinkOptions readLink(const YamlSection& s, LinkOptions link, double ts_s) {
-  link.snr_db = s.number("snr_db", link.snr_db, Range::between(-50.0, 300.0));
-  const double delay_ms = s.number("max_delay_ms", link.max_delay_slots * ts_s * 1e3,
-                                   Range::between(0.0, 10000.0));
-  const double slots = delay_ms / (ts_s * 1e3);
-  if (std::abs(slots - std::round(slots)) > 1e-9) {
-    throw s.error("max_delay_ms", "expected a whole number of slots (a multiple of ts_ms = " +
-                                      std::to_string(ts_s * 1e3) + "), got " + std::to_string(delay_ms));
-  }
-  link.max_delay_slots = static_cast<int>(std::lround(slots));
-  link.block_length = static_cast<int>(s.integer("block_length", link.block_length, 1, 1000000));
-  link.code_rate = s.number("code_rate", link.code_rate, Range::positive());
-  link.loss_model = *parseLossModel(s.choice("loss_model", "paper", {"paper", "outage"}));
-  s.finish();
-  return link;
 }
 
 void readEkf(const YamlSection& s, EkfOptions& ekf) {
@@ -221,22 +206,26 @@ const char* toString(RunMode mode) {
   return mode == RunMode::kLockstep ? "lockstep" : "realtime";
 }
 
+void writeEffectiveConfig(const std::string& directory, const ScenarioConfig& config) {
+  writeFileAtomically((std::filesystem::path(directory) / kEffectiveConfigFile).string(), config.effective_yaml);
+}
+
 Slot ScenarioConfig::totalSlots() const { return std::llround(duration_s / ts_s); }
 
 namespace {
 
-ScenarioConfig readScenario(const std::string& file, const std::vector<std::string>& overrides,
+ScenarioConfig readScenario(const std::vector<std::string>& files, const std::vector<std::string>& overrides,
                             std::optional<std::uint64_t> seed) {
-  YAML::Node root = loadYamlFile(file);
-  if (!root.IsMap()) throw ConfigError(file, "", "expected a mapping of scenario keys at the top level");
-  for (const std::string& assignment : overrides) applyOverride(root, assignment, file);
-  const YamlSection top(root, file, "");
+  const LayeredDocument document = loadLayers(files, overrides);
+  YAML::Node expanded(YAML::NodeType::Map);
+  const YamlSection top(document.root, document.origins, expanded);
 
   ScenarioConfig c;
-  c.file = file;
-  c.name = top.text("name", std::filesystem::path(file).stem().string());
+  c.files = files;
+  c.name = top.text("name", std::filesystem::path(files.front()).stem().string());
   c.seed = static_cast<std::uint64_t>(top.integer("seed", 1, 0, INT64_MAX));
   if (seed) c.seed = *seed;
+  top.record("seed", std::to_string(c.seed));
   c.duration_s = top.number("duration_s", c.duration_s, Range::positive());
   c.ts_s = top.number("ts_ms", 10.0, Range::between(0.1, 1000.0)) * 1e-3;
   c.reference = readReference(top.section("reference"), c.duration_s);
@@ -313,7 +302,7 @@ ScenarioConfig readScenario(const std::string& file, const std::vector<std::stri
   const int longest_interval = *std::max_element(mpc.interval_slots.begin(), mpc.interval_slots.end());
   const double between_nodes = 0.5 * longest_interval * c.ts_s * (mpc.max_speed + fastest_obstacle);
   if (between_nodes >= c.robot.safety_radius_m - c.robot.radius_m) {
-    throw ConfigError(file, "controller.mpc.interval_slots",
+    throw ConfigError(document.origins->of("controller.mpc.interval_slots").label, "controller.mpc.interval_slots",
                       "expected interval_slots * ts * (max speed + fastest obstacle) / 2 < "
                       "safety_radius_m - radius_m; got " + std::to_string(between_nodes) + " m >= " +
                           std::to_string(c.robot.safety_radius_m - c.robot.radius_m) + " m");
@@ -333,19 +322,29 @@ ScenarioConfig readScenario(const std::string& file, const std::vector<std::stri
   run.finish();
 
   top.finish();
+  YAML::Emitter out;
+  out << expanded;
+  c.effective_yaml = std::string(out.c_str()) + "\n";
   return c;
 }
 
 }  // namespace
 
-ScenarioConfig loadScenario(const std::string& file, const std::vector<std::string>& overrides,
+ScenarioConfig loadScenario(const std::vector<std::string>& files, const std::vector<std::string>& overrides,
                             std::optional<std::uint64_t> seed) {
   try {
-    return readScenario(file, overrides, seed);
+    return readScenario(files, overrides, seed);
   } catch (const YAML::Exception& e) {
     // yaml-cpp's own errors (e.g. a key whose name is not a scalar) still name the file.
-    throw ConfigError(file, "", std::string("malformed YAML structure (") + e.what() + ")");
+    std::string names;
+    for (const std::string& file : files) names += (names.empty() ? "" : ", ") + file;
+    throw ConfigError(names, "", std::string("malformed YAML structure (") + e.what() + ")");
   }
+}
+
+ScenarioConfig loadScenario(const std::string& file, const std::vector<std::string>& overrides,
+                            std::optional<std::uint64_t> seed) {
+  return loadScenario(std::vector<std::string>{file}, overrides, seed);
 }
 
 }  // namespace ugv

@@ -1,6 +1,8 @@
 #include "scenario/yaml_section.hpp"
 
+#include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 namespace ugv {
@@ -45,20 +47,60 @@ YAML::Node definedOrNull(const YAML::Node& node) {
 
 }  // namespace
 
+std::string exactNumberText(double value) {
+  char text[64];
+  const auto result = std::to_chars(text, text + sizeof text, value);
+  return std::string(text, result.ptr);
+}
+
+void ConfigOrigins::set(const std::string& path, const ConfigOrigin& origin) {
+  for (auto it = by_path_.lower_bound(path); it != by_path_.end() && it->first.compare(0, path.size(), path) == 0;) {
+    const char next = it->first.size() > path.size() ? it->first[path.size()] : '\0';
+    it = next == '\0' || next == '.' || next == '[' ? by_path_.erase(it) : std::next(it);
+  }
+  by_path_[path] = origin;
+}
+
+const ConfigOrigin& ConfigOrigins::of(const std::string& path) const {
+  for (std::string prefix = path; !prefix.empty();) {
+    const auto it = by_path_.find(prefix);
+    if (it != by_path_.end()) return it->second;
+    const auto cut = prefix.find_last_of(".[");
+    prefix = cut == std::string::npos ? std::string() : prefix.substr(0, cut);
+  }
+  return fallback_;
+}
+
 YamlSection::YamlSection(YAML::Node node, std::string file, std::string path)
-    : node_(definedOrNull(node)), file_(std::move(file)), path_(std::move(path)),
-      consumed_(std::make_shared<std::set<std::string>>()) {
+    : YamlSection(node, std::make_shared<const ConfigOrigins>(ConfigOrigin{std::move(file), ""}), std::move(path),
+                  YAML::Node(YAML::NodeType::Map)) {}
+
+YamlSection::YamlSection(YAML::Node node, std::shared_ptr<const ConfigOrigins> origins, YAML::Node expanded)
+    : YamlSection(node, std::move(origins), "", expanded) {}
+
+YamlSection::YamlSection(YAML::Node node, std::shared_ptr<const ConfigOrigins> origins, std::string path,
+                         YAML::Node expanded)
+    : node_(definedOrNull(node)), origins_(std::move(origins)), path_(std::move(path)),
+      consumed_(std::make_shared<std::set<std::string>>()), expanded_(expanded) {
   if (!node_.IsNull() && !node_.IsMap()) {
-    throw ConfigError(file_, path_, "expected a mapping, got " + describeNode(node_));
+    throw ConfigError(origins_->of(path_).label, path_, "expected a mapping, got " + describeNode(node_));
   }
 }
+
+ConfigError YamlSection::errorAt(const std::string& key_path, const std::string& expectation) const {
+  return ConfigError(origins_->of(key_path).label, key_path, expectation);
+}
+
+const ConfigOrigin& YamlSection::originOf(const std::string& key) const { return origins_->of(keyPath(key)); }
+
+void YamlSection::record(const std::string& key, const std::string& scalar) const { expanded_[key] = scalar; }
 
 std::string YamlSection::keyPath(const std::string& key) const {
   return path_.empty() ? key : path_ + "." + key;
 }
 
 ConfigError YamlSection::error(const std::string& key, const std::string& expectation) const {
-  return ConfigError(file_, keyPath(key), expectation);
+  return errorAt(keyPath(key), expectation);
 }
 
 YAML::Node YamlSection::child(const std::string& key) const {
@@ -86,7 +128,7 @@ double YamlSection::toNumber(const YAML::Node& node, const std::string& key_path
     }
   }
   if (!ok || !std::isfinite(value)) {
-    throw ConfigError(file_, key_path, "expected a finite number, got " + describeNode(node));
+    throw errorAt(key_path, "expected a finite number, got " + describeNode(node));
   }
   return value;
 }
@@ -94,6 +136,7 @@ double YamlSection::toNumber(const YAML::Node& node, const std::string& key_path
 double YamlSection::number(const std::string& key, double fallback, Range range) const {
   if (!has(key)) {
     child(key);
+    record(key, exactNumberText(fallback));
     return fallback;
   }
   return requiredNumber(key, range);
@@ -106,6 +149,7 @@ double YamlSection::requiredNumber(const std::string& key, Range range) const {
   if (!range.contains(v)) {
     throw error(key, "expected " + range.describe() + ", got " + formatNumber(v));
   }
+  record(key, exactNumberText(v));
   return v;
 }
 
@@ -125,9 +169,13 @@ std::int64_t YamlSection::toInteger(const YAML::Node& node, const std::string& k
 std::int64_t YamlSection::integer(const std::string& key, std::int64_t fallback, std::int64_t min,
                                   std::int64_t max) const {
   const YAML::Node value = child(key);
-  if (!value.IsDefined() || value.IsNull()) return fallback;
-  return toInteger(value, key, min, max,
-                   "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+  const std::int64_t v = !value.IsDefined() || value.IsNull()
+                             ? fallback
+                             : toInteger(value, key, min, max,
+                                         "expected an integer in [" + std::to_string(min) + ", " +
+                                             std::to_string(max) + "]");
+  record(key, std::to_string(v));
+  return v;
 }
 
 std::optional<std::vector<std::int64_t>> YamlSection::integerOrList(const std::string& key,
@@ -144,36 +192,56 @@ std::optional<std::vector<std::int64_t>> YamlSection::integerOrList(const std::s
   }
   if (items.empty()) throw error(key, expected + ", got " + describeNode(value));
   std::vector<std::int64_t> out;
-  for (const YAML::Node& item : items) out.push_back(toInteger(item, key, min, max, expected));
+  YAML::Node recorded(YAML::NodeType::Sequence);
+  recorded.SetStyle(YAML::EmitterStyle::Flow);
+  for (const YAML::Node& item : items) {
+    out.push_back(toInteger(item, key, min, max, expected));
+    recorded.push_back(std::to_string(out.back()));
+  }
+  expanded_[key] = value.IsScalar() ? YAML::Node(std::to_string(out[0])) : recorded;
   return out;
 }
 
 bool YamlSection::boolean(const std::string& key, bool fallback) const {
   const YAML::Node value = child(key);
-  if (!value.IsDefined() || value.IsNull()) return fallback;
-  try {
-    if (value.IsScalar()) return value.as<bool>();
-  } catch (const YAML::Exception&) {
+  bool v = fallback;
+  if (value.IsDefined() && !value.IsNull()) {
+    try {
+      if (!value.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
+      v = value.as<bool>();
+    } catch (const YAML::Exception&) {
+      throw error(key, "expected true or false, got " + describeNode(value));
+    }
   }
-  throw error(key, "expected true or false, got " + describeNode(value));
+  record(key, v ? "true" : "false");
+  return v;
 }
 
 std::string YamlSection::text(const std::string& key, const std::string& fallback) const {
   const YAML::Node value = child(key);
-  if (!value.IsDefined() || value.IsNull()) return fallback;
+  if (!value.IsDefined() || value.IsNull()) {
+    record(key, fallback);
+    return fallback;
+  }
   if (!value.IsScalar() || value.Scalar().empty()) {
     throw error(key, "expected a non-empty string, got " + describeNode(value));
   }
+  record(key, value.Scalar());
   return value.Scalar();
 }
 
 std::string YamlSection::choice(const std::string& key, const std::string& fallback,
                                 const std::vector<std::string>& choices) const {
   const YAML::Node value = child(key);
-  if (!value.IsDefined() || value.IsNull()) return fallback;
+  if (!value.IsDefined() || value.IsNull()) {
+    record(key, fallback);
+    return fallback;
+  }
   if (value.IsScalar()) {
     for (const std::string& c : choices) {
-      if (value.Scalar() == c) return c;
+      if (value.Scalar() != c) continue;
+      record(key, c);
+      return c;
     }
   }
   std::string list;
@@ -184,7 +252,13 @@ std::string YamlSection::choice(const std::string& key, const std::string& fallb
 std::vector<double> YamlSection::numbers(const std::string& key, const std::vector<double>& fallback,
                                          Range range) const {
   const YAML::Node value = child(key);
-  if (!value.IsDefined() || value.IsNull()) return fallback;
+  YAML::Node recorded(YAML::NodeType::Sequence);
+  recorded.SetStyle(YAML::EmitterStyle::Flow);
+  if (!value.IsDefined() || value.IsNull()) {
+    for (double v : fallback) recorded.push_back(exactNumberText(v));
+    expanded_[key] = recorded;
+    return fallback;
+  }
   const std::string expected =
       "expected a list of " + std::to_string(fallback.size()) + " numbers, each " + range.describe();
   if (!value.IsSequence() || value.size() != fallback.size()) {
@@ -195,23 +269,31 @@ std::vector<double> YamlSection::numbers(const std::string& key, const std::vect
   for (std::size_t i = 0; i < value.size(); ++i) {
     const std::string item_path = keyPath(key) + "[" + std::to_string(i) + "]";
     const double v = toNumber(value[i], item_path);
-    if (!range.contains(v)) throw ConfigError(file_, item_path, expected + ", got " + formatNumber(v));
+    if (!range.contains(v)) throw errorAt(item_path, expected + ", got " + formatNumber(v));
     out.push_back(v);
+    recorded.push_back(exactNumberText(v));
   }
+  expanded_[key] = recorded;
   return out;
 }
 
 YamlSection YamlSection::section(const std::string& key) const {
-  return YamlSection(child(key), file_, keyPath(key));
+  if (!expanded_[key].IsMap()) expanded_[key] = YAML::Node(YAML::NodeType::Map);
+  return YamlSection(child(key), origins_, keyPath(key), expanded_[key]);
 }
 
 std::vector<YamlSection> YamlSection::list(const std::string& key) const {
   const YAML::Node value = child(key);
   std::vector<YamlSection> items;
+  YAML::Node recorded(YAML::NodeType::Sequence);
+  expanded_[key] = recorded;
+  if (!value.IsDefined() || value.IsNull() || value.size() == 0) recorded.SetStyle(YAML::EmitterStyle::Flow);
   if (!value.IsDefined() || value.IsNull()) return items;
   if (!value.IsSequence()) throw error(key, "expected a list, got " + describeNode(value));
   for (std::size_t i = 0; i < value.size(); ++i) {
-    items.emplace_back(value[i], file_, keyPath(key) + "[" + std::to_string(i) + "]");
+    YAML::Node item(YAML::NodeType::Map);
+    recorded.push_back(item);
+    items.push_back(YamlSection(value[i], origins_, keyPath(key) + "[" + std::to_string(i) + "]", item));
     if (!value[i].IsMap()) throw items.back().error("", "expected a mapping");
   }
   return items;
@@ -240,8 +322,43 @@ YAML::Node loadYamlFile(const std::string& file) {
   }
 }
 
-void applyOverride(YAML::Node& root, const std::string& assignment, const std::string& file) {
-  const std::string origin = file + " (--set " + assignment + ")";
+namespace {
+
+/// Merges `layer` into `into` (both mappings): see loadLayers().
+void mergeInto(YAML::Node into, const YAML::Node& layer, const std::string& path, const ConfigOrigin& origin,
+               ConfigOrigins& origins) {
+  for (const auto& entry : layer) {
+    const std::string key = entry.first.as<std::string>();
+    const std::string key_path = path.empty() ? key : path + "." + key;
+    YAML::Node existing = into[key];
+    if (existing.IsMap() && entry.second.IsMap()) {
+      mergeInto(existing, entry.second, key_path, origin, origins);
+    } else {
+      into[key] = YAML::Clone(entry.second);
+      origins.set(key_path, origin);
+    }
+  }
+}
+
+}  // namespace
+
+LayeredDocument loadLayers(const std::vector<std::string>& files, const std::vector<std::string>& overrides) {
+  if (files.empty()) throw ConfigError("--config", "", "expected at least one scenario file");
+  LayeredDocument document{YAML::Node(YAML::NodeType::Map),
+                           std::make_shared<ConfigOrigins>(ConfigOrigin{files.front(), ""})};
+  for (const std::string& file : files) {
+    const YAML::Node layer = loadYamlFile(file);
+    if (!layer.IsMap()) throw ConfigError(file, "", "expected a mapping of scenario keys at the top level");
+    const std::string folder = std::filesystem::path(file).parent_path().string();
+    mergeInto(document.root, layer, "", ConfigOrigin{file, folder.empty() ? "." : folder}, *document.origins);
+  }
+  for (const std::string& assignment : overrides) applyOverride(document, assignment);
+  return document;
+}
+
+void applyOverride(LayeredDocument& document, const std::string& assignment) {
+  YAML::Node& root = document.root;
+  const std::string origin = "--set " + assignment;
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
     throw ConfigError(origin, "", "expected --set key.path=value");
@@ -270,6 +387,7 @@ void applyOverride(YAML::Node& root, const std::string& assignment, const std::s
     chain.push_back(next);
   }
   chain.back()[parts.back()] = value;
+  document.origins->set(path, ConfigOrigin{origin, ""});
 }
 
 }  // namespace ugv

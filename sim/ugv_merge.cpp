@@ -9,8 +9,10 @@
 // slots (a controller outage before a restart): they are merged as
 // controller_status_name "no_controller", holding the last estimate.
 //
-// Give the scenario exactly as the run got it (--config, --set, --seed):
-// its run id must match the one the processes recorded. A run that ended
+// The scenario is the run's own config.yaml (every process writes its
+// effective configuration there), so nothing has to be repeated; --config,
+// --set and --seed replace it, and the run id of what they give must match
+// the one the processes recorded. A run that ended
 // early is merged up to the last slot every part finished (dds.complete
 // false).
 // Exit status: 0 merged, 1 runtime failure (missing or malformed part),
@@ -180,12 +182,19 @@ std::string realtimeSection(const std::vector<NodeStats>& stats, const std::vect
   return std::string(out.c_str()) + "\n";
 }
 
-int merge(const ScenarioArgs& args, const std::string& run_dir) {
+int merge(ScenarioArgs args, const std::string& run_dir) {
   ScenarioConfig config;
   std::string run_id;
   try {
+    if (args.config_files.empty()) {
+      const std::string recorded = (std::filesystem::path(run_dir) / kEffectiveConfigFile).string();
+      if (!std::filesystem::is_regular_file(recorded)) {
+        throw ConfigError(recorded, "", "no configuration in the run folder: give the scenario with --config");
+      }
+      args.config_files.push_back(recorded);
+    }
     config = loadScenario(args);
-    run_id = runIdText(scenarioRunId(args, config.seed));
+    run_id = runIdText(scenarioRunId(config));
   } catch (const ConfigError& e) {
     spdlog::error("config error: {}", e.what());
     return kConfigErrorExitCode;
@@ -195,7 +204,7 @@ int merge(const ScenarioArgs& args, const std::string& run_dir) {
   const std::vector<NodeStats> stats = readAllStats(run_dir);
   for (const NodeStats& s : stats) {
     if (s.run_id != run_id) {
-      spdlog::error("{}/{} is of run {}, but this scenario (with these --set and --seed) is run {}", run_dir,
+      spdlog::error("{}/{} is of run {}, but this scenario (with these --config, --set and --seed) is run {}", run_dir,
                     statsFileName(s.role), s.run_id, run_id);
       return kConfigErrorExitCode;
     }

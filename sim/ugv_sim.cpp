@@ -1,6 +1,8 @@
 // ugv_sim: runs a whole scenario in one process, slot by slot, and writes
-// trajectory.csv, timing.csv, obstacles.csv, predictions.csv and metrics.yaml
-// to --out.
+// trajectory.csv, timing.csv, obstacles.csv, predictions.csv, metrics.yaml
+// and config.yaml (the effective configuration: `--config config.yaml`
+// repeats the run bit for bit) to --out. On a terminal it keeps a progress
+// line on stderr.
 // Exit status: 0 done, 1 runtime failure, 2 configuration error.
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
@@ -9,8 +11,9 @@
 #include <vector>
 
 #include "scenario/config_error.hpp"
-#include "scenario/scenario_config.hpp"
+#include "scenario/scenario_args.hpp"
 #include "sim/core/metrics.hpp"
+#include "sim/core/progress_line.hpp"
 #include "sim/core/run_outputs.hpp"
 #include "sim/core/simulation.hpp"
 
@@ -23,12 +26,9 @@ void requestStop(int) { g_stop_requested = 1; }
 
 int main(int argc, char** argv) {
   CLI::App app{"Single-process reference run of a UGV remote-control scenario"};
-  std::string config_file, out_dir, log_level = "info";
-  std::vector<std::string> overrides;
-  std::optional<std::uint64_t> seed;
-  app.add_option("--config", config_file, "Scenario YAML")->required();
-  app.add_option("--set", overrides, "Override a key: --set key.path=value (repeatable)");
-  app.add_option("--seed", seed, "Replace the scenario's seed");
+  ugv::ScenarioArgs scenario;
+  std::string out_dir, log_level = "info";
+  ugv::addScenarioOptions(app, scenario)->required();
   app.add_option("--out", out_dir, "Output folder")->required();
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
 
   ugv::ScenarioConfig config;
   try {
-    config = ugv::loadScenario(config_file, overrides, seed);
+    config = ugv::loadScenario(scenario);
   } catch (const ugv::ConfigError& e) {
     spdlog::error("config error: {}", e.what());
     return ugv::kConfigErrorExitCode;
@@ -52,17 +52,14 @@ int main(int argc, char** argv) {
     spdlog::info("{}: {} slots, seed {}, controller {} ({} compensation)", config.name, total, config.seed,
                  ugv::toString(config.controller.algorithm),
                  std::string(ugv::toString(config.controller.estimator.compensation)));
-    int last_decile = 0;
+    ugv::ProgressLine progress(stderr, config.name, total);
     const std::vector<ugv::TrajectoryRow> rows = ugv::runToEnd(simulation, [&](const ugv::TrajectoryRow& row) {
       outputs.append(row);
       outputs.appendPredictions(row.slot(), simulation.lastPredictedPath());
-      const int decile = static_cast<int>(10 * (row.slot() + 1) / total);
-      if (decile > last_decile) {
-        last_decile = decile;
-        spdlog::info("progress {:3d}% ({}/{} slots)", 10 * decile, row.slot() + 1, total);
-      }
+      progress.update(static_cast<long>(row.slot() + 1));
       return !g_stop_requested;
     });
+    progress.finish();
     if (g_stop_requested) spdlog::warn("stopped by signal after {} slots", rows.size());
     const ugv::RunMetrics metrics = ugv::computeMetrics(rows, config);
     outputs.writeMetrics(ugv::metricsYaml(metrics, config));

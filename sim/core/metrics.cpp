@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "channel/packet_error_model.hpp"
+#include "channel/link_emulator.hpp"
 #include "common/angles.hpp"
 #include "sensor/obstacle_field.hpp"
 
@@ -32,13 +32,6 @@ Percentiles percentiles(std::vector<double> values) {
 
 namespace {
 
-double analyticalPer(const LinkOptions& link) {
-  const double snr = dbToLinear(link.snr_db);
-  return link.loss_model == LossModel::kPaper
-             ? paperPacketErrorProbability(snr, link.block_length, link.code_rate)
-             : outageProbability(snr, link.code_rate);
-}
-
 struct LinkTally {
   long packets = 0, dropped = 0, delay_sum = 0;
   LinkMetrics finish(const LinkOptions& link) const {
@@ -47,7 +40,7 @@ struct LinkTally {
     m.dropped = dropped;
     m.packet_error_rate = packets ? static_cast<double>(dropped) / packets : 0.0;
     m.mean_delay_slots = packets > dropped ? static_cast<double>(delay_sum) / (packets - dropped) : 0.0;
-    m.analytical_packet_error_rate = analyticalPer(link);
+    m.analytical_packet_error_rate = analyticalPacketErrorRate(link);
     return m;
   }
 };

@@ -7,15 +7,6 @@
 
 namespace ugv {
 
-void writeFileAtomically(const std::string& path, const std::string& text) {
-  const std::string temporary = path + ".tmp";
-  std::FILE* f = std::fopen(temporary.c_str(), "w");
-  if (!f) throw std::runtime_error("cannot write " + temporary);
-  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  if (std::fclose(f) != 0 || !ok) throw std::runtime_error("cannot write " + temporary);
-  std::filesystem::rename(temporary, path);
-}
-
 RunOutputs::File RunOutputs::open(const std::string& name) const {
   const std::string path = (std::filesystem::path(directory_) / name).string();
   File file(std::fopen(path.c_str(), "w"));
@@ -37,6 +28,7 @@ RunOutputs::RunOutputs(const std::string& directory, const ScenarioConfig& confi
     obstacles += fmt::format("{},{},{},{},{},{}\n", o.id, o.x, o.y, o.heading, o.speed, o.radius);
   }
   writeFileAtomically((std::filesystem::path(directory_) / "obstacles.csv").string(), obstacles);
+  writeEffectiveConfig(directory_, config);
 }
 
 void RunOutputs::append(const TrajectoryRow& row) {

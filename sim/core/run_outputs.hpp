@@ -6,6 +6,7 @@
 //   predictions.csv slot, node, x, y: the controller's predicted path per slot
 //                   (only for writers that call appendPredictions); deterministic
 //   metrics.yaml    written at the end (see metrics.hpp)
+//   config.yaml     the effective configuration (ScenarioConfig::effective_yaml)
 // Owns its open files; movable, not copyable.
 #pragma once
 
@@ -14,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "common/atomic_file.hpp"
 #include "scenario/scenario_config.hpp"
 #include "sim/core/trajectory_row.hpp"
 
@@ -48,8 +50,5 @@ class RunOutputs {
   File timing_;
   File predictions_;
 };
-
-/// Writes `text` to `path` via a temporary file and rename; throws on failure.
-void writeFileAtomically(const std::string& path, const std::string& text);
 
 }  // namespace ugv

@@ -132,8 +132,8 @@ TEST(Rogue, FloodedRunStillEqualsSimAndCountsWhatItRefused) {
   const int domain = test::claimDomain();
   // The rogue's endpoints are there from the start, so they match every
   // process's before its peers' do: start-up must wait for the right peers.
-  ScenarioArgs args{test::scenario("circle"), sets, std::nullopt};
-  Rogue rogue(domain, scenarioRunId(args, loadScenario(args).seed));
+  ScenarioArgs args{{test::scenario("circle")}, sets, std::nullopt};
+  Rogue rogue(domain, scenarioRunId(loadScenario(args)));
   Children children;
   test::startRoles(children, test::kRoles, "circle", sets, domain, dir);
   ASSERT_TRUE(rogue.waitUntilRunning(30s));
