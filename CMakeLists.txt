@@ -84,6 +84,12 @@ if(UGV_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/idl/CMakeLists.txt)
   endforeach()
   add_executable(ugv_merge sim/ugv_merge.cpp)
   target_link_libraries(ugv_merge PRIVATE ugv_simcore ugv_node)
+  # Live inspection of a run (a passive reader): the rate and watch
+  # calculations in monitor/, the DDS shell in monitor/app/.
+  ugv_library(ugv_monitor monitor DEPS ugv_node)
+  add_executable(ugv_monitor_app monitor/app/ugv_monitor.cpp)
+  set_target_properties(ugv_monitor_app PROPERTIES OUTPUT_NAME ugv_monitor)
+  target_link_libraries(ugv_monitor_app PRIVATE ugv_monitor)
 endif()
 
 if(UGV_BUILD_TESTS)

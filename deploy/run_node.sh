@@ -5,9 +5,10 @@
 #
 #   deploy/run_node.sh sensor|channel|controller|actuator SCENARIO.yaml [options of ugv_<role>]
 #
-# Options are passed through (see ugv_<role> --help); --out defaults to
-# results/<scenario>-dds. Afterwards gather every host's parts and
-# *.stats.yaml in one folder and run deploy/merge_run.sh.
+# Options are passed through (see ugv_<role> --help; --config LAYER.yaml adds
+# a layer over SCENARIO.yaml); --out defaults to results/<scenario>-dds.
+# Afterwards gather every host's parts and *.stats.yaml in one folder (with
+# one host's config.yaml) and run deploy/merge_run.sh.
 # Binaries come from ${UGV_BUILD_DIR:-<repo>/build}.
 set -euo pipefail
 

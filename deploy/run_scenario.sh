@@ -1,11 +1,17 @@
 #!/usr/bin/env bash
 # Runs one scenario as the four distributed processes on this host (Fast DDS,
-# loopback profile), waits for them, and merges their parts with ugv_merge
-# into trajectory.csv, timing.csv, obstacles.csv and metrics.yaml.
+# loopback profile), waits for them, merges their parts with ugv_merge into
+# trajectory.csv, timing.csv, obstacles.csv and metrics.yaml, and prints a
+# summary beside the paper's figures (deploy/experiments/summary.py, which
+# also draws trajectory.png).
 #
-#   deploy/run_scenario.sh SCENARIO.yaml [--mode lockstep|realtime] [--domain ID]
-#                          [--set key=value]... [--seed N] [--out DIR]
+#   deploy/run_scenario.sh SCENARIO.yaml [--config LAYER.yaml]... [--mode lockstep|realtime]
+#                          [--domain ID] [--set key=value]... [--seed N] [--out DIR] [--no-summary]
 #
+# --config adds a layer over SCENARIO.yaml (e.g. a channel file of
+# deploy/channels/); later layers override earlier ones key by key. Every
+# process writes the effective configuration to DIR/config.yaml, which
+# ugv_merge reads. On a terminal a progress line shows the slots done.
 # --out defaults to results/<scenario>-dds; each process's log is in
 # DIR/logs/<role>.log, its parts and <role>.stats.yaml in DIR. --domain
 # defaults to $UGV_DOMAIN or 0: concurrent runs need different domains.
@@ -24,9 +30,12 @@ scenario=$1
 shift
 domain=${UGV_DOMAIN:-0}
 out=""
-scenario_args=()  # what both the processes and ugv_merge must get
+scenario_args=()  # what every process gets
+summary=1
 while [[ $# -gt 0 ]]; do
   case $1 in
+    --config) [[ $# -ge 2 ]] || usage; scenario_args+=(--config "$2"); shift 2 ;;
+    --no-summary) summary=0; shift ;;
     --mode) [[ $# -ge 2 ]] || usage; scenario_args+=(--set "run.mode=$2"); shift 2 ;;
     --domain) [[ $# -ge 2 ]] || usage; domain=$2; shift 2 ;;
     --set) [[ $# -ge 2 ]] || usage; scenario_args+=(--set "$2"); shift 2 ;;
@@ -51,6 +60,26 @@ for role in "${roles[@]}"; do
   pids[$role]=$!
 done
 trap 'kill -TERM "${pids[@]}" 2>/dev/null' INT TERM
+
+# On a terminal: slots the actuator finished, until every process is done.
+if [[ -t 2 ]]; then
+  total=""
+  while :; do
+    alive=0
+    for pid in "${pids[@]}"; do kill -0 "$pid" 2>/dev/null && alive=1; done
+    (( alive )) || break
+    if [[ -z $total && -f $out/config.yaml ]]; then
+      total=$(awk '/^duration_s:/ {d = $2} /^ts_ms:/ {t = $2} END {if (d && t) printf "%d", d * 1000 / t + 0.5}' \
+        "$out/config.yaml")
+    fi
+    done_slots=0
+    [[ -f $out/actuator.csv ]] && done_slots=$(( $(wc -l <"$out/actuator.csv") - 1 ))
+    (( done_slots < 0 )) && done_slots=0
+    printf '\rrun_scenario.sh: slot %d/%s\033[K' "$done_slots" "${total:-?}" >&2
+    sleep 0.5
+  done
+  printf '\r\033[K' >&2
+fi
 
 meaning() {
   case $1 in
@@ -81,8 +110,14 @@ if (( failed )); then
   exit 1
 fi
 
-"$build/ugv_merge" --config "$scenario" "${scenario_args[@]}" --run "$out" --log-level warn || {
+"$build/ugv_merge" --run "$out" --log-level warn || {
   echo "run_scenario.sh: ugv_merge failed" >&2
   exit 1
 }
-echo "results in $out: trajectory.csv timing.csv obstacles.csv metrics.yaml (per-process parts, *.stats.yaml, logs/)"
+if (( summary )); then
+  /usr/bin/python3 "$here/experiments/summary.py" "$out" || {
+    echo "run_scenario.sh: the run is merged, but its summary failed (see above)" >&2
+    exit 1
+  }
+fi
+echo "results in $out: trajectory.csv timing.csv obstacles.csv metrics.yaml config.yaml$( (( summary )) && echo " trajectory.png") (per-process parts, *.stats.yaml, logs/)"

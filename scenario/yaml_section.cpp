@@ -358,7 +358,7 @@ LayeredDocument loadLayers(const std::vector<std::string>& files, const std::vec
 
 void applyOverride(LayeredDocument& document, const std::string& assignment) {
   YAML::Node& root = document.root;
-  const std::string origin = "--set " + assignment;
+  const std::string origin = document.origins->of("").label + " (--set " + assignment + ")";
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
     throw ConfigError(origin, "", "expected --set key.path=value");

@@ -45,11 +45,12 @@ endif()
 if(TARGET ugv_node)
   # Unit tests of the distributed shell.
   ugv_test_area(node node DEPS ugv_node)
+  ugv_test_area(monitor monitor DEPS ugv_monitor)
   # Tests that launch the built processes (each test in its own DDS domain,
   # loopback only).
   ugv_test_area(distributed distributed SERIAL "Realtime*" DEPS ugv_node ugv_simcore)
   add_dependencies(test_distributed ugv_sim ugv_merge ugv_sensor_app ugv_channel_app ugv_controller_app
-                   ugv_actuator_app)
+                   ugv_actuator_app ugv_monitor_app)
 endif()
 # The paper's experiments (deploy/experiments/ with --quick).
 add_subdirectory(experiments)

@@ -8,6 +8,7 @@ The layers, bottom up (README "Architecture"):
                                  the roles: each includes common/ and itself only
     scenario/                    YAML -> every role's options, the controller factory
     sim/core/  node/             the one-process loop / the distributed process shell
+    monitor/                     live inspection of a distributed run (over node/: its profile look-up)
     <role>/app/ sim/*.cpp bench/ tests/
                                  executables and tests: anything below them
 
@@ -22,7 +23,7 @@ import sys
 import tempfile
 
 ROLES = ("sensor", "channel", "controller", "actuator")
-TOP = ("common", "scenario", "sim", "node") + ROLES
+TOP = ("common", "scenario", "sim", "node", "monitor") + ROLES
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
 
 
@@ -41,6 +42,8 @@ def layer_of(rel: str):
         return "sim/core"
     if parts[0] == "node":
         return "node"
+    if parts[0] == "monitor":
+        return "monitor"
     return None  # sim/*.cpp, bench/, tests/: executables and tests
 
 
@@ -59,6 +62,8 @@ def allowed(layer: str, target: str) -> bool:
         return head in ROLES or head == "scenario" or target.startswith("sim/core/")
     if layer == "node":
         return head in ROLES or head in ("scenario", "node")
+    if layer == "monitor":
+        return head in ROLES or head in ("scenario", "node", "monitor")
     return True
 
 
@@ -95,6 +100,10 @@ def self_test():
         "node/i.cpp": ('#include "scenario/scenario_config.hpp"\n', False),
         "sensor/app/j.cpp": ('#include "node/node.hpp"\n', False),
         "sim/k.cpp": ('#include "node/node.hpp"\n', False),
+        "monitor/l.cpp": ('#include "node/node_options.hpp"\n#include "monitor/run_watch.hpp"\n', False),
+        "monitor/m.cpp": ('#include "sim/core/metrics.hpp"\n', True),
+        "node/n.cpp": ('#include "monitor/topic_rate.hpp"\n', True),
+        "monitor/app/o.cpp": ('#include "monitor/run_watch.hpp"\n', False),
     }
     with tempfile.TemporaryDirectory() as tmp:
         root = pathlib.Path(tmp)

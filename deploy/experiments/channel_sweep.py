@@ -8,6 +8,12 @@ beside the paper's Table "communication channel status comparison"),
 per.png (empirical and analytical S->C packet error rate against SNR),
 errors.png (steady-state errors per configuration), and snr5_50ms/ with the
 single-run plots of the worst channel, seed 1. Runs are in runs/.
+
+With --models it compares the channel models instead, on the same point run:
+each file of deploy/channels/ layered over the scenario (the paper's nominal
+and worst rows, Gilbert-Elliott bursts, 2 Hz Doppler fading, a replayed
+trace), into models.csv, models.md and models.png (S->C packet error rate,
+mean length of S->C loss bursts, steady-state and mean position error).
 """
 import sys
 from pathlib import Path
@@ -18,21 +24,13 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import common  # noqa: E402
+import paper  # noqa: E402
 import plot_run  # noqa: E402
 
 SCENARIO = "point_stabilization"
 SNRS_DB = (5, 10, 15, 20, 100)
 LATENCIES_MS = (10, 30, 50)
-# Paper, Table "Experiment 3: communication channel status comparison":
-# (SNR dB, S-C max latency ms) -> (S-C PER, steady-state position error cm,
-# steady-state heading error deg); collision avoidance is ✓ in every row.
-PAPER = {
-    (5, 10): (0.696, 1.36, 0.3275), (5, 30): (0.696, 1.44, 0.0495), (5, 50): (0.696, 1.89, 0.7269),
-    (10, 10): (0.312, 1.26, 0.172), (10, 30): (0.312, 1.70, 0.2181), (10, 50): (0.312, 1.09, 0.2619),
-    (15, 10): (0.112, 1.65, 0.1151), (15, 30): (0.112, 1.38, 0.4905), (15, 50): (0.112, 1.82, 0.0475),
-    (20, 10): (0.037, 1.26, 0.1688), (20, 30): (0.037, 1.60, 0.7086), (20, 50): (0.037, 1.18, 0.5819),
-    (100, 10): (0.0, 1.60, 0.8037), (100, 30): (0.0, 1.37, 0.0411), (100, 50): (0.0, 1.24, 0.1117),
-}
+PAPER = paper.CHANNELS
 LINK = "channel.sensor_to_controller."  # prefix of the scenario keys and of the metrics
 
 
@@ -66,18 +64,18 @@ def summary(runs, folders):
 def tables(args, values):
     rows, markdown = [], []
     for (snr, latency), v in values.items():
-        paper = PAPER[(snr, latency)]
+        reported = PAPER[(snr, latency)]
         row = {"snr_db": snr, "max_latency_ms": latency, "seeds": len(v["per"])}
         for key, name in (("per", "per"), ("position", "steady_position_error_cm"),
                           ("heading", "steady_heading_error_deg")):
             row[name + "_mean"], row[name + "_std"] = common.mean_std(v[key])
         row.update({"analytical_per": v["analytical"], "collision_slots": int(sum(v["collisions"])),
-                    "paper_per": paper[0], "paper_position_error_cm": paper[1], "paper_heading_error_deg": paper[2],
+                    "paper_per": reported[0], "paper_position_error_cm": reported[1], "paper_heading_error_deg": reported[2],
                     "paper_collision_avoidance": "✓"})
         rows.append(row)
-        markdown.append([snr, latency, common.pm(v["per"], 3), "%.3f" % v["analytical"], "%g" % paper[0],
-                         common.pm(v["position"], 2), "%g" % paper[1], common.pm(v["heading"], 3),
-                         "%g" % paper[2], common.check(v["collisions"]), "✓"])
+        markdown.append([snr, latency, common.pm(v["per"], 3), "%.3f" % v["analytical"], "%g" % reported[0],
+                         common.pm(v["position"], 2), "%g" % reported[1], common.pm(v["heading"], 3),
+                         "%g" % reported[2], common.check(v["collisions"]), "✓"])
     header = ["SNR (dB)", "S→C max latency (ms)", "S→C PER, empirical", "analytical", "paper",
               "steady-state position error (cm)", "paper (cm)", "steady-state heading error (deg)", "paper (deg)",
               "collision avoidance", "paper"]
@@ -133,8 +131,67 @@ def plots(args, values):
     plot_run.save(fig, args.out / "errors.png")
 
 
+MODELS = ("paper_nominal", "gilbert_elliott", "doppler", "trace", "paper_worst")
+
+
+def model_runs(args):
+    return [common.Run("model " + model, SCENARIO, seed, (), common.slot_count(SCENARIO),
+                       (common.CHANNELS / (model + ".yaml"),))
+            for model in MODELS for seed in range(1, args.seeds + 1)]
+
+
+def mean_burst(folder):
+    """Mean length of the runs of consecutive S->C losses in trajectory.csv."""
+    dropped = common.read_csv(folder / "trajectory.csv")["s2c_dropped"]
+    bursts = sum(1 for k, d in enumerate(dropped) if d and (k == 0 or not dropped[k - 1]))
+    return sum(dropped) / bursts if bursts else 0.0
+
+
+def compare_models(args, runs, folders):
+    values = {}
+    for model in MODELS:
+        mine = [folders[r] for r in runs if r.label == "model " + model]
+        m = [common.read_metrics(f) for f in mine]
+        values[model] = {"per": [common.metric(x, LINK + "packet_error_rate") for x in m],
+                         "burst": [mean_burst(f) for f in mine],
+                         "steady": [100 * common.metric(x, "tracking.steady_state_position_error_m") for x in m],
+                         "mean": [100 * common.metric(x, "tracking.mean_position_error_m") for x in m],
+                         "collisions": [common.metric(x, "safety.collisions") for x in m]}
+    rows, markdown = [], []
+    for model, v in values.items():
+        row = {"model": model, "seeds": len(v["per"]), "collision_slots": int(sum(v["collisions"]))}
+        for key in ("per", "burst", "steady", "mean"):
+            row[key + "_mean"], row[key + "_std"] = common.mean_std(v[key])
+        rows.append(row)
+        markdown.append([model, common.pm(v["per"], 3), common.pm(v["burst"], 2), common.pm(v["steady"], 2),
+                         common.pm(v["mean"], 2), common.check(v["collisions"])])
+    common.write_tables(args.out, rows, "Point stabilisation under the channel models (deploy/channels/)",
+                        ["channel file", "S→C PER", "S→C loss burst (packets)", "steady-state error (cm)",
+                         "mean error (cm)", "collision avoidance"], markdown, stem="models")
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    positions = range(len(MODELS))
+    for ax, (key, ylabel) in zip(axes, (("per", "S→C packet error rate"), ("burst", "mean S→C loss burst (packets)"),
+                                        ("steady", "steady-state position error (cm)"))):
+        stats = [common.mean_std(values[m][key]) for m in MODELS]
+        ax.bar(positions, [s[0] for s in stats], 0.6, yerr=[s[1] for s in stats], capsize=3, color="tab:blue")
+        ax.set_xticks(list(positions))
+        ax.set_xticklabels([m.replace("_", "\n") for m in MODELS], fontsize=8)
+        ax.set_ylabel(ylabel)
+        ax.grid(alpha=0.3, axis="y")
+    fig.suptitle("Point stabilisation under each channel file layered on the scenario "
+                 "(bars: mean ± std over seeds 1–%d)" % args.seeds, fontsize=10)
+    fig.tight_layout()
+    plot_run.save(fig, args.out / "models.png")
+
+
 def main():
-    args = common.parse_args("channel_sweep", __doc__.split("\n\n")[0], "2 seeds (CI)")
+    args = common.parse_args("channel_sweep", __doc__.split("\n\n")[0], "2 seeds (CI)",
+                             extra=lambda p: p.add_argument("--models", action="store_true",
+                                                            help="compare the channel models of deploy/channels/"))
+    if args.models:
+        runs = model_runs(args)
+        compare_models(args, runs, common.run_all(runs, args))
+        return
     runs = runs_for(args)
     folders = common.run_all(runs, args)
     values = summary(runs, folders)

@@ -25,6 +25,7 @@ import yaml
 REPO = Path(__file__).resolve().parents[2]
 BUILD = Path(os.environ.get("UGV_BUILD_DIR", REPO / "build"))
 SCENARIOS = REPO / "deploy" / "scenarios"
+CHANNELS = REPO / "deploy" / "channels"
 RUN_SCENARIO = REPO / "deploy" / "run_scenario.sh"
 # Environment variables that can make Fast DDS load another profile or talk to
 # a discovery server; a distributed run must only ever use loopback.xml.
@@ -34,9 +35,11 @@ FIRST_DOMAIN = 10    # distributed run i uses DDS domain FIRST_DOMAIN + i (mod D
 DOMAIN_COUNT = 220   # domains 10..229; Fast DDS allows 0..232
 
 
-def parse_args(experiment, description, quick_help):
-    """The options every experiment script takes."""
+def parse_args(experiment, description, quick_help, extra=None):
+    """The options every experiment script takes; `extra(parser)` adds a script's own."""
     parser = argparse.ArgumentParser(description=description)
+    if extra:
+        extra(parser)
     parser.add_argument("--seeds", type=int, help="seeds 1..N per configuration (default 5, --quick 2)")
     parser.add_argument("--quick", action="store_true", help=quick_help)
     parser.add_argument("--distributed", action="store_true",
@@ -58,12 +61,13 @@ def parse_args(experiment, description, quick_help):
 
 @dataclass(frozen=True)
 class Run:
-    """One simulation: a scenario file, its overrides and a seed."""
+    """One simulation: a scenario file, layers over it, its overrides and a seed."""
     label: str            # configuration, e.g. "circle mpc"; also the folder name below runs/
     scenario: str         # stem of deploy/scenarios/<scenario>.yaml
     seed: int
     overrides: tuple      # "key=value" strings passed as --set
     slots: int            # expected number of slots (for --reuse)
+    layers: tuple = ()    # YAML files layered over the scenario (--config), e.g. deploy/channels/*.yaml
 
     def folder(self, out):
         return Path(out) / "runs" / self.label.replace(" ", "_") / ("seed%d" % self.seed)
@@ -72,10 +76,11 @@ class Run:
 def _command(run, folder, distributed, domain):
     scenario = SCENARIOS / (run.scenario + ".yaml")
     sets = [a for o in run.overrides for a in ("--set", o)]
+    layers = [a for layer in run.layers for a in ("--config", str(layer))]
     if distributed:
-        return [str(RUN_SCENARIO), str(scenario), "--domain", str(domain), "--seed", str(run.seed)] + sets + [
-            "--out", str(folder)]
-    return [str(BUILD / "ugv_sim"), "--config", str(scenario), "--seed", str(run.seed)] + sets + [
+        return [str(RUN_SCENARIO), str(scenario)] + layers + ["--domain", str(domain), "--seed", str(run.seed)] + \
+            sets + ["--out", str(folder), "--no-summary"]
+    return [str(BUILD / "ugv_sim"), "--config", str(scenario)] + layers + ["--seed", str(run.seed)] + sets + [
         "--out", str(folder), "--log-level", "warn"]
 
 
@@ -148,6 +153,12 @@ def read_metrics(folder):
         return yaml.safe_load(f)
 
 
+def read_config(folder):
+    """A run's effective configuration (config.yaml: every key, defaults included)."""
+    with open(Path(folder) / "config.yaml") as f:
+        return yaml.safe_load(f)
+
+
 def read_csv(path):
     """A CSV file as {column: [values]}; numbers become floats, empty cells None."""
     with open(path, newline="") as f:
@@ -210,12 +221,12 @@ def check(collisions):
     return "✗ (%d slots, %d of %d runs)" % (sum(collisions), hit, len(collisions))
 
 
-def write_tables(out, rows, markdown_title, markdown_header, markdown_rows, notes=()):
-    """table.csv from `rows` (dicts with the same keys, numbers unformatted)
-    and table.md from a header and formatted rows (ours beside the paper's)."""
+def write_tables(out, rows, markdown_title, markdown_header, markdown_rows, notes=(), stem="table"):
+    """<stem>.csv from `rows` (dicts with the same keys, numbers unformatted)
+    and <stem>.md from a header and formatted rows (ours beside the paper's)."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    with open(out / "table.csv", "w", newline="") as f:
+    with open(out / (stem + ".csv"), "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
@@ -223,8 +234,8 @@ def write_tables(out, rows, markdown_title, markdown_header, markdown_rows, note
              "|" + " --- |" * len(markdown_header)]
     lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in markdown_rows]
     lines += [""] + ["%s" % n for n in notes]
-    (out / "table.md").write_text("\n".join(lines).rstrip() + "\n")
-    print("wrote %s and %s" % (out / "table.csv", out / "table.md"), flush=True)
+    (out / (stem + ".md")).write_text("\n".join(lines).rstrip() + "\n")
+    print("wrote %s and %s" % (out / (stem + ".csv"), out / (stem + ".md")), flush=True)
 
 
 def slot_count(scenario, duration_s=None):

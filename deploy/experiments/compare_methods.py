@@ -19,21 +19,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import common  # noqa: E402
+import paper  # noqa: E402
 import plot_run  # noqa: E402
 
 SCENARIOS = ("circle", "eight")
 METHODS = ("mpc", "mpc_basic", "pid", "lqr")
 PAPER_NAME = {"mpc": "This paper", "mpc_basic": "MPC [mao2020robust]", "pid": "PID [8104807]",
               "lqr": "LQR [nguyen2015packet]"}
-# Paper, Tables "Experiment 1/2: comparative table ... in terms of performance":
-# multi-core processing time (ms), average Euclidean distance error (cm), step
-# heading error (deg), collision avoidance.
-PAPER = {
-    ("circle", "mpc"): (32.47, 22.38, 2.214, "✓"), ("circle", "pid"): (0.025, 80.97, 4.671, "NA"),
-    ("circle", "lqr"): (76.88, 24.54, 1.499, "NA"), ("circle", "mpc_basic"): (42.80, 42.41, 2.170, "✗"),
-    ("eight", "mpc"): (33.92, 13.48, 0.405, "✓"), ("eight", "pid"): (0.026, 81.37, 4.776, "NA"),
-    ("eight", "lqr"): (89.30, 25.42, 2.714, "NA"), ("eight", "mpc_basic"): (41.04, 22.99, 2.796, "✗"),
-}
+PAPER = paper.METHODS
 QUICK_DURATION_S = 30  # the reference keeps its 50 s period: the first 60 % of the path
 
 
@@ -54,7 +47,7 @@ def tables(args, runs, folders):
             value = lambda key, scale=1.0: [scale * common.metric(x, key) for x in m]  # noqa: E731
             collisions = value("safety.collisions")
             clearance = value("safety.min_clearance_m", 100)
-            paper = PAPER[(scenario, method)]
+            reported = PAPER[(scenario, method)]
             row = {"scenario": scenario, "method": method, "seeds": len(group)}
             for name, key, scale in [("solve_median_ms", "controller.solve_ms.median", 1),
                                      ("solve_mean_ms", "controller.solve_ms.mean", 1),
@@ -63,17 +56,17 @@ def tables(args, runs, folders):
                                      ("heading_increment_error_deg", "tracking.mean_heading_increment_error_deg", 1)]:
                 row[name + "_mean"], row[name + "_std"] = common.mean_std(value(key, scale))
             row.update({"collision_slots": int(sum(collisions)), "runs_with_collisions": sum(c > 0 for c in collisions),
-                        "min_clearance_cm": min(clearance), "paper_time_ms": paper[0], "paper_error_cm": paper[1],
-                        "paper_heading_deg": paper[2], "paper_collision_avoidance": paper[3]})
+                        "min_clearance_cm": min(clearance), "paper_time_ms": reported[0], "paper_error_cm": reported[1],
+                        "paper_heading_deg": reported[2], "paper_collision_avoidance": reported[3]})
             rows.append(row)
             markdown.append([scenario, "`%s` (%s)" % (method, PAPER_NAME[method]),
                              common.pm(value("controller.solve_ms.median"), 4),
-                             common.pm(value("controller.solve_ms.mean"), 4), "%g" % paper[0],
-                             common.pm(value("tracking.mean_position_error_m", 100), 2), "%g" % paper[1],
+                             common.pm(value("controller.solve_ms.mean"), 4), "%g" % reported[0],
+                             common.pm(value("tracking.mean_position_error_m", 100), 2), "%g" % reported[1],
                              common.pm(value("tracking.mean_heading_error_deg"), 2),
-                             common.pm(value("tracking.mean_heading_increment_error_deg"), 3), "%g" % paper[2],
+                             common.pm(value("tracking.mean_heading_increment_error_deg"), 3), "%g" % reported[2],
                              common.check(collisions),
-                             paper[3], "%.1f" % min(clearance)])
+                             reported[3], "%.1f" % min(clearance)])
     header = ["scenario", "method", "time/step median (ms)", "time/step mean (ms)", "paper multi-core time (ms)",
               "mean Euclidean error (cm)", "paper (cm)", "mean abs heading error (deg)",
               "mean heading-increment error (deg)", "paper step heading error (deg)", "collision avoidance",

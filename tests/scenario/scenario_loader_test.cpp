@@ -100,7 +100,7 @@ TEST(ScenarioErrors, EachBadInputNamesFileKeyAndExpectation) {
   expectError(circle, {"channel.sensor_to_controller.max_delay_ms=15"},
               "channel.sensor_to_controller.max_delay_ms", "whole number of slots");
   expectError(circle, {"channel.controller_to_actuator.loss_model=gilbert"},
-              "channel.controller_to_actuator.loss_model", "one of {paper, outage}");
+              "channel.controller_to_actuator.loss_model", "one of {paper, outage, gilbert_elliott, trace}");
   expectError(circle, {"controller.mpc.horizon_slots=1.5"}, "controller.mpc.horizon_slots", "integer");
   expectError(circle, {"controller.mpc.interval_slots=[5,5]"}, "controller.mpc.interval_slots",
               "summing to horizon_slots");

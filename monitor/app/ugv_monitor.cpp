@@ -1,0 +1,181 @@
+// ugv_monitor: a live look at a distributed run, in the spirit of
+// `ros2 node list` and `ros2 topic hz`: each role's participant and state,
+// each topic's rate and age, the run's slot and, with --config, the live
+// tracking error. A passive reader: it writes nothing on any topic, so it
+// never claims a role, and it takes every sample as it arrives, so it never
+// holds a writer back.
+//
+//   ugv_monitor --domain D [--profile P] [--config SCENARIO.yaml]... [--once] [--listen-s S]
+//
+// Without --once it prints a snapshot every second until Ctrl-C. With --once
+// it listens --listen-s seconds (default 2), prints one snapshot and exits 0,
+// or 1 if nothing at all was heard (with a message naming the domain and
+// profile). Exit status 2: a bad option or configuration.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <thread>
+
+#include "common/dds/endpoints.hpp"
+#include "monitor/run_watch.hpp"
+#include "node/node_options.hpp"
+#include "scenario/config_error.hpp"
+
+namespace ugv {
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void requestStop(int) { g_stop = 1; }
+
+std::int64_t nowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+std::string participantText(const SenderId& sender) {
+  std::string text;
+  for (int i = 0; i < 12; ++i) text += fmt::format("{:02x}", sender.guid[i]);
+  return text;
+}
+
+const char* stateName(ugv_msgs::PeerState state) {
+  switch (state) {
+    case ugv_msgs::STARTING: return "STARTING";
+    case ugv_msgs::READY: return "READY";
+    case ugv_msgs::RUNNING: return "RUNNING";
+    case ugv_msgs::DONE: return "DONE";
+  }
+  return "?";
+}
+
+/// A reader of one slot topic that feeds the watch.
+template <typename T>
+struct Tap {
+  explicit Tap(const DdsParticipant& participant) : reader(participant, ReaderOptions{100000}) {}
+  template <typename OnSample>
+  void drain(RunWatch& watch, std::int64_t now, OnSample&& on_sample) {
+    for (const T& sample : reader.takeAll()) {
+      watch.sample(TopicTraits<T>::kDefaultTopic, sample.header().generation_slot(), sample.header().run_id(), now);
+      on_sample(sample);
+    }
+  }
+  Reader<T> reader;
+};
+
+struct Options {
+  int domain = 0;
+  std::string profile = "deploy/profiles/loopback.xml";
+  std::string profile_name;
+  std::vector<std::string> config_files;
+  bool once = false;
+  double listen_s = 2.0;
+};
+
+int monitor(const Options& options) {
+  ParticipantOptions dds;
+  std::optional<ReferenceTrajectory> reference;
+  double ts_s = 0.01;
+  try {
+    const std::optional<std::string> profile = resolveProfile(options.profile);
+    if (!profile) throw ConfigError(options.profile, "--profile", "an existing Fast DDS profiles file");
+    dds.profile_file = *profile;
+    dds.profile_name = options.profile_name.empty() ? firstParticipantProfile(*profile) : options.profile_name;
+    if (dds.profile_name.empty()) throw ConfigError(*profile, "--profile", "a file with a <participant> profile");
+    dds.domain_id = options.domain;
+    if (!options.config_files.empty()) {
+      const ScenarioConfig config = loadScenario(options.config_files);
+      reference.emplace(config.reference);
+      ts_s = config.ts_s;
+    }
+  } catch (const ConfigError& e) {
+    spdlog::error("config error: {}", e.what());
+    return kConfigErrorExitCode;
+  }
+  DdsParticipant participant(dds);
+  Tap<ugv_msgs::SensorPacket> sensor_packets(participant);
+  Tap<ugv_msgs::SensorFrame> sensor_frames(participant);
+  Tap<ugv_msgs::ControlPacket> control_packets(participant);
+  Tap<ugv_msgs::ControlFrame> control_frames(participant);
+  Tap<ugv_msgs::AppliedInputPacket> applied_inputs(participant);
+  Reader<ugv_msgs::PeerStatus> status(participant, ReaderOptions{100000});
+  const std::int64_t start = nowNs();
+  RunWatch watch(options.domain,
+                 {TopicTraits<ugv_msgs::SensorPacket>::kDefaultTopic, TopicTraits<ugv_msgs::SensorFrame>::kDefaultTopic,
+                  TopicTraits<ugv_msgs::ControlPacket>::kDefaultTopic,
+                  TopicTraits<ugv_msgs::ControlFrame>::kDefaultTopic,
+                  TopicTraits<ugv_msgs::AppliedInputPacket>::kDefaultTopic,
+                  TopicTraits<ugv_msgs::PeerStatus>::kDefaultTopic},
+                 start, reference, ts_s);
+  const auto ignore = [](const auto&) {};
+  std::int64_t next_print = start + (options.once ? static_cast<std::int64_t>(options.listen_s * 1e9) : 1'000'000'000);
+  while (!g_stop) {
+    const std::int64_t now = nowNs();
+    sensor_packets.drain(watch, now, [&](const ugv_msgs::SensorPacket& p) {
+      watch.reading(p.header().generation_slot(), RangeBearing{p.range(), p.bearing()}, now);
+    });
+    sensor_frames.drain(watch, now, ignore);
+    control_packets.drain(watch, now, ignore);
+    control_frames.drain(watch, now, ignore);
+    applied_inputs.drain(watch, now, ignore);
+    for (const Received<ugv_msgs::PeerStatus>& r : status.takeAllWithSenders()) {
+      watch.sample(TopicTraits<ugv_msgs::PeerStatus>::kDefaultTopic, r.sample.header().generation_slot(),
+                   r.sample.header().run_id(), now);
+      watch.peerStatus(r.sample.role(), participantText(r.sender), stateName(r.sample.state()),
+                       r.sample.header().generation_slot(), now);
+    }
+    if (now >= next_print) {
+      const RunSnapshot snapshot = watch.snapshot(now);
+      std::fputs(formatSnapshot(snapshot).c_str(), stdout);
+      std::fflush(stdout);
+      if (options.once) {
+        if (snapshot.heard()) return 0;
+        spdlog::error("nothing heard in DDS domain {} within {} s (profile {}): is a run going on there?",
+                      options.domain, options.listen_s, dds.profile_file);
+        return 1;
+      }
+      std::fputs("\n", stdout);
+      next_print += 1'000'000'000;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace ugv
+
+int main(int argc, char** argv) {
+  CLI::App app{"Live inspection of a distributed UGV run: roles, topic rates and ages, slot, tracking error"};
+  ugv::Options options;
+  app.add_option("--domain", options.domain, "DDS domain of the run, 0..232")->check(CLI::Range(0, 232))->required();
+  app.add_option("--profile", options.profile,
+                 "Fast DDS XML profiles file; looked up in the working directory, then in the source tree")
+      ->capture_default_str();
+  app.add_option("--profile-name", options.profile_name, "Participant profile in that file (default: the first)");
+  app.add_option("--config", options.config_files,
+                 "The run's scenario (repeat to layer files; a run folder's config.yaml works): enables the "
+                 "tracking error")
+      ->expected(1)
+      ->take_all();
+  app.add_flag("--once", options.once, "Listen --listen-s seconds, print one snapshot, exit (1 if nothing heard)");
+  app.add_option("--listen-s", options.listen_s, "How long --once listens, s")
+      ->check(CLI::Range(0.1, 600.0))
+      ->capture_default_str();
+  std::string log_level = "warn";
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_level(spdlog::level::from_str(log_level));
+  std::signal(SIGINT, ugv::requestStop);
+  std::signal(SIGTERM, ugv::requestStop);
+  try {
+    return ugv::monitor(options);
+  } catch (const std::exception& e) {
+    spdlog::error("monitor failed: {}", e.what());
+    return 1;
+  }
+}
