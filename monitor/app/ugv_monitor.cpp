@@ -123,7 +123,7 @@ int monitor(const Options& options) {
     for (const Received<ugv_msgs::PeerStatus>& r : status.takeAllWithSenders()) {
       watch.sample(TopicTraits<ugv_msgs::PeerStatus>::kDefaultTopic, r.sample.header().generation_slot(),
                    r.sample.header().run_id(), now);
-      watch.peerStatus(r.sample.role(), participantText(r.sender), stateName(r.sample.state()),
+      watch.peerStatus(r.sample.role().to_string(), participantText(r.sender), stateName(r.sample.state()),
                        r.sample.header().generation_slot(), now);
     }
     if (now >= next_print) {

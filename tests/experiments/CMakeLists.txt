@@ -21,3 +21,11 @@ add_test(NAME experiments.tracking_bound
 set_tests_properties(experiments.tracking_bound PROPERTIES
                      ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
                      TIMEOUT 180 LABELS experiments)
+
+# summary.py (the end of run_scenario.sh and main.sh) on a short ugv_sim run.
+add_test(NAME experiments.summary
+         COMMAND ${UGV_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.py
+                 ${PROJECT_BINARY_DIR}/experiments/summary)
+set_tests_properties(experiments.summary PROPERTIES
+                     ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
+                     TIMEOUT 120 LABELS experiments)

@@ -68,11 +68,10 @@ TEST(LayeredRuns, ASecondConfigFileTakesItsKeysAndConfigYamlRerunsTheRun) {
                                 ".yaml --set duration_s=3 --seed 4";
     ASSERT_EQ(run(layered + " --out " + a), 0) << channel;
     const std::string config = slurp(a + "/config.yaml");
-    if (std::string(channel) == "paper_worst") EXPECT_NE(config.find("snr_db: 5\n"), std::string::npos) << config;
-    if (std::string(channel) == "gilbert_elliott") {
-      EXPECT_NE(config.find("loss_model: gilbert_elliott"), std::string::npos) << config;
-    }
-    if (std::string(channel) == "doppler") EXPECT_NE(config.find("doppler_hz: 2"), std::string::npos) << config;
+    const std::string expected = std::string(channel) == "paper_worst"       ? "snr_db: 5\n"
+                                 : std::string(channel) == "gilbert_elliott" ? "loss_model: gilbert_elliott\n"
+                                                                             : "doppler_hz: 2\n";
+    EXPECT_NE(config.find(expected), std::string::npos) << config;
     EXPECT_NE(config.find("seed: 4\n"), std::string::npos);
     ASSERT_EQ(run("--config " + a + "/config.yaml --out " + b), 0) << channel;
     EXPECT_EQ(slurp(a + "/trajectory.csv"), slurp(b + "/trajectory.csv")) << channel;
