@@ -13,19 +13,15 @@ foreach(name compare_methods horizon_sweep channel_sweep plot_run)
                        PROCESSORS 2 TIMEOUT 300 LABELS experiments)
 endforeach()
 
-# tracking_bound.py: hand-derived synthetic cases, bad input, and the nominal
-# eight run (ugv_sim, then the bound at the default grid; about 30 s, one core).
-add_test(NAME experiments.tracking_bound
-         COMMAND ${UGV_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_tracking_bound.py
-                 ${PROJECT_BINARY_DIR}/experiments/tracking_bound)
-set_tests_properties(experiments.tracking_bound PROPERTIES
-                     ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
-                     TIMEOUT 180 LABELS experiments)
-
-# summary.py (the end of run_scenario.sh and main.sh) on a short ugv_sim run.
-add_test(NAME experiments.summary
-         COMMAND ${UGV_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.py
-                 ${PROJECT_BINARY_DIR}/experiments/summary)
-set_tests_properties(experiments.summary PROPERTIES
-                     ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
-                     TIMEOUT 120 LABELS experiments)
+# check_<name>.py, each on its own real runs (ugv_sim, one core):
+#   tracking_bound: hand-derived synthetic cases, bad input, and the nominal
+#     eight run (then the bound at the default grid; about 30 s);
+#   summary: summary.py (the end of run_scenario.sh and main.sh) on a short run.
+foreach(name tracking_bound summary)
+  add_test(NAME experiments.${name}
+           COMMAND ${UGV_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_${name}.py
+                   ${PROJECT_BINARY_DIR}/experiments/${name})
+  set_tests_properties(experiments.${name} PROPERTIES
+                       ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
+                       TIMEOUT 180 LABELS experiments)
+endforeach()

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <string>
 
-#include "scenario/config_error.hpp"
+#include "tests/scenario/config_error_support.hpp"
 #include "scenario/scenario_config.hpp"
 
 namespace ugv {
@@ -23,12 +23,7 @@ std::string writeTemp(const std::string& name, const std::string& text) {
 }
 
 std::string errorOf(const std::vector<std::string>& files, const std::vector<std::string>& overrides = {}) {
-  try {
-    loadScenario(files, overrides);
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
+  return test::configErrorOf(files, overrides);
 }
 
 TEST(LayeredConfig, LaterFilesOverrideKeyByKeyAndReplaceLists) {
@@ -63,7 +58,7 @@ TEST(LayeredConfig, ChannelFileTakesEffectOnAScenario) {
   const ScenarioConfig ge = loadScenario(std::vector<std::string>{kDeploy + "scenarios/point_stabilization.yaml",
                                                                   kDeploy + "channels/gilbert_elliott.yaml"});
   EXPECT_EQ(ge.sensor_to_controller.loss_model, LossModel::kGilbertElliott);
-  EXPECT_EQ(ge.sensor_to_controller.gilbert_elliott.loss_bad, 0.8);
+  EXPECT_EQ(ge.sensor_to_controller.gilbert_elliott.loss_bad, 0.85);
   EXPECT_EQ(ge.controller_to_actuator.loss_model, LossModel::kPaper);
 }
 

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "scenario/config_error.hpp"
+#include "tests/scenario/config_error_support.hpp"
 #include "scenario/scenario_config.hpp"
 
 namespace ugv {
@@ -22,12 +22,7 @@ std::string write(const std::string& name, const std::string& text) {
 }
 
 std::string errorOf(const std::string& file, const std::vector<std::string>& overrides = {}) {
-  try {
-    loadScenario(file, overrides);
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
+  return test::configErrorOf({file}, overrides);
 }
 
 TEST(LinkSection, DefaultsArePaperIndependentBlocks) {

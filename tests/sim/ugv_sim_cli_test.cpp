@@ -12,39 +12,11 @@
 #include <sstream>
 #include <string>
 
+#include "tests/sim/cli_support.hpp"
+
 namespace {
 
-const std::string kSim = std::string(UGV_BINARY_DIR) + "/ugv_sim";
-const std::string kScenarios = std::string(UGV_SOURCE_DIR) + "/deploy/scenarios/";
-
-struct Outcome {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-
-Outcome run(const std::string& args) {
-  Outcome outcome;
-  FILE* pipe = popen((kSim + " " + args + " 2>&1").c_str(), "r");
-  if (!pipe) return outcome;
-  char buffer[4096];
-  while (size_t n = fread(buffer, 1, sizeof buffer, pipe)) outcome.output.append(buffer, n);
-  const int status = pclose(pipe);
-  outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return outcome;
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string freshDir(const std::string& name) {
-  const std::string dir = std::string(UGV_BINARY_DIR) + "/cli_test_" + name;
-  std::filesystem::remove_all(dir);
-  return dir;
-}
+using namespace ugv::test;
 
 TEST(UgvSimCli, RerunWithSameSeedIsByteIdentical) {
   const std::string a = freshDir("a"), b = freshDir("b");
