@@ -55,7 +55,7 @@ double meanBurst(const std::vector<bool>& lost) {
 
 const std::vector<GilbertElliottOptions> kChains = {
     chain(0.02, 0.25, 0.01, 0.8), chain(0.1, 0.3, 0.0, 1.0), chain(0.005, 0.05, 0.05, 0.5),
-    chain(0.3, 0.6, 0.2, 0.9)};
+    chain(0.3, 0.6, 0.2, 0.9), chain(0.03, 0.2, 0.0, 0.85)};
 
 TEST(GilbertElliottOptions, StationaryFiguresByHand) {
   // p_GB 0.1, p_BG 0.3: pi_B = 1/4; loss 0 / 1: rate 1/4, bursts 1/p_BG.
