@@ -45,6 +45,9 @@ def parse_args(experiment, description, quick_help, extra=None):
     parser.add_argument("--distributed", action="store_true",
                         help="run each configuration through deploy/run_scenario.sh (four DDS processes, "
                              "loopback only, DDS domain 10 + run index) instead of ugv_sim")
+    parser.add_argument("--config", type=Path, action="append", default=[], metavar="LAYER.yaml",
+                        help="a YAML file layered over every run's scenario (repeatable), e.g. "
+                             "deploy/channels/gilbert_elliott.yaml")
     parser.add_argument("--out", type=Path, default=REPO / "results" / experiment,
                         help="output folder (default results/%s/)" % experiment)
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
@@ -73,10 +76,11 @@ class Run:
         return Path(out) / "runs" / self.label.replace(" ", "_") / ("seed%d" % self.seed)
 
 
-def _command(run, folder, distributed, domain):
+def _command(run, folder, distributed, domain, layers=()):
+    """The command of `run`; `layers` go over the scenario before the run's own."""
     scenario = SCENARIOS / (run.scenario + ".yaml")
     sets = [a for o in run.overrides for a in ("--set", o)]
-    layers = [a for layer in run.layers for a in ("--config", str(layer))]
+    layers = [a for layer in tuple(layers) + run.layers for a in ("--config", str(layer))]
     if distributed:
         return [str(RUN_SCENARIO), str(scenario)] + layers + ["--domain", str(domain), "--seed", str(run.seed)] + \
             sets + ["--out", str(folder), "--no-summary"]
@@ -88,13 +92,13 @@ def _finished(run, folder):
     return (folder / "metrics.yaml").exists() and read_metrics(folder)["run"]["slots"] == run.slots
 
 
-def _execute(run, folder, distributed, domain):
+def _execute(run, folder, distributed, domain, layers):
     shutil.rmtree(folder, ignore_errors=True)  # no file of an earlier run may survive
     folder.mkdir(parents=True)
     environment = {k: v for k, v in os.environ.items() if k not in DDS_ENVIRONMENT}
     environment["UGV_BUILD_DIR"] = str(BUILD)
     with open(folder / "run.log", "w") as log:
-        command = _command(run, folder, distributed, domain)
+        command = _command(run, folder, distributed, domain, layers)
         log.write(" ".join(command) + "\n")
         log.flush()
         status = subprocess.run(command, cwd=REPO, env=environment, stdout=log, stderr=subprocess.STDOUT).returncode
@@ -103,9 +107,9 @@ def _execute(run, folder, distributed, domain):
         raise RuntimeError("%s seed %d failed (exit %d): %s" % (run.label, run.seed, status, " | ".join(tail)))
 
 
-def _timed(run, folder, distributed, domain):
+def _timed(run, folder, distributed, domain, layers):
     start = time.monotonic()
-    _execute(run, folder, distributed, domain)
+    _execute(run, folder, distributed, domain, layers)
     return time.monotonic() - start
 
 
@@ -129,7 +133,7 @@ def run_all(runs, args):
         futures = {}
         for index, run in enumerate(todo):
             domain = FIRST_DOMAIN + index % DOMAIN_COUNT
-            futures[pool.submit(_timed, run, folders[run], args.distributed, domain)] = run
+            futures[pool.submit(_timed, run, folders[run], args.distributed, domain, args.config)] = run
         for done, future in enumerate(concurrent.futures.as_completed(futures), 1):
             run = futures[future]
             try:
