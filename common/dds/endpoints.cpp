@@ -184,6 +184,7 @@ ReaderBase::ReaderBase(const DdsParticipant& participant, std::string topic_name
   fdds::Topic* topic = participant_->topic(topic_name_, new_type);
   fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
   applyCommonQos(qos, options.max_samples);
+  if (options.best_effort) qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
   subscriber_ = participant_->get()->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (subscriber_ != nullptr) {
     reader_ = subscriber_->create_datareader(topic, qos, matched_.get(), fdds::StatusMask::subscription_matched());

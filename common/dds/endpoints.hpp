@@ -50,6 +50,11 @@ struct ReaderOptions {
   /// History capacity: received samples not yet taken. When it is full the
   /// reader stops acknowledging and the writer blocks. Default: 1000.
   std::int32_t max_samples = 1000;
+  /// BEST_EFFORT instead of RELIABLE: for observers (ugv_monitor) that must
+  /// never hold a writer back, even when suspended; a sample they miss is
+  /// not repaired, and writers never wait for their acknowledgment.
+  /// Default: false (the run's own readers are reliable).
+  bool best_effort = false;
 };
 
 /// Outcome of waiting for matches. `missing` is empty when ok, otherwise a

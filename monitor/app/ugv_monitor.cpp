@@ -2,8 +2,8 @@
 // `ros2 node list` and `ros2 topic hz`: each role's participant and state,
 // each topic's rate and age, the run's slot and, with --config, the live
 // tracking error. A passive reader: it writes nothing on any topic, so it
-// never claims a role, and it takes every sample as it arrives, so it never
-// holds a writer back.
+// never claims a role, and its readers are best effort, so no writer ever
+// waits for it (not even while it is suspended).
 //
 //   ugv_monitor --domain D [--profile P] [--config SCENARIO.yaml]... [--once] [--listen-s S]
 //
@@ -51,10 +51,19 @@ const char* stateName(ugv_msgs::PeerState state) {
   return "?";
 }
 
+/// Best effort: the run's writers never wait for the monitor, even a
+/// suspended one; a deep history absorbs a slow poll.
+ReaderOptions observer() {
+  ReaderOptions options;
+  options.max_samples = 100000;
+  options.best_effort = true;
+  return options;
+}
+
 /// A reader of one slot topic that feeds the watch.
 template <typename T>
 struct Tap {
-  explicit Tap(const DdsParticipant& participant) : reader(participant, ReaderOptions{100000}) {}
+  explicit Tap(const DdsParticipant& participant) : reader(participant, observer()) {}
   template <typename OnSample>
   void drain(RunWatch& watch, std::int64_t now, OnSample&& on_sample) {
     for (const T& sample : reader.takeAll()) {
@@ -100,7 +109,7 @@ int monitor(const Options& options) {
   Tap<ugv_msgs::ControlPacket> control_packets(participant);
   Tap<ugv_msgs::ControlFrame> control_frames(participant);
   Tap<ugv_msgs::AppliedInputPacket> applied_inputs(participant);
-  Reader<ugv_msgs::PeerStatus> status(participant, ReaderOptions{100000});
+  Reader<ugv_msgs::PeerStatus> status(participant, observer());
   const std::int64_t start = nowNs();
   RunWatch watch(options.domain,
                  {TopicTraits<ugv_msgs::SensorPacket>::kDefaultTopic, TopicTraits<ugv_msgs::SensorFrame>::kDefaultTopic,

@@ -105,6 +105,31 @@ TEST(DdsExchange, HundredSensorPacketsArriveReliablyInOrderIntact) {
   EXPECT_TRUE(reader.takeAll().empty());
 }
 
+TEST(DdsExchange, ABestEffortObserverThatNeverTakesHoldsNoWriterBack) {
+  // A reliable reader that never takes would fill its history of 2 and stop
+  // acknowledging: the writer's history of 4 would fill and write() fail
+  // after max_blocking_time. A best-effort one is never waited for.
+  DdsParticipant sender(loopbackOptions(testDomain()));
+  DdsParticipant observer(loopbackOptions(testDomain()));
+  const std::string topic = uniqueTopic("observed_packets");
+  WriterOptions small;
+  small.max_samples = 4;
+  small.max_blocking_time = std::chrono::milliseconds(200);
+  Writer<ugv_msgs::SensorPacket> writer(sender, topic, small);
+  ReaderOptions watching;
+  watching.max_samples = 2;
+  watching.best_effort = true;
+  Reader<ugv_msgs::SensorPacket> reader(observer, topic, watching);
+  ASSERT_TRUE(writer.waitForMatched(1, 5s));
+  ASSERT_TRUE(reader.waitForMatched(1, 5s));
+  PacketStamper stamper(runId("observer test", 1));
+  for (int i = 0; i < 50; ++i) ASSERT_TRUE(writer.write(makePacket(stamper, i))) << "write " << i;
+  EXPECT_TRUE(writer.waitForAcknowledgments(1s));
+  const auto taken = reader.takeAll();
+  EXPECT_GE(taken.size(), 1u);  // it does receive
+  EXPECT_LE(taken.size(), 2u);  // what its history holds
+}
+
 TEST(DdsIsolation, ParticipantsInDifferentDomainsDoNotMatch) {
   const int domain = testDomain();
   const int other_domain = domain + 1;  // testDomain() <= 231
