@@ -25,6 +25,7 @@ import yaml
 REPO = Path(__file__).resolve().parents[2]
 BUILD = Path(os.environ.get("UGV_BUILD_DIR", REPO / "build"))
 SCENARIOS = REPO / "deploy" / "scenarios"
+CHANNELS = REPO / "deploy" / "channels"
 RUN_SCENARIO = REPO / "deploy" / "run_scenario.sh"
 # Environment variables that can make Fast DDS load another profile or talk to
 # a discovery server; a distributed run must only ever use loopback.xml.
@@ -34,14 +35,19 @@ FIRST_DOMAIN = 10    # distributed run i uses DDS domain FIRST_DOMAIN + i (mod D
 DOMAIN_COUNT = 220   # domains 10..229; Fast DDS allows 0..232
 
 
-def parse_args(experiment, description, quick_help):
-    """The options every experiment script takes."""
+def parse_args(experiment, description, quick_help, extra=None):
+    """The options every experiment script takes; `extra(parser)` adds a script's own."""
     parser = argparse.ArgumentParser(description=description)
+    if extra:
+        extra(parser)
     parser.add_argument("--seeds", type=int, help="seeds 1..N per configuration (default 5, --quick 2)")
     parser.add_argument("--quick", action="store_true", help=quick_help)
     parser.add_argument("--distributed", action="store_true",
                         help="run each configuration through deploy/run_scenario.sh (four DDS processes, "
                              "loopback only, DDS domain 10 + run index) instead of ugv_sim")
+    parser.add_argument("--config", type=Path, action="append", default=[], metavar="LAYER.yaml",
+                        help="a YAML file layered over every run's scenario (repeatable), e.g. "
+                             "deploy/channels/gilbert_elliott.yaml")
     parser.add_argument("--out", type=Path, default=REPO / "results" / experiment,
                         help="output folder (default results/%s/)" % experiment)
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
@@ -58,24 +64,27 @@ def parse_args(experiment, description, quick_help):
 
 @dataclass(frozen=True)
 class Run:
-    """One simulation: a scenario file, its overrides and a seed."""
+    """One simulation: a scenario file, layers over it, its overrides and a seed."""
     label: str            # configuration, e.g. "circle mpc"; also the folder name below runs/
     scenario: str         # stem of deploy/scenarios/<scenario>.yaml
     seed: int
     overrides: tuple      # "key=value" strings passed as --set
     slots: int            # expected number of slots (for --reuse)
+    layers: tuple = ()    # YAML files layered over the scenario (--config), e.g. deploy/channels/*.yaml
 
     def folder(self, out):
         return Path(out) / "runs" / self.label.replace(" ", "_") / ("seed%d" % self.seed)
 
 
-def _command(run, folder, distributed, domain):
+def _command(run, folder, distributed, domain, layers=()):
+    """The command of `run`; `layers` go over the scenario before the run's own."""
     scenario = SCENARIOS / (run.scenario + ".yaml")
     sets = [a for o in run.overrides for a in ("--set", o)]
+    layers = [a for layer in tuple(layers) + run.layers for a in ("--config", str(layer))]
     if distributed:
-        return [str(RUN_SCENARIO), str(scenario), "--domain", str(domain), "--seed", str(run.seed)] + sets + [
-            "--out", str(folder)]
-    return [str(BUILD / "ugv_sim"), "--config", str(scenario), "--seed", str(run.seed)] + sets + [
+        return [str(RUN_SCENARIO), str(scenario)] + layers + ["--domain", str(domain), "--seed", str(run.seed)] + \
+            sets + ["--out", str(folder), "--no-summary"]
+    return [str(BUILD / "ugv_sim"), "--config", str(scenario)] + layers + ["--seed", str(run.seed)] + sets + [
         "--out", str(folder), "--log-level", "warn"]
 
 
@@ -83,13 +92,13 @@ def _finished(run, folder):
     return (folder / "metrics.yaml").exists() and read_metrics(folder)["run"]["slots"] == run.slots
 
 
-def _execute(run, folder, distributed, domain):
+def _execute(run, folder, distributed, domain, layers):
     shutil.rmtree(folder, ignore_errors=True)  # no file of an earlier run may survive
     folder.mkdir(parents=True)
     environment = {k: v for k, v in os.environ.items() if k not in DDS_ENVIRONMENT}
     environment["UGV_BUILD_DIR"] = str(BUILD)
     with open(folder / "run.log", "w") as log:
-        command = _command(run, folder, distributed, domain)
+        command = _command(run, folder, distributed, domain, layers)
         log.write(" ".join(command) + "\n")
         log.flush()
         status = subprocess.run(command, cwd=REPO, env=environment, stdout=log, stderr=subprocess.STDOUT).returncode
@@ -98,9 +107,9 @@ def _execute(run, folder, distributed, domain):
         raise RuntimeError("%s seed %d failed (exit %d): %s" % (run.label, run.seed, status, " | ".join(tail)))
 
 
-def _timed(run, folder, distributed, domain):
+def _timed(run, folder, distributed, domain, layers):
     start = time.monotonic()
-    _execute(run, folder, distributed, domain)
+    _execute(run, folder, distributed, domain, layers)
     return time.monotonic() - start
 
 
@@ -124,7 +133,7 @@ def run_all(runs, args):
         futures = {}
         for index, run in enumerate(todo):
             domain = FIRST_DOMAIN + index % DOMAIN_COUNT
-            futures[pool.submit(_timed, run, folders[run], args.distributed, domain)] = run
+            futures[pool.submit(_timed, run, folders[run], args.distributed, domain, args.config)] = run
         for done, future in enumerate(concurrent.futures.as_completed(futures), 1):
             run = futures[future]
             try:
@@ -145,6 +154,12 @@ def run_all(runs, args):
 
 def read_metrics(folder):
     with open(Path(folder) / "metrics.yaml") as f:
+        return yaml.safe_load(f)
+
+
+def read_config(folder):
+    """A run's effective configuration (config.yaml: every key, defaults included)."""
+    with open(Path(folder) / "config.yaml") as f:
         return yaml.safe_load(f)
 
 
@@ -210,12 +225,12 @@ def check(collisions):
     return "✗ (%d slots, %d of %d runs)" % (sum(collisions), hit, len(collisions))
 
 
-def write_tables(out, rows, markdown_title, markdown_header, markdown_rows, notes=()):
-    """table.csv from `rows` (dicts with the same keys, numbers unformatted)
-    and table.md from a header and formatted rows (ours beside the paper's)."""
+def write_tables(out, rows, markdown_title, markdown_header, markdown_rows, notes=(), stem="table"):
+    """<stem>.csv from `rows` (dicts with the same keys, numbers unformatted)
+    and <stem>.md from a header and formatted rows (ours beside the paper's)."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    with open(out / "table.csv", "w", newline="") as f:
+    with open(out / (stem + ".csv"), "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
@@ -223,8 +238,8 @@ def write_tables(out, rows, markdown_title, markdown_header, markdown_rows, note
              "|" + " --- |" * len(markdown_header)]
     lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in markdown_rows]
     lines += [""] + ["%s" % n for n in notes]
-    (out / "table.md").write_text("\n".join(lines).rstrip() + "\n")
-    print("wrote %s and %s" % (out / "table.csv", out / "table.md"), flush=True)
+    (out / (stem + ".md")).write_text("\n".join(lines).rstrip() + "\n")
+    print("wrote %s and %s" % (out / (stem + ".csv"), out / (stem + ".md")), flush=True)
 
 
 def slot_count(scenario, duration_s=None):
