@@ -17,10 +17,14 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <memory>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "common/dds/endpoints.hpp"
 #include "monitor/run_watch.hpp"
+#include "node/peers.hpp"
 #include "node/node_options.hpp"
 #include "scenario/config_error.hpp"
 
@@ -109,7 +113,11 @@ int monitor(const Options& options) {
   Tap<ugv_msgs::ControlPacket> control_packets(participant);
   Tap<ugv_msgs::ControlFrame> control_frames(participant);
   Tap<ugv_msgs::AppliedInputPacket> applied_inputs(participant);
-  Reader<ugv_msgs::PeerStatus> status(participant, observer());
+  // One status topic per role identity (node/peers.hpp), read as one.
+  std::vector<std::unique_ptr<Reader<ugv_msgs::PeerStatus>>> statuses;
+  for (const std::string& identity : roleIdentities()) {
+    statuses.push_back(std::make_unique<Reader<ugv_msgs::PeerStatus>>(participant, statusTopic(identity), observer()));
+  }
   const std::int64_t start = nowNs();
   RunWatch watch(options.domain,
                  {TopicTraits<ugv_msgs::SensorPacket>::kDefaultTopic, TopicTraits<ugv_msgs::SensorFrame>::kDefaultTopic,
@@ -129,11 +137,13 @@ int monitor(const Options& options) {
     control_packets.drain(watch, now, ignore);
     control_frames.drain(watch, now, ignore);
     applied_inputs.drain(watch, now, ignore);
-    for (const Received<ugv_msgs::PeerStatus>& r : status.takeAllWithSenders()) {
-      watch.sample(TopicTraits<ugv_msgs::PeerStatus>::kDefaultTopic, r.sample.header().generation_slot(),
-                   r.sample.header().run_id(), now);
-      watch.peerStatus(r.sample.role().to_string(), participantText(r.sender), stateName(r.sample.state()),
-                       r.sample.header().generation_slot(), now);
+    for (auto& status : statuses) {
+      for (const Received<ugv_msgs::PeerStatus>& r : status->takeAllWithSenders()) {
+        watch.sample(TopicTraits<ugv_msgs::PeerStatus>::kDefaultTopic, r.sample.header().generation_slot(),
+                     r.sample.header().run_id(), now);
+        watch.peerStatus(r.sample.role().to_string(), participantText(r.sender), stateName(r.sample.state()),
+                         r.sample.header().generation_slot(), now);
+      }
     }
     if (now >= next_print) {
       const RunSnapshot snapshot = watch.snapshot(now);

@@ -76,8 +76,8 @@ ContestedRun runContested(const std::string& name, const std::vector<std::string
   ContestedRun run;
   run.dir = test::freshDir(name);
   const int domain = test::claimDomain();
-  const ScenarioArgs args{test::scenario("circle"), sets, std::nullopt};
-  Claimant claimant(domain, scenarioRunId(args, loadScenario(args).seed), role);
+  const ScenarioArgs args{{test::scenario("circle")}, sets, std::nullopt};
+  Claimant claimant(domain, scenarioRunId(loadScenario(args)), role);
   if (before_start) {
     claimant.start();
     std::this_thread::sleep_for(500ms);

@@ -41,8 +41,8 @@ ParticipantOptions loopback(int domain) {
 }
 
 std::uint64_t runIdOf(const std::vector<std::string>& sets) {
-  const ScenarioArgs args{test::scenario("circle"), sets, std::nullopt};
-  return scenarioRunId(args, loadScenario(args).seed);
+  const ScenarioArgs args{{test::scenario("circle")}, sets, std::nullopt};
+  return scenarioRunId(loadScenario(args));
 }
 
 class SecureRun : public ::testing::Test {

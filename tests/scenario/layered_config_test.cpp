@@ -39,7 +39,7 @@ TEST(LayeredConfig, LaterFilesOverrideKeyByKeyAndReplaceLists) {
   EXPECT_EQ(c.sensor_to_controller.snr_db, 9.0);          // the later file's
   EXPECT_EQ(c.sensor_to_controller.max_delay_slots, 3);  // kept from the earlier one
   EXPECT_EQ(c.duration_s, 2.0);
-  EXPECT_EQ(c.controller.mpc.weights.state, (std::array<double, 3>{4, 5, 6}));
+  EXPECT_EQ(c.controller.mpc.problem.weights.state, (std::array<double, 3>{4, 5, 6}));
   ASSERT_EQ(c.obstacles.size(), 1u);  // lists are replaced, not merged
   EXPECT_EQ(c.obstacles[0].x, 2.0);
   EXPECT_EQ(c.name, "base");  // the first file's stem
@@ -90,9 +90,9 @@ TEST(LayeredConfig, ExpandedConfigurationLoadsBackToTheSameOne) {
       EXPECT_EQ(again.effective_yaml, c.effective_yaml) << name << " + " << channel;
       EXPECT_EQ(again.seed, 77u);
       EXPECT_EQ(again.name, name);
-      EXPECT_EQ(again.controller.mpc.weights.state, c.controller.mpc.weights.state);
+      EXPECT_EQ(again.controller.mpc.problem.weights.state, c.controller.mpc.problem.weights.state);
       EXPECT_EQ(again.sensor_to_controller.trace.size(), c.sensor_to_controller.trace.size());
-      EXPECT_EQ(again.controller.mpc.max_yaw_rate, c.controller.mpc.max_yaw_rate);  // via degrees, bit for bit
+      EXPECT_EQ(again.controller.mpc.limits.max_yaw_rate, c.controller.mpc.limits.max_yaw_rate);  // via degrees, bit for bit
       EXPECT_EQ(again.plant.initial_pose.theta, c.plant.initial_pose.theta);
     }
   }

@@ -1,6 +1,8 @@
 // Two participants in one process talking over the loopback profile.
 #include <gtest/gtest.h>
 
+#include <thread>
+
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -125,7 +127,14 @@ TEST(DdsExchange, ABestEffortObserverThatNeverTakesHoldsNoWriterBack) {
   PacketStamper stamper(runId("observer test", 1));
   for (int i = 0; i < 50; ++i) ASSERT_TRUE(writer.write(makePacket(stamper, i))) << "write " << i;
   EXPECT_TRUE(writer.waitForAcknowledgments(1s));
-  const auto taken = reader.takeAll();
+  // Best effort is not acknowledged: give the last samples time to arrive
+  // (at most 2 s), then take what the history kept.
+  std::this_thread::sleep_for(300ms);
+  auto taken = reader.takeAll();
+  for (int wait = 0; taken.empty() && wait < 17; ++wait) {
+    std::this_thread::sleep_for(100ms);
+    taken = reader.takeAll();
+  }
   EXPECT_GE(taken.size(), 1u);  // it does receive
   EXPECT_LE(taken.size(), 2u);  // what its history holds
 }
