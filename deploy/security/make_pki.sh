@@ -15,8 +15,9 @@
 # read and write access control on every topic; discovery, liveliness, each
 # submessage (metadata) and each payload (data) encrypted with AES-GCM, on
 # every domain 0..232. Whole-message RTPS protection stays off: on top of
-# the submessage protection it hides only the RTPS header, and it halves the
-# lock-step rate again (docs/distributed.md, "Secure runs").
+# the submessage protection it hides only the RTPS header, it costs about a
+# third of the secure lock-step rate (docs/distributed.md, "Secure runs"),
+# and Fast DDS 2.9 aborts with it when a discovery server is involved.
 # Keys are ECDSA P-256; certificates are valid for --days (default 365).
 # An existing DIR with keys is never overwritten (exit 2) unless --force.
 # Exit: 0 done, 1 openssl failed, 2 usage error or keys already there.
