@@ -258,7 +258,9 @@ int nodeMain(int argc, char** argv, const NodeSpec& spec) {
     stats.counters = node->counters();
     stats.secure = node->participant().secure();
     stats.role_contested = node->peers().contested().has_value();
-    if (node->participant().secure()) stats.counters["unauthenticated_participants"] = node->participant().authenticationFailures();
+    if (node->participant().secure()) {
+      stats.counters["failed_authentications"] = node->participant().authenticationFailures();
+    }
     if (stats.role_contested && stats.exit_code == 0) {
       stats.exit_code = kExitRoleContested;
       stats.outcome += "; role contested: " + *node->peers().contested();

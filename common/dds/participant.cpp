@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include <spdlog/spdlog.h>
+
 #include <fstream>
 #include <iterator>
 #include <regex>
@@ -46,7 +48,11 @@ namespace detail {
 struct ParticipantHandle::AuthenticationWatch : fdds::DomainParticipantListener {
   void onParticipantAuthentication(fdds::DomainParticipant*,
                                    eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
-    if (info.status == eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT) ++failures;
+    if (info.status != eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT) return;
+    if (failures++ == 0) {
+      spdlog::warn("a participant failed DDS-Security authentication and is ignored (counted in "
+                   "failed_authentications)");
+    }
   }
   std::atomic<long> failures{0};
 };

@@ -113,9 +113,9 @@ class DdsParticipant {
   /// it tells whether a sample was written by this participant.
   SenderId id() const;
   bool secure() const { return options_.security.has_value(); }
-  /// Remote participants that failed DDS-Security authentication with this
-  /// one so far (another CA, an expired or tampered certificate, no
-  /// security at all); 0 for a plain participant.
+  /// Failed DDS-Security authentications of remote participants with this
+  /// one so far (a participant without security counts once, one of another
+  /// CA once per attempt); 0 for a plain participant.
   long authenticationFailures() const { return handle_->authenticationFailures(); }
 
   /// For Writer/Reader: shared ownership of the Fast DDS participant.

@@ -102,6 +102,10 @@ TEST_F(SecureRun, LockstepEqualsSimAndAPlainParticipantSeesNothing) {
   const std::string metrics = test::readText(dir + "/metrics.yaml");
   EXPECT_NE(metrics.find("secure: true"), std::string::npos) << metrics;
   EXPECT_NE(metrics.find("role_contested: false"), std::string::npos) << metrics;
+  for (const std::string& role : test::kRoles) {
+    EXPECT_GE(readNodeStats(dir + "/" + role + ".stats.yaml").counters.at("failed_authentications"), 1)
+        << role << " did not count the plain participant it refused";
+  }
 }
 
 TEST_F(SecureRun, TheSensorsCertificateCannotClaimTheController) {
