@@ -47,33 +47,6 @@ NodeAbort stopped(int signal_number, const std::string& when) {
                    "stopped by signal " + std::to_string(signal_number) + " (" + strsignal(signal_number) + ") " + when);
 }
 
-/// The participant of `role`; checks its security material (ConfigError
-/// naming the file and the problem) so that bad material fails before DDS.
-ParticipantOptions participantOptions(const NodeOptions& options, const Role& role) {
-  ParticipantOptions dds;
-  const std::optional<std::string> profile = resolveProfile(options.profile);
-  if (!profile) {
-    throw ConfigError(options.profile, "--profile",
-                      "an existing Fast DDS profiles file (looked in the working directory and in " +
-                          std::string(UGV_REPO_ROOT) + ")");
-  }
-  dds.profile_file = *profile;
-  dds.profile_name = options.profile_name.empty() ? firstParticipantProfile(*profile) : options.profile_name;
-  if (dds.profile_name.empty()) throw ConfigError(*profile, "--profile", "a file with a <participant> profile");
-  dds.domain_id = options.domain;
-  if (!options.secure_dir.empty()) {
-    if (const std::optional<std::string> problem = secureProfileProblem(dds)) {
-      throw ConfigError(dds.profile_file, "--secure", *problem);
-    }
-    dds.security = securityFilesFor(options.secure_dir, role.identity);
-    if (const std::optional<std::string> problem = checkSecurityFiles(*dds.security)) {
-      throw ConfigError(options.secure_dir, "--secure", "DDS-Security material of the " + role.identity + ": " +
-                                                            *problem);
-    }
-  }
-  return dds;
-}
-
 }  // namespace
 
 Node::Node(const NodeOptions& options, const ScenarioConfig& config, Role role, std::uint64_t run_id,
@@ -221,7 +194,7 @@ int nodeMain(int argc, char** argv, const NodeSpec& spec) {
   try {
     config = loadScenario(options.scenario);
     run_id = scenarioRunId(config);
-    dds = participantOptions(options, role);
+    dds = participantOptions(options, role.identity);
   } catch (const ConfigError& e) {
     spdlog::error("config error: {}", e.what());
     return kConfigErrorExitCode;

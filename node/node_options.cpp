@@ -9,6 +9,7 @@
 
 #include "scenario/config_error.hpp"
 #include "common/dds/packet_header.hpp"
+#include "common/dds/security.hpp"
 
 namespace ugv {
 
@@ -39,6 +40,31 @@ void addNodeOptions(CLI::App& app, NodeOptions& options) {
   app.add_option("--secure", options.secure_dir,
                  "DDS-Security: authenticate, authorise and encrypt with this role's identity and permissions "
                  "from a deploy/security/make_pki.sh folder");
+}
+
+ParticipantOptions participantOptions(const NodeOptions& options, const std::string& identity) {
+  ParticipantOptions dds;
+  const std::optional<std::string> profile = resolveProfile(options.profile);
+  if (!profile) {
+    throw ConfigError(options.profile, "--profile",
+                      "an existing Fast DDS profiles file (looked in the working directory and in " +
+                          std::string(UGV_REPO_ROOT) + ")");
+  }
+  dds.profile_file = *profile;
+  dds.profile_name = options.profile_name.empty() ? firstParticipantProfile(*profile) : options.profile_name;
+  if (dds.profile_name.empty()) throw ConfigError(*profile, "--profile", "a file with a <participant> profile");
+  dds.domain_id = options.domain;
+  if (!options.secure_dir.empty()) {
+    if (const std::optional<std::string> problem = secureProfileProblem(dds)) {
+      throw ConfigError(dds.profile_file, "--secure", *problem);
+    }
+    dds.security = securityFilesFor(options.secure_dir, identity);
+    if (const std::optional<std::string> problem = checkSecurityFiles(*dds.security)) {
+      throw ConfigError(options.secure_dir, "--secure", "DDS-Security material of the " + identity + ": " +
+                                                            *problem);
+    }
+  }
+  return dds;
 }
 
 std::uint64_t scenarioRunId(const ScenarioConfig& config) { return runId(config.effective_yaml, config.seed); }

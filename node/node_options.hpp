@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "common/dds/participant.hpp"
 #include "scenario/scenario_args.hpp"
 
 namespace ugv {
@@ -35,6 +36,11 @@ void addNodeOptions(CLI::App& app, NodeOptions& options);
 /// configuration given as layers, with --set or as a run's config.yaml is
 /// the same run.
 std::uint64_t scenarioRunId(const ScenarioConfig& config);
+/// The DDS participant of `options` (profile looked up with
+/// resolveProfile(), domain, and with --secure the material of `identity`, a
+/// certificate of deploy/security/make_pki.sh). Throws ConfigError naming
+/// the file and the problem, so that bad material fails before DDS does.
+ParticipantOptions participantOptions(const NodeOptions& options, const std::string& identity);
 /// A run id as 16 hex digits.
 std::string runIdText(std::uint64_t run_id);
 

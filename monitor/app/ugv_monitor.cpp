@@ -83,6 +83,7 @@ struct Options {
   std::string profile = "deploy/profiles/loopback.xml";
   std::string profile_name;
   std::vector<std::string> config_files;
+  std::string secure_dir;  ///< --secure: read with the monitor's read-only identity
   bool once = false;
   double listen_s = 2.0;
 };
@@ -92,12 +93,12 @@ int monitor(const Options& options) {
   std::optional<ReferenceTrajectory> reference;
   double ts_s = 0.01;
   try {
-    const std::optional<std::string> profile = resolveProfile(options.profile);
-    if (!profile) throw ConfigError(options.profile, "--profile", "an existing Fast DDS profiles file");
-    dds.profile_file = *profile;
-    dds.profile_name = options.profile_name.empty() ? firstParticipantProfile(*profile) : options.profile_name;
-    if (dds.profile_name.empty()) throw ConfigError(*profile, "--profile", "a file with a <participant> profile");
-    dds.domain_id = options.domain;
+    NodeOptions participant;
+    participant.domain = options.domain;
+    participant.profile = options.profile;
+    participant.profile_name = options.profile_name;
+    participant.secure_dir = options.secure_dir;
+    dds = participantOptions(participant, "monitor");
     if (!options.config_files.empty()) {
       const ScenarioConfig config = loadScenario(options.config_files);
       reference.emplace(config.reference);
@@ -179,6 +180,9 @@ int main(int argc, char** argv) {
                  "tracking error")
       ->expected(1)
       ->take_all();
+  app.add_option("--secure", options.secure_dir,
+                 "DDS-Security: join a secure run with the read-only monitor identity of a "
+                 "deploy/security/make_pki.sh folder");
   app.add_flag("--once", options.once, "Listen --listen-s seconds, print one snapshot, exit (1 if nothing heard)");
   app.add_option("--listen-s", options.listen_s, "How long --once listens, s")
       ->check(CLI::Range(0.1, 600.0))
