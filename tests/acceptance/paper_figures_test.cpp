@@ -19,9 +19,7 @@
 #include <string>
 #include <tuple>
 
-#include "scenario/scenario_config.hpp"
-#include "sim/core/metrics.hpp"
-#include "sim/core/simulation.hpp"
+#include "tests/acceptance/run_scenario.hpp"
 
 namespace ugv {
 namespace {
@@ -31,13 +29,6 @@ const char* const kEightWithoutFourthMovingObstacle =
     "obstacles.moving=[{x: 0.5, y: 2.5, heading_deg: 180, speed_mps: 0.25, radius_m: 0.25},"
     "{x: 4.0, y: 0.0, heading_deg: 90, speed_mps: 0.5, radius_m: 0.15},"
     "{x: -1.5, y: 6.0, heading_deg: -90, speed_mps: 0.2, radius_m: 0.1}]";
-
-RunMetrics runScenario(const std::string& name, std::uint64_t seed, std::vector<std::string> overrides = {}) {
-  const ScenarioConfig config =
-      loadScenario(std::string(UGV_SOURCE_DIR) + "/deploy/scenarios/" + name + ".yaml", overrides, seed);
-  Simulation simulation(config);
-  return computeMetrics(runToEnd(simulation), config);
-}
 
 class PaperFigures : public ::testing::TestWithParam<std::tuple<std::string, int>> {};
 

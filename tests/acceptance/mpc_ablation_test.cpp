@@ -1,0 +1,54 @@
+// Why each extra of the MPC beyond the NLP exists: every test runs a nominal
+// scenario with the extra and without it, and checks what fails without it
+// (docs/results.md, "What each extra of the MPC buys", has the figures over
+// seeds 1-5). The unit-level ablations are beside their stages: the fallback
+// pool in tests/controller/mpc/plan_selection_test.cpp, the warm start's
+// primitives and the inside-margin retreat in mpc_planner_test.cpp.
+#include <gtest/gtest.h>
+
+#include "tests/acceptance/run_scenario.hpp"
+
+namespace ugv {
+namespace {
+
+// N = 20 (0.2 s) sees nothing of the way round the obstacle on the line to
+// the goal: the nearest reachable point to the goal is on the obstacle's
+// near side, and there the robot stays. The detour guide's waypoints lead it
+// round.
+TEST(MpcAblation, WithoutTheDetourGuideAShortHorizonNeverLeavesTheStart) {
+  const std::vector<std::string> short_horizon{"controller.mpc.horizon_slots=20",
+                                               "controller.mpc.interval_slots=[5,5,10]"};
+  std::vector<std::string> without = short_horizon;
+  without.push_back("controller.mpc.detour.enabled=false");
+  const RunMetrics with_guide = runScenario("point_stabilization", 1, short_horizon);
+  const RunMetrics without_guide = runScenario("point_stabilization", 1, without);
+  EXPECT_EQ(with_guide.collisions, 0);
+  EXPECT_LT(with_guide.steady_state_position_error_m, 0.05);
+  // The start is 2.12 m from the goal.
+  EXPECT_GT(without_guide.steady_state_position_error_m, 1.5);
+}
+
+// The eight's moving obstacle 4 closes the short way over static obstacle 1
+// just when the reference runs there; a 1 s MPC takes it and falls behind.
+TEST(MpcAblation, WithoutTheRoutePlannerTheEightFallsFarBehind) {
+  const RunMetrics with_route = runScenario("eight", 1);
+  const RunMetrics without_route = runScenario("eight", 1, {"controller.mpc.route.enabled=false"});
+  EXPECT_EQ(with_route.collisions, 0);
+  EXPECT_LE(with_route.mean_position_error_m, 0.20);
+  EXPECT_GT(without_route.mean_position_error_m, 2.0 * with_route.mean_position_error_m);
+}
+
+// SLSQP's cost-change test stops some solves a few millimetres short of the
+// constraints; without the second pass each of them is a fallback.
+TEST(MpcAblation, WithoutThePolishPassConvergedSolvesFallBack) {
+  const std::vector<std::string> twenty_seconds{"duration_s=20"};
+  std::vector<std::string> without = twenty_seconds;
+  without.push_back("controller.mpc.polish=false");
+  const RunMetrics polished = runScenario("circle", 1, twenty_seconds);
+  const RunMetrics unpolished = runScenario("circle", 1, without);
+  EXPECT_LE(polished.solver_fallbacks, 2);
+  EXPECT_GE(unpolished.solver_fallbacks, 10);
+}
+
+}  // namespace
+}  // namespace ugv

@@ -1,0 +1,75 @@
+// Warm starts by hand: the shifted plan on the grid, the candidate list and
+// the preference for the shifted plan.
+#include <gtest/gtest.h>
+
+#include "controller/mpc/warm_start.hpp"
+
+namespace ugv {
+namespace {
+
+// Slot j of the previous plan has v = j / 10, so every element tells its slot.
+std::vector<Input> numbered(int slots) {
+  std::vector<Input> inputs;
+  for (int j = 0; j < slots; ++j) inputs.push_back(Input{0.1 * j, 0.0});
+  return inputs;
+}
+
+MpcProblemData restingProblem() {
+  MpcProblemData data;
+  data.interval_slots = {2, 2, 4};
+  data.reference_states.assign(4, Pose{1.0, 0.0, 0.0});
+  data.reference_inputs.assign(3, Input{});
+  return data;
+}
+
+TEST(WarmStart, ShiftsThePreviousPlanBySlotOntoTheGrid) {
+  // Intervals of 2, 2, 4 slots start at slots 0, 2, 4 from k: the old plan's
+  // slots 1, 3 and 5.
+  const std::vector<Input> shifted = shiftedIntervalInputs(numbered(8), {2, 2, 4});
+  ASSERT_EQ(shifted.size(), 3u);
+  EXPECT_DOUBLE_EQ(shifted[0].v, 0.1);
+  EXPECT_DOUBLE_EQ(shifted[1].v, 0.3);
+  EXPECT_DOUBLE_EQ(shifted[2].v, 0.5);
+  EXPECT_TRUE(shiftedIntervalInputs({}, {2, 2, 4}).empty());
+  const std::vector<Input> slots = shiftedSlotInputs(numbered(3), 3);
+  ASSERT_EQ(slots.size(), 3u);
+  EXPECT_DOUBLE_EQ(slots[0].v, 0.1);
+  EXPECT_DOUBLE_EQ(slots[1].v, 0.2);
+  EXPECT_DOUBLE_EQ(slots[2].v, 0.0);  // ends stopped
+  EXPECT_EQ(shiftedSlotInputs({}, 4).size(), 4u);
+}
+
+TEST(WarmStart, CandidatesAreShiftedFeedForwardThenPrimitivesWithinTheLimits) {
+  const MpcProblemData data = restingProblem();
+  const std::vector<Input> shifted(3, Input{0.2, 0.0});
+  // Shifted plan, feed-forward, face-and-drive both ways, 3 speeds x 5 turns.
+  const auto all = candidateInputs(data, shifted, true);
+  EXPECT_EQ(all.size(), 1u + 1u + 2u + 15u);
+  EXPECT_EQ(candidateInputs(data, shifted, false).size(), 2u);
+  EXPECT_EQ(candidateInputs(data, {}, false).size(), 1u);
+  for (const auto& candidate : all) {
+    ASSERT_EQ(candidate.size(), 3u);
+    for (const Input& u : candidate) EXPECT_TRUE(data.limits.admits(u));
+  }
+}
+
+TEST(WarmStart, TheShiftedPlanWinsUnlessAnotherIsClearlyBetter) {
+  MpcProblemData data = restingProblem();
+  data.ts_s = 0.1;
+  const MpcProblem problem(data);
+  // The goal is 1 m ahead: backing off 1.6 cm costs a few per cent more
+  // than standing still (the feed-forward), but the shifted plan keeps its
+  // place while it scores within 20 % of the best; backing off at full
+  // speed does not.
+  const std::vector<Input> creep_back(3, Input{-0.02, 0.0});
+  const BestCandidate kept = bestCandidate(problem, creep_back, false, CandidateScoring{});
+  EXPECT_TRUE(kept.is_shifted_plan);
+  EXPECT_TRUE(kept.scored);
+  const std::vector<Input> backwards(3, Input{-1.0, 0.0});
+  const BestCandidate replaced = bestCandidate(problem, backwards, false, CandidateScoring{});
+  EXPECT_FALSE(replaced.is_shifted_plan);
+  EXPECT_DOUBLE_EQ(replaced.z[MpcProblem::inputOffset(0)], 0.0);  // the feed-forward
+}
+
+}  // namespace
+}  // namespace ugv
