@@ -130,18 +130,12 @@ void readRoute(const YamlSection& s, RoutePlannerOptions& route, const InputLimi
 // Keys of controller.mpc that were renamed: `motion_primitives` switched the
 // warm starts' primitives and, unsaid, the fallback pool's; the detour
 // guide's keys now form a section with the same `enabled` switch as the
-// route's. An old name is an error that names the new one; a removed key
-// says so.
+// route's. An old name is an error that names the new one.
 void rejectRenamedKeys(const YamlSection& s) {
   if (s.has("motion_primitives")) {
     throw s.error("motion_primitives", "a key renamed to " + s.keyPath("warm_start.motion_primitives") +
                                            " (the seeds of SQP) and " + s.keyPath("fallback.motion_primitives") +
                                            " (the pool a failed solve falls back on)");
-  }
-  if (s.has("heading_relief_distance_m")) {
-    throw s.error("heading_relief_distance_m",
-                  "no such key any more: heading relief was removed (it doubled the heading error at rest, "
-                  "docs/results.md)");
   }
   for (const char* key : {"guidance", "margin_m", "lead_angle_deg"}) {
     const std::string old_key = std::string("detour_") + key;
@@ -181,6 +175,8 @@ void readMpc(const YamlSection& s, MpcOptions& mpc) {
   weights.terminal = readWeights(s, "terminal_weights", weights.terminal);
   problem.obstacle_prune_margin_m =
       s.number("obstacle_prune_margin_m", problem.obstacle_prune_margin_m, Range::nonNegative());
+  problem.heading_relief_distance_m =
+      s.number("heading_relief_distance_m", problem.heading_relief_distance_m, Range::nonNegative());
   SlsqpOptions& solver = mpc.solver;
   solver.max_evaluations = static_cast<int>(s.integer("max_evaluations", solver.max_evaluations, 1, 100000));
   solver.relative_tolerance = s.number("relative_tolerance", solver.relative_tolerance, Range::between(1e-12, 0.1));

@@ -26,8 +26,10 @@ double MpcProblem::cost(const double* z, double* grad) const {
     const Pose s = stateAt(z, node);
     const Pose& r = data_.reference_states[node];
     const double e[3] = {s.x - r.x, s.y - r.y, s.theta - r.theta};
+    const double heading_scale =
+        data_.heading_weight_scale.empty() ? 1.0 : data_.heading_weight_scale[node];
     for (int d = 0; d < 3; ++d) {
-      const double weight = scale * q[d];
+      const double weight = scale * q[d] * (d == 2 ? heading_scale : 1.0);
       total += weight * e[d] * e[d];
       if (grad) grad[stateOffset(node) + d] += 2.0 * weight * e[d];
     }

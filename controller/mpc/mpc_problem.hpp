@@ -10,6 +10,7 @@
 //         d_ij^2 - |p_i - o_j(t_i)|^2 <= 0            (one per kept node/obstacle pair)
 //         |v| <= V_max, |omega| <= W_max              (bounds: data.limits)
 // where F is `integrateInterval` and u_{-1} is the input applied last slot.
+// The heading weights may be scaled per node (heading_weight_scale).
 // Reference headings must be given unwrapped (continuous, near s_0's heading),
 // which makes the squared heading error a smooth stand-in for the wrapped one.
 //
@@ -50,6 +51,8 @@ struct MpcProblemData {
   std::vector<NodeObstacleConstraint> obstacles;
   MpcWeights weights;
   InputLimits limits;                   ///< the bounds on every interval's input
+  /// Per node (K+1), multiplies the heading weight; empty means all 1.
+  std::vector<double> heading_weight_scale;
 
   int intervals() const { return static_cast<int>(interval_slots.size()); }
 };

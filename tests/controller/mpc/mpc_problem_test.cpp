@@ -22,6 +22,7 @@ MpcProblemData randomProblem(std::mt19937_64& rng, int intervals, int slots) {
   data.previous_input = Input{vel(rng), vel(rng)};
   for (int i = 0; i <= intervals; ++i) data.reference_states.push_back({pos(rng), pos(rng), ang(rng)});
   for (int i = 0; i < intervals; ++i) data.reference_inputs.push_back({vel(rng), vel(rng)});
+  for (int i = 0; i <= intervals; ++i) data.heading_weight_scale.push_back(0.1 + 0.2 * i);
   for (int i = 1; i <= intervals; i += 2) {
     data.obstacles.push_back({i, pos(rng), pos(rng), 0.7});
   }
