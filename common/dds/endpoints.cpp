@@ -34,10 +34,16 @@ eprosima::fastrtps::Duration_t toDuration(std::chrono::milliseconds ms) {
 
 // Policies shared by writers and readers; see the header for why.
 template <typename Qos>
-void applyCommonQos(Qos& qos, std::int32_t max_samples) {
+void applyCommonQos(Qos& qos, Delivery delivery, std::int32_t max_samples) {
   if (max_samples <= 0) throw std::invalid_argument("DDS max_samples must be > 0");
-  qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-  qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  if (delivery == Delivery::kEverySample) {
+    qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+    qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  } else {
+    qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+    qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    qos.history().depth = max_samples;
+  }
   qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   // Our topics are keyless: one instance, which gets the whole history.
   qos.resource_limits().max_samples = max_samples;
@@ -134,7 +140,7 @@ WriterBase::WriterBase(const DdsParticipant& participant, std::string topic_name
       matched_(std::make_unique<MatchedEndpoints>()) {
   fdds::Topic* topic = participant_->topic(topic_name_, new_type);
   fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
-  applyCommonQos(qos, options.max_samples);
+  applyCommonQos(qos, options.delivery, options.max_samples);
   qos.reliability().max_blocking_time = toDuration(options.max_blocking_time);
   qos.reliable_writer_qos().times.heartbeatPeriod = toDuration(options.heartbeat_period);
   publisher_ = participant_->get()->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
@@ -183,7 +189,7 @@ ReaderBase::ReaderBase(const DdsParticipant& participant, std::string topic_name
       matched_(std::make_unique<MatchedEndpoints>()) {
   fdds::Topic* topic = participant_->topic(topic_name_, new_type);
   fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
-  applyCommonQos(qos, options.max_samples);
+  applyCommonQos(qos, options.delivery, options.max_samples);
   subscriber_ = participant_->get()->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (subscriber_ != nullptr) {
     reader_ = subscriber_->create_datareader(topic, qos, matched_.get(), fdds::StatusMask::subscription_matched());
@@ -199,11 +205,12 @@ ReaderBase::~ReaderBase() {
   participant_->get()->delete_subscriber(subscriber_);
 }
 
-bool ReaderBase::takeSample(void* sample, SenderId* sender) {
+bool ReaderBase::takeSample(void* sample, SenderId* sender, std::int64_t* received_ns) {
   fdds::SampleInfo info;
   while (reader_->take_next_sample(sample, &info) == ReturnCode::RETCODE_OK) {
     if (!info.valid_data) continue;  // a lifecycle notice: skip it
     if (sender != nullptr) *sender = senderOf(info.publication_handle);
+    if (received_ns != nullptr) *received_ns = info.reception_timestamp.to_ns();
     return true;
   }
   return false;

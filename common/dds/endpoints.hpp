@@ -1,14 +1,18 @@
 // Typed DDS endpoints: Writer<T> and Reader<T> for the packets of
 // idl/ugv_packets.idl (any T with a TopicTraits<T>, see topics.hpp).
 //
-// QoS, fixed here rather than in XML: RELIABLE, KEEP_ALL, VOLATILE, no data
-// sharing (so every byte goes through the profile's transports, and nothing
-// is put in /dev/shm), dynamically sized sample memory (the bounded IDL
-// sequences would otherwise preallocate their maximum size per sample).
-// KEEP_ALL + RELIABLE means nothing is dropped between matched endpoints:
-// a writer whose reader does not keep up blocks in write() for at most
-// `max_blocking_time`, then write() fails. VOLATILE means a reader only gets
-// samples written after it matched: wait for matching before the run starts.
+// QoS, fixed here rather than in XML: VOLATILE, no data sharing (so every
+// byte goes through the profile's transports, and nothing is put in
+// /dev/shm), dynamically sized sample memory (the bounded IDL sequences would
+// otherwise preallocate their maximum size per sample), and the Delivery of
+// the options: RELIABLE + KEEP_ALL (the default) means nothing is dropped
+// between matched endpoints: a writer whose reader does not keep up blocks in
+// write() for at most `max_blocking_time`, then write() fails.
+// BEST_EFFORT + KEEP_LAST means a lost sample stays lost and holds up none of
+// the later ones. Both ends of a topic must use the same Delivery (a reliable
+// reader does not match a best-effort writer). VOLATILE means a reader only
+// gets samples written after it matched: wait for matching before the run
+// starts.
 //
 // Endpoints are neither copyable nor movable (hold them by value or in a
 // unique_ptr). Calls on one endpoint from several threads are safe.
@@ -34,22 +38,39 @@ class DataReader;
 
 namespace ugv {
 
+/// How the samples of a topic travel.
+enum class Delivery {
+  /// RELIABLE, KEEP_ALL: every sample reaches every matched reader, in order;
+  /// a lost one is repaired, and every later sample waits for the repair.
+  /// For data where each sample counts (lock-step's ring, peer status).
+  kEverySample,
+  /// BEST_EFFORT, KEEP_LAST: a sample lost on the network is lost, and the
+  /// later ones are not held up. For real-time per-slot data, which is
+  /// worthless once its slot has passed.
+  kLatestOnly,
+};
+
 struct WriterOptions {
   /// Longest a write() blocks while the history is full of samples not yet
   /// acknowledged by every matched reader. Default: 1 s.
   std::chrono::milliseconds max_blocking_time{1000};
-  /// History capacity: unacknowledged samples kept for retransmission.
-  /// Default: 1000.
+  /// History capacity: unacknowledged samples kept for retransmission
+  /// (kLatestOnly: samples kept, none retransmitted). Default: 1000.
   std::int32_t max_samples = 1000;
   /// Heartbeat period; bounds the time to repair a lost last sample (the
   /// Fast DDS default is 3 s). Default: 100 ms.
   std::chrono::milliseconds heartbeat_period{100};
+  /// Default: kEverySample.
+  Delivery delivery = Delivery::kEverySample;
 };
 
 struct ReaderOptions {
   /// History capacity: received samples not yet taken. When it is full the
-  /// reader stops acknowledging and the writer blocks. Default: 1000.
+  /// reader stops acknowledging and the writer blocks (kLatestOnly: the
+  /// oldest untaken sample is dropped). Default: 1000.
   std::int32_t max_samples = 1000;
+  /// Default: kEverySample; must be the writers' Delivery.
+  Delivery delivery = Delivery::kEverySample;
 };
 
 /// Outcome of waiting for matches. `missing` is empty when ok, otherwise a
@@ -75,11 +96,15 @@ struct SenderId {
   bool operator!=(const SenderId& other) const { return guid != other.guid; }
 };
 
-/// A received sample and its writer.
+/// A received sample, its writer and when it reached this process.
 template <typename T>
 struct Received {
   T sample;
   SenderId sender;
+  /// System-clock ns at which Fast DDS received it (its reception time
+  /// stamp, taken in its receive thread): the arrival time, however long
+  /// the sample then waited to be taken.
+  std::int64_t received_ns = 0;
 };
 
 namespace detail {
@@ -139,9 +164,10 @@ class ReaderBase {
   ReaderBase(const DdsParticipant& participant, std::string topic_name,
              fdds::TopicDataType* (*new_type)(), const ReaderOptions& options);
   ~ReaderBase();
-  /// Takes the next sample with valid data into `sample` and its writer into
-  /// `sender` (if not null); false if none.
-  bool takeSample(void* sample, SenderId* sender = nullptr);
+  /// Takes the next sample with valid data into `sample`, its writer into
+  /// `sender` and its reception time into `received_ns` (each if not null);
+  /// false if none.
+  bool takeSample(void* sample, SenderId* sender = nullptr, std::int64_t* received_ns = nullptr);
 
  private:
   std::shared_ptr<detail::ParticipantHandle> participant_;
@@ -202,7 +228,7 @@ class Reader : public detail::ReaderBase {
   /// As takeAll(), with the writer of each sample.
   std::vector<Received<T>> takeAllWithSenders() {
     std::vector<Received<T>> samples;
-    for (Received<T> r; takeSample(&r.sample, &r.sender); r = Received<T>()) {
+    for (Received<T> r; takeSample(&r.sample, &r.sender, &r.received_ns); r = Received<T>()) {
       samples.push_back(std::move(r));
     }
     return samples;
