@@ -1,7 +1,10 @@
 // The receiving end of one topic of the ring: a Reader<T>, the header checks
 // of its producer (PacketGate) and a content check. Lock-step: await(k)
-// returns the producer's packet for slot k. Real time: collect(k, deadline)
-// returns what arrives before a wall-clock deadline. Every other packet is
+// returns the producer's packet for slot k (reliable topic). Real time:
+// collect(k, deadline) returns what arrives before a wall-clock deadline
+// (best-effort topic), and counts what the network did on the hop: packets
+// lost (gaps in the sequence numbers, NetworkTally) and packets sent in time
+// for their slot's point yet arriving after it (late). Every other packet is
 // refused, counted and logged (RejectionLog), never handed out. When the
 // producer's duty is bound to a new participant (a restarted peer, real
 // time), the sequence-number check starts afresh for it.
@@ -17,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "node/network_tally.hpp"
 #include "node/node.hpp"
 
 namespace ugv {
@@ -38,8 +42,8 @@ class Inbox {
   using ContentCheck = std::function<std::optional<Finding>(T& packet, Slot k, const InnerReport& report)>;
 
   Inbox(Node& node, Duty producer, ContentCheck check)
-      : node_(node), producer_(producer), check_(std::move(check)), reader_(node.participant()),
-        gate_(node.runId()) {}
+      : node_(node), producer_(producer), check_(std::move(check)),
+        reader_(node.participant(), node.readerOptions()), gate_(node.runId()) {}
 
   /// For Node::start: the reader and the duty that writes to it.
   ReaderFrom source() const { return {&reader_, producer_}; }
@@ -50,30 +54,36 @@ class Inbox {
   SlotInput<T> await(Slot k) {
     for (;;) {
       while (!pending_.empty()) {
-        Arrival arrival = std::move(pending_.front());
+        Received<T> received = std::move(pending_.front());
         pending_.pop_front();
-        if (std::optional<SlotInput<T>> input = admit(std::move(arrival.received), k)) return std::move(*input);
+        if (std::optional<SlotInput<T>> input = admit(std::move(received), k)) return std::move(*input);
       }
       take(std::chrono::milliseconds(50));
     }
   }
 
   /// Real time: the valid packets for slots up to k that arrive before
-  /// `deadline_ns` (system clock), in arrival order; returns at once when
-  /// the one for slot k is in if `until_k`. Packets for later slots wait for
-  /// a later call. Each accepted packet's hop latency goes to the node's
-  /// figures.
+  /// `deadline_ns` (system clock; the receiver's point in slot k), in
+  /// arrival order; returns at once when the one for slot k is in if
+  /// `until_k`. Packets for later slots wait for a later call. Each accepted
+  /// packet's hop latency goes to the node's figures, and so does a packet
+  /// for an earlier slot that was sent before that slot's point (network
+  /// late).
   std::vector<T> collect(Slot k, std::int64_t deadline_ns, bool until_k) {
     std::vector<T> out;
+    const std::string hop = hopFrom(producer_);
     for (;;) {
-      while (!pending_.empty() && pending_.front().received.sample.header().generation_slot() <= k) {
-        Arrival arrival = std::move(pending_.front());
+      while (!pending_.empty() && pending_.front().sample.header().generation_slot() <= k) {
+        Received<T> received = std::move(pending_.front());
         pending_.pop_front();
-        const Slot slot = arrival.received.sample.header().generation_slot();
-        const std::int64_t sent_ns = arrival.received.sample.header().sender_stamp_ns();
-        std::optional<SlotInput<T>> input = admit(std::move(arrival.received), slot);
+        const Slot slot = received.sample.header().generation_slot();
+        const std::int64_t sent_ns = received.sample.header().sender_stamp_ns();
+        const std::int64_t arrived_ns = received.received_ns;
+        std::optional<SlotInput<T>> input = admit(std::move(received), slot);
         if (!input || !input->packet) continue;
-        node_.figures().addLatency(hopFrom(producer_), sent_ns, arrival.at_ns);
+        node_.figures().addLatency(hop, sent_ns, arrived_ns);
+        const std::int64_t slot_point_ns = deadline_ns - (node_.clock().at(k) - node_.clock().at(slot));
+        if (slot < k && sent_ns <= slot_point_ns && arrived_ns > slot_point_ns) node_.figures().countNetworkLate(hop);
         out.push_back(std::move(*input->packet));
         if (until_k && slot == k) return out;
       }
@@ -89,17 +99,11 @@ class Inbox {
   }
 
  private:
-  struct Arrival {
-    Received<T> received;
-    std::int64_t at_ns;  ///< system clock when taken from the reader
-  };
-
   /// Calls node.pulse(), then waits up to `timeout` for packets.
   void take(std::chrono::milliseconds timeout) {
     node_.pulse();
     if (reader_.waitForData(timeout)) {
-      const std::int64_t now = systemClockNs();
-      for (Received<T>& received : reader_.takeAllWithSenders()) pending_.push_back({std::move(received), now});
+      for (Received<T>& received : reader_.takeAllWithSenders()) pending_.push_back(std::move(received));
     }
   }
 
@@ -109,12 +113,16 @@ class Inbox {
       if (!gate_sender_ || !gate_sender_->sameParticipant(*producer)) {
         gate_ = PacketGate(node_.runId());
         gate_sender_ = *producer;
+        network_.restart();
       }
     }
     const bool from_producer = node_.peers().isFrom(producer_, received.sender);
     if (std::optional<Finding> finding = gate_.check(received.sample.header(), from_producer, k)) {
       report(*finding);
       return std::nullopt;
+    }
+    if (const long lost = network_.arrived(received.sample.header().sequence_number())) {
+      node_.figures().countNetworkDropped(hopFrom(producer_), lost);
     }
     SlotInput<T> input{k, std::move(received.sample)};
     if (std::optional<Finding> finding = check_(*input.packet, k, report)) {
@@ -130,7 +138,8 @@ class Inbox {
   Reader<T> reader_;
   PacketGate gate_;
   std::optional<SenderId> gate_sender_;  ///< the participant gate_ checks sequence numbers of
-  std::deque<Arrival> pending_;
+  NetworkTally network_;                 ///< of gate_sender_'s packets
+  std::deque<Received<T>> pending_;
 };
 
 }  // namespace ugv

@@ -40,10 +40,22 @@ void RealtimeFigures::addLatency(const std::string& hop, std::int64_t sent_ns, s
   latency_ms_[hop].push_back(static_cast<double>(received_ns - sent_ns) * 1e-6);
 }
 
-std::map<std::string, double> RealtimeFigures::summary(long slots) const {
+void RealtimeFigures::countMiss(Slot k, const std::string& deadline) {
+  ++misses_[deadline];
+  if (missed_slots_.empty() || missed_slots_.back() < k) missed_slots_.push_back(k);
+}
+
+long RealtimeFigures::missedSlots(Slot first, Slot end) const {
+  return std::lower_bound(missed_slots_.begin(), missed_slots_.end(), end) -
+         std::lower_bound(missed_slots_.begin(), missed_slots_.end(), first);
+}
+
+std::map<std::string, double> RealtimeFigures::summary(Slot first, Slot end) const {
   std::map<std::string, double> out;
-  out["deadline_misses"] = static_cast<double>(misses_);
-  out["deadline_miss_fraction"] = slots > 0 ? static_cast<double>(misses_) / static_cast<double>(slots) : 0.0;
+  const long missed = missedSlots(first, end);
+  out["deadline_misses"] = static_cast<double>(missed);
+  out["deadline_miss_fraction"] = end > first ? static_cast<double>(missed) / static_cast<double>(end - first) : 0.0;
+  for (const auto& [deadline, count] : misses_) out[deadline + "_deadline_misses"] = static_cast<double>(count);
   for (const auto& [hop, values] : latency_ms_) {
     if (values.empty()) continue;
     std::vector<double> sorted = values;
@@ -52,7 +64,11 @@ std::map<std::string, double> RealtimeFigures::summary(long slots) const {
     out[hop + "_latency_ms_p99"] = quantile(sorted, 0.99);
     out[hop + "_latency_ms_max"] = sorted.back();
     out[hop + "_samples"] = static_cast<double>(sorted.size());
+    out[hop + "_network_dropped"] = 0.0;
+    out[hop + "_network_late"] = 0.0;
   }
+  for (const auto& [hop, count] : network_dropped_) out[hop + "_network_dropped"] = static_cast<double>(count);
+  for (const auto& [hop, count] : network_late_) out[hop + "_network_late"] = static_cast<double>(count);
   return out;
 }
 

@@ -17,14 +17,31 @@
 
 namespace ugv {
 
-/// The real-time schedule inside slot k, in fractions of Ts from its start
-/// (where the plant publishes its sensor packet; it steps at the end, 1).
+/// The real-time schedule inside slot k, in fractions of Ts from its start.
+/// It is laid out for the vehicle / ground-station layout (plant and
+/// actuator on the vehicle, channel and controller on the ground station):
+/// two network crossings per slot (sensor -> channel, channel -> actuator),
+/// the solve between them, and the actuator-to-plant hop local, so the
+/// plant itself never waits on the network:
+///
+///   0    the plant publishes its sensor packet      --- network --->
+///   0.3  the channel forwards the S->C frame by now; the controller starts
+///        solving as soon as it is in, at the latest now
+///   0.7  the controller has published (0.3 + solve budget 0.4)
+///                                                   --- network --->
+///   0.9  the actuator applies its freshest sequence and publishes the input
+///   1    the plant steps with the input of k (local hop), or stops
+///
+/// With Ts = 10 ms that leaves 3 ms for the S->C path, 2 ms for the C->A
+/// path after a solve that used its whole budget, 1 ms for the local hop.
 /// The channel and the controller wait this long for the slot's packet:
 inline constexpr double kSensorWait = 0.3;
 /// The MPC's wall-clock budget (SlsqpOptions::max_time_ms), unless set.
-inline constexpr double kSolveBudget = 0.6;
+inline constexpr double kSolveBudget = 0.4;
+/// The controller's deadline: its packet of k published by then.
+inline constexpr double kControlDeadline = kSensorWait + kSolveBudget;
 /// The actuator applies its freshest sequence here; later ones count for k+1.
-inline constexpr double kActuationPoint = 0.8;
+inline constexpr double kActuationPoint = 0.9;
 /// A packet reaching the channel up to this many slots after its own slot
 /// still enters the link (at the slot it arrived in); frames accept packets
 /// this much older than the link's delay window.
@@ -48,18 +65,35 @@ class SlotClock {
   std::int64_t ts_ns_;
 };
 
-/// Latencies per hop and deadline misses of one real-time process.
+/// Latencies per hop, deadline misses and what the network did to the
+/// packets of one real-time process.
 class RealtimeFigures {
  public:
   void addLatency(const std::string& hop, std::int64_t sent_ns, std::int64_t received_ns);
-  void countMiss() { ++misses_; }
-  /// "deadline_misses", "deadline_miss_fraction" (of `slots`), and per hop
-  /// "<hop>_latency_ms_{median,p99,max}" and "<hop>_samples".
-  std::map<std::string, double> summary(long slots) const;
+  /// Slot k missed `deadline` (e.g. "s2c" and "c2a" in one channel process).
+  /// A slot counts once for the process however many of its deadlines it
+  /// missed, so the process's fraction is a fraction of its slots.
+  void countMiss(Slot k, const std::string& deadline);
+  /// The network lost `packets` packets on `hop`.
+  void countNetworkDropped(const std::string& hop, long packets) { network_dropped_[hop] += packets; }
+  /// A packet on `hop` was sent in time for its slot and arrived after the
+  /// receiver's point for it (it counts for a later slot).
+  void countNetworkLate(const std::string& hop) { ++network_late_[hop]; }
+  /// Slots of [first, end) that missed a deadline.
+  long missedSlots(Slot first, Slot end) const;
+  /// Over the slots [first, end): "deadline_misses" (slots),
+  /// "deadline_miss_fraction" (of end - first, so at most 1),
+  /// "<deadline>_deadline_misses" per deadline; per hop
+  /// "<hop>_latency_ms_{median,p99,max}", "<hop>_samples",
+  /// "<hop>_network_dropped" and "<hop>_network_late".
+  std::map<std::string, double> summary(Slot first, Slot end) const;
 
  private:
   std::map<std::string, std::vector<double>> latency_ms_;
-  long misses_ = 0;
+  std::vector<Slot> missed_slots_;  ///< ascending, each once
+  std::map<std::string, long> misses_;
+  std::map<std::string, long> network_dropped_;
+  std::map<std::string, long> network_late_;
 };
 
 }  // namespace ugv

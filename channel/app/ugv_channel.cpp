@@ -33,11 +33,12 @@ class LinkRelay {
   LinkRelay(Node& node, const LinkOptions& options, const char* link_name, Duty producer, Duty consumer,
             double deadline)
       : node_(node),
+        link_name_(link_name),
         consumer_(consumer),
         deadline_(deadline),
         link_(options, node.config().seed, link_name),
         inbox_(node, producer, [&node](auto& packet, Slot, const InnerReport&) { return checkContent(packet, node.limits()); }),
-        out_(node.participant()),
+        out_(node.participant(), node.writerOptions()),
         stamper_(node.runId()),
         part_(node.outDir()) {}
 
@@ -73,7 +74,8 @@ class LinkRelay {
  private:
   /// The packets entering the link at slot k. Lock-step: the producer's
   /// packet of slot k (none if refused). Real time: what arrives by the
-  /// deadline, late packets of up to kMaxLateSlots before k included.
+  /// deadline, late packets of up to kMaxLateSlots before k included; one
+  /// later than that is as good as lost on the network.
   std::vector<Packet> inputs(Slot k) {
     std::vector<Packet> got;
     if (!node_.realtime()) {
@@ -81,13 +83,18 @@ class LinkRelay {
       return got;
     }
     for (Packet& packet : inbox_.collect(k, node_.clock().at(k, deadline_), true)) {
-      if (packet.header().generation_slot() >= k - kMaxLateSlots) got.push_back(std::move(packet));
+      if (packet.header().generation_slot() >= k - kMaxLateSlots) {
+        got.push_back(std::move(packet));
+      } else {
+        node_.figures().countNetworkDropped(hopFrom(inbox_.source().second), 1);
+      }
     }
-    if (got.empty() || got.back().header().generation_slot() != k) node_.figures().countMiss();
+    if (got.empty() || got.back().header().generation_slot() != k) node_.figures().countMiss(k, link_name_);
     return got;
   }
 
   Node& node_;
+  const char* link_name_;
   Duty consumer_;
   double deadline_;
   ChannelLink<Packet> link_;
