@@ -2,6 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
@@ -74,6 +77,21 @@ ParticipantOptions participantOptions(const NodeOptions& options, const Role& ro
   return dds;
 }
 
+/// Real time: run this process, and every thread it starts from now on (the
+/// DDS participant's included), at SCHED_FIFO `priority` (run.realtime_priority).
+void useRealtimePriority(int priority) {
+  if (priority == 0) return;
+  sched_param param{};
+  param.sched_priority = priority;
+  if (const int error = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param)) {
+    spdlog::warn("cannot run at real-time priority {} (SCHED_FIFO: {}); deadlines now depend on the host's load "
+                 "(run.realtime_priority: needs root or CAP_SYS_NICE)",
+                 priority, std::strerror(error));
+    return;
+  }
+  spdlog::info("running at real-time priority {} (SCHED_FIFO)", priority);
+}
+
 }  // namespace
 
 Node::Node(const NodeOptions& options, const ScenarioConfig& config, Role role, std::uint64_t run_id,
@@ -85,6 +103,18 @@ Node::Node(const NodeOptions& options, const ScenarioConfig& config, Role role, 
       plant_(std::find(role.duties.begin(), role.duties.end(), Duty::kSensor) != role.duties.end()),
       participant_(participant),
       peers_(std::make_unique<PeerSet>(participant_, std::move(role), run_id, rejections_, realtime())) {}
+
+WriterOptions Node::writerOptions() const {
+  WriterOptions options;
+  options.delivery = realtime() ? Delivery::kLatestOnly : Delivery::kEverySample;
+  return options;
+}
+
+ReaderOptions Node::readerOptions() const {
+  ReaderOptions options;
+  options.delivery = realtime() ? Delivery::kLatestOnly : Delivery::kEverySample;
+  return options;
+}
 
 void Node::start(const std::vector<WriterTo>& writers, const std::vector<ReaderFrom>& readers) {
   const auto begin = Clock::now();
@@ -234,6 +264,7 @@ int nodeMain(int argc, char** argv, const NodeSpec& spec) {
   }
 
   installStopHandlers();
+  if (config.run.mode == RunMode::kRealtime) useRealtimePriority(config.run.realtime_priority);
   NodeStats stats;
   stats.role = role.name;
   stats.run_id = runIdText(run_id);
@@ -263,7 +294,7 @@ int nodeMain(int argc, char** argv, const NodeSpec& spec) {
       stats.exit_code = kExitRoleContested;
       stats.outcome += "; role contested: " + *node->peers().contested();
     }
-    if (node->realtime()) stats.figures = node->figures().summary(node->slotsDone() - node->firstSlot());
+    if (node->realtime()) stats.figures = node->figures().summary(node->firstSlot(), node->slotsDone());
     if (node->rejections().total() > 0) {
       spdlog::warn("refused {} packets in all (see {})", node->rejections().total(), statsFileName(role.name));
     }

@@ -55,6 +55,11 @@ class Node {
   PeerSet& peers() { return *peers_; }
   RejectionLog& rejections() { return rejections_; }
   bool realtime() const { return config_.run.mode == RunMode::kRealtime; }
+  /// The QoS of the ring's per-slot topics: every sample in lock-step;
+  /// in real time the latest only (best effort), so one sample lost on the
+  /// network holds up none of the later ones. Peer status stays reliable.
+  WriterOptions writerOptions() const;
+  ReaderOptions readerOptions() const;
   /// Real time only, after start().
   const SlotClock& clock() const { return *clock_; }
   /// The first slot to run: 0, or in real time the next slot of a run under

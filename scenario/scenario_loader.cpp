@@ -361,6 +361,9 @@ ScenarioConfig readScenario(const std::string& file, const std::vector<std::stri
   c.run.mode = run.choice("mode", "lockstep", {"lockstep", "realtime"}) == "lockstep" ? RunMode::kLockstep
                                                                                        : RunMode::kRealtime;
   c.run.startup_timeout_s = run.number("startup_timeout_s", c.run.startup_timeout_s, Range::positive());
+  c.run.realtime_priority = static_cast<int>(run.integer("realtime_priority", c.run.realtime_priority, 0, 99));
+  c.run.max_deadline_miss_fraction =
+      run.number("max_deadline_miss_fraction", c.run.max_deadline_miss_fraction, Range::between(0.0, 1.0));
   run.finish();
 
   top.finish();

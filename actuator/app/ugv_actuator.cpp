@@ -48,7 +48,7 @@ std::vector<ugv_msgs::ControlFrame> framesAt(Node& node, FrameInbox& frames, Slo
 void runActuator(Node& node) {
   const ScenarioConfig& c = node.config();
   ActuatorLogic actuator(c.actuator);
-  Writer<ugv_msgs::AppliedInputPacket> out(node.participant());
+  Writer<ugv_msgs::AppliedInputPacket> out(node.participant(), node.writerOptions());
   PacketStamper stamper(node.runId());
   FrameInbox frames(node, Duty::kC2aLink, [&node](auto& frame, Slot k, const InnerReport& report) {
     return sanitizeFrame(frame, k, node.limits(), report);
@@ -69,7 +69,7 @@ void runActuator(Node& node) {
     const ActuationResult result = node.roleContested() ? contestedStop() : actuator.actuate(k);
     contested_stop_slots += node.roleContested() ? 1 : 0;
     out.writeOrThrow(appliedPacket(result, stamper.next(k)), "the applied input of slot " + std::to_string(k));
-    if (node.realtime() && systemClockNs() > node.clock().at(k + 1)) node.figures().countMiss();
+    if (node.realtime() && systemClockNs() > node.clock().at(k + 1)) node.figures().countMiss(k, "applied_input");
     part.write(actuatorRecord(k, result, delivered));
     node.setReceiverCounters("sequences", actuator.invalidSequences(), actuator.receiver());
     node.setCounter("contested_stop_slots", contested_stop_slots);

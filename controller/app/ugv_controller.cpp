@@ -50,7 +50,7 @@ std::unique_ptr<Controller> controllerFor(const Node& node) {
 }
 
 void runController(Node& node) {
-  Writer<ugv_msgs::ControlPacket> out(node.participant());
+  Writer<ugv_msgs::ControlPacket> out(node.participant(), node.writerOptions());
   PacketStamper stamper(node.runId());
   FrameInbox frames(node, Duty::kS2cLink, [&node](auto& frame, Slot k, const InnerReport& report) {
     return sanitizeFrame(frame, k, node.limits(), report);
@@ -74,7 +74,7 @@ void runController(Node& node) {
     const SolverInfo solver{decision.compute_ms, decision.decision.status_code, decision.decision.iterations};
     out.writeOrThrow(toMsg(decision.decision.sequence, stamper.next(k), solver),
                      "the control packet of slot " + std::to_string(k));
-    if (node.realtime() && systemClockNs() > node.clock().at(k, kActuationPoint)) node.figures().countMiss();
+    if (node.realtime() && systemClockNs() > node.clock().at(k, kControlDeadline)) node.figures().countMiss(k, "control");
     part->write(controllerRecord(k, decision, delivered));
     node.setReceiverCounters("readings", station.invalidReadings(), station.receiver());
   });

@@ -25,7 +25,7 @@ std::optional<ugv_msgs::AppliedInputPacket> appliedInTime(Node& node, AppliedInb
     if (packet.header().generation_slot() == k) input = std::move(packet);
   }
   SlotClock::sleepUntil(node.clock().at(k + 1));
-  if (!input) node.figures().countMiss();
+  if (!input) node.figures().countMiss(k, "applied_input");
   return input;
 }
 
@@ -33,7 +33,7 @@ void runSensor(Node& node) {
   const ScenarioConfig& c = node.config();
   SensorStation station(c.plant, c.sensor, c.obstacles, c.seed);
   const ReferenceTrajectory reference(c.reference);
-  Writer<ugv_msgs::SensorPacket> out(node.participant());
+  Writer<ugv_msgs::SensorPacket> out(node.participant(), node.writerOptions());
   PacketStamper stamper(node.runId());
   AppliedInbox applied(
       node, Duty::kActuator, [&node](auto& packet, Slot, const InnerReport&) { return checkContent(packet, node.limits()); });

@@ -19,3 +19,28 @@ set_tests_properties(netns.secure_lockstep_circle_four_hosts PROPERTIES
                      SKIP_RETURN_CODE 77
                      RUN_SERIAL TRUE LABELS "netns;serial"
                      TIMEOUT 180)
+
+# The delay injected below DDS (this kernel has no sch_netem): nfqueue_delay
+# holds NFQUEUE'd packets for a fixed time. Built only where
+# libnetfilter_queue is found (Debian: libnetfilter-queue-dev).
+find_package(PkgConfig)
+if(PkgConfig_FOUND)
+  pkg_check_modules(NETFILTER_QUEUE IMPORTED_TARGET libnetfilter_queue)
+endif()
+if(NETFILTER_QUEUE_FOUND)
+  add_executable(nfqueue_delay nfqueue_delay.cpp)
+  target_link_libraries(nfqueue_delay PRIVATE PkgConfig::NETFILTER_QUEUE)
+  set_target_properties(nfqueue_delay PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+  # The vehicle / ground-station layout in real time over a link with 2 ms
+  # one-way delay and 5 % loss (netns_realtime_test.sh).
+  add_test(NAME netns.realtime_vehicle_ground_station
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_realtime_test.sh
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(netns.realtime_vehicle_ground_station PROPERTIES
+                       ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
+                       SKIP_RETURN_CODE 77
+                       RUN_SERIAL TRUE LABELS "netns;serial;slow"
+                       TIMEOUT 300)
+else()
+  message(STATUS "libnetfilter_queue not found: no nfqueue_delay, no real-time network-namespace test")
+endif()
