@@ -21,12 +21,19 @@
 
 namespace ugv {
 
-/// The plant at the start of slot k.
+/// The plant in slot k: where it was at the start, and what it applied.
 struct SensorRecord {
   Slot slot = 0;
   double time_s = 0.0;  ///< slot * Ts
   Pose truth;           ///< s_k
   Pose reference;       ///< s_ref at k
+  /// What the plant applied during k (before disturbance): the actuator's
+  /// input of k, or v = omega = 0 when none reached it. These, not the
+  /// actuator's record, are trajectory.csv's v and omega.
+  Input applied;
+  /// No valid input of k reached the plant (in real time: by the end of k),
+  /// so it stopped. Never in ugv_sim.
+  bool input_missing = false;
 
   template <typename Self, typename F>
   static void fields(Self& p, F&& f) {
@@ -38,6 +45,9 @@ struct SensorRecord {
     f("ref_x", p.reference.x);
     f("ref_y", p.reference.y);
     f("ref_theta", p.reference.theta);
+    f("v", p.applied.v);
+    f("omega", p.applied.omega);
+    f("plant_input_missing", p.input_missing);
   }
 };
 
@@ -98,7 +108,7 @@ struct LinkRecord {
 /// The actuator's slot k.
 struct ActuatorRecord {
   Slot slot = 0;
-  Input applied;                    ///< what the actuator applied at k (before disturbance)
+  Input applied;                    ///< what the actuator applied at k and sent to the plant
   std::optional<Slot> control_age;  ///< AoI at the actuator (C->A)
   bool buffer_exhausted = false;
   int sequences_delivered = 0;  ///< sequences in the C->A frame of slot k
@@ -106,8 +116,8 @@ struct ActuatorRecord {
   template <typename Self, typename F>
   static void fields(Self& p, F&& f) {
     f("slot", p.slot);
-    f("v", p.applied.v);
-    f("omega", p.applied.omega);
+    f("actuator_v", p.applied.v);
+    f("actuator_omega", p.applied.omega);
     f("aoi_ca", p.control_age);
     f("buffer_exhausted", p.buffer_exhausted);
     f("sequences_delivered", p.sequences_delivered);

@@ -20,4 +20,10 @@ SensorRecord SensorStation::record(const ReferenceTrajectory& reference) const {
   return r;
 }
 
+Input SensorStation::step(const std::optional<Input>& applied, SensorRecord& record) {
+  record.applied = applied.value_or(Input{});
+  record.input_missing = !applied.has_value();
+  return plant_.step(record.applied);
+}
+
 }  // namespace ugv

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "common/reference.hpp"
@@ -24,11 +25,13 @@ class SensorStation {
 
   /// The reading for the current slot (plant().slot()).
   SensorReading sense();
-  /// Applies `applied` for the current slot; returns the disturbed input.
-  Input step(const Input& applied) { return plant_.step(applied); }
-
-  /// The record of the current slot: the true pose and `reference` at its start.
+  /// The record of the current slot: the true pose and `reference` at its
+  /// start; step() fills in what was applied.
   SensorRecord record(const ReferenceTrajectory& reference) const;
+  /// Applies `applied` for the current slot, or stops (v = omega = 0) if
+  /// there is none, and says so in `record` (this slot's); returns the
+  /// disturbed input.
+  Input step(const std::optional<Input>& applied, SensorRecord& record);
 
   const Plant& plant() const { return plant_; }
   const ObstacleField& obstacles() const { return obstacles_; }

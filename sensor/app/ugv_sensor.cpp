@@ -44,14 +44,14 @@ void runSensor(Node& node) {
   node.start({sink}, {applied.source()});
   node.runSlots({sink}, [&](Slot k) {
     if (node.realtime()) SlotClock::sleepUntil(node.clock().at(k));
-    const SensorRecord row = station.record(reference);
+    SensorRecord row = station.record(reference);
     out.writeOrThrow(toMsg(station.sense(), stamper.next(k)), "the sensor packet of slot " + std::to_string(k));
     const std::optional<ugv_msgs::AppliedInputPacket> input =
         node.realtime() ? appliedInTime(node, applied, k) : applied.await(k).packet;
     // A refused (or, in real time, missing) applied input stops the vehicle
     // for the slot; never applied.
     invalid_inputs += input || node.realtime() ? 0 : 1;
-    station.step(input ? Input{input->v(), input->omega()} : Input{});
+    station.step(input ? std::optional<Input>(Input{input->v(), input->omega()}) : std::nullopt, row);
     part.write(row);
     node.setCounter("invalid_applied_inputs", invalid_inputs);
   });

@@ -34,7 +34,7 @@ TrajectoryRow Simulation::step() {
   row.actuator = actuatorRecord(k, actuation, row.c2a.delivered);
 
   last_predicted_path_ = std::move(station.decision.predicted_path);
-  sensor_.step(actuation.input);
+  sensor_.step(actuation.input, row.sensor);
   return row;
 }
 
