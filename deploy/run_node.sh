@@ -3,11 +3,14 @@
 # (give every host the same scenario, --set, --seed, --domain and a profile
 # that reaches the others, e.g. a filled-in copy of deploy/profiles/multihost.xml):
 #
-#   deploy/run_node.sh sensor|channel|controller|actuator SCENARIO.yaml [options of ugv_<role>]
+#   deploy/run_node.sh sensor|channel|controller|actuator SCENARIO.yaml [--mode lockstep|realtime]
+#                      [options of ugv_<role>]
 #
-# Options are passed through (see ugv_<role> --help), --secure PKI included
-# (DDS-Security with the role's identity from deploy/security/make_pki.sh);
-# --out defaults to results/<scenario>-dds. Afterwards gather every host's parts and
+# --mode M is --set run.mode=M (as in run_scenario.sh; give every host the
+# same). Other options are passed through (see ugv_<role> --help), --secure
+# PKI included (DDS-Security with the role's identity from
+# deploy/security/make_pki.sh); --out defaults to
+# results/<scenario>-dds. Afterwards gather every host's parts and
 # *.stats.yaml in one folder and run deploy/merge_run.sh.
 # Binaries come from ${UGV_BUILD_DIR:-<repo>/build}.
 set -euo pipefail
@@ -28,7 +31,20 @@ case $role in
   *) echo "run_node.sh: unknown role '$role' (sensor, channel, controller, actuator)" >&2; exit 2 ;;
 esac
 out_args=(--out "$repo/results/$(basename "$scenario" .yaml)-dds")
-for arg in "$@"; do
-  [[ $arg == --out || $arg == --out=* ]] && out_args=()
+args=()
+while [[ $# -gt 0 ]]; do
+  case $1 in
+    --mode)
+      [[ $# -ge 2 ]] || { echo "run_node.sh: --mode needs lockstep or realtime" >&2; exit 2; }
+      args+=(--set "run.mode=$2")
+      shift 2
+      ;;
+    --mode=*) args+=(--set "run.mode=${1#--mode=}"); shift ;;
+    *)
+      [[ $1 == --out || $1 == --out=* ]] && out_args=()
+      args+=("$1")
+      shift
+      ;;
+  esac
 done
-exec "$build/ugv_$role" --config "$scenario" "${out_args[@]}" "$@"
+exec "$build/ugv_$role" --config "$scenario" "${out_args[@]}" "${args[@]}"

@@ -14,9 +14,12 @@
 # Binaries come from ${UGV_BUILD_DIR:-<repo>/build}. Ctrl-C stops every
 # process cleanly. Exit status: 0 if every process finished and the merge
 # succeeded; 5 if a role was contested (the finished slots are merged,
-# metrics.yaml has dds.role_contested: true); 2 if a process refused its
-# configuration or security material; otherwise 1, after naming each process
-# that failed and why.
+# metrics.yaml has dds.role_contested: true); 6 if the real-time run was
+# degraded (a process missed more than run.max_deadline_miss_fraction of its
+# deadlines; the reason is printed and in metrics.yaml,
+# realtime.degraded_reason); 2 if a process refused its configuration or
+# security material; otherwise 1, after naming each process that failed and
+# why.
 set -uo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -99,8 +102,8 @@ if (( failed )); then
   exit 1
 fi
 
-"$build/ugv_merge" --config "$scenario" "${scenario_args[@]}" --run "$out" --log-level warn || {
-  echo "run_scenario.sh: ugv_merge failed" >&2
-  exit 1
-}
+"$here/merge_run.sh" "$scenario" "$out" "${scenario_args[@]}" --log-level warn
+merged=$?
+(( merged == 0 || merged == 6 )) || { echo "run_scenario.sh: ugv_merge failed" >&2; exit 1; }
 echo "results in $out: trajectory.csv timing.csv obstacles.csv metrics.yaml (per-process parts, *.stats.yaml, logs/)"
+exit "$merged"

@@ -294,7 +294,14 @@ int nodeMain(int argc, char** argv, const NodeSpec& spec) {
       stats.exit_code = kExitRoleContested;
       stats.outcome += "; role contested: " + *node->peers().contested();
     }
-    if (node->realtime()) stats.figures = node->figures().summary(node->firstSlot(), node->slotsDone());
+    if (node->realtime()) {
+      stats.figures = node->figures().summary(node->firstSlot(), node->slotsDone());
+      const double missed = stats.figures.at("deadline_miss_fraction");
+      if (missed > config.run.max_deadline_miss_fraction) {
+        spdlog::warn("degraded real-time run: missed {:.2f} % of the deadlines (run.max_deadline_miss_fraction {:.2f} %)",
+                     missed * 100.0, config.run.max_deadline_miss_fraction * 100.0);
+      }
+    }
     if (node->rejections().total() > 0) {
       spdlog::warn("refused {} packets in all (see {})", node->rejections().total(), statsFileName(role.name));
     }

@@ -30,6 +30,7 @@
 #include "node/node_options.hpp"
 #include "node/node_stats.hpp"
 #include "node/peers.hpp"
+#include "node/realtime_summary.hpp"
 #include "node/run_parts.hpp"
 #include "sim/core/metrics.hpp"
 #include "sim/core/run_outputs.hpp"
@@ -158,10 +159,13 @@ std::string ddsSection(const std::vector<NodeStats>& stats, const std::string& r
 
 /// The `realtime:` section: each process's deadline misses and the hop
 /// latencies it measured on its inputs.
-std::string realtimeSection(const std::vector<NodeStats>& stats, const std::vector<ControllerPart>& controller) {
+std::string realtimeSection(const std::vector<NodeStats>& stats, const std::vector<ControllerPart>& controller,
+                            const RealtimeVerdict& verdict) {
   YAML::Emitter out;
   out.SetDoublePrecision(4);
   out << YAML::BeginMap << YAML::Key << "realtime" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "degraded" << YAML::Value << verdict.degraded;
+  if (verdict.degraded) out << YAML::Key << "degraded_reason" << YAML::Value << YAML::DoubleQuoted << verdict.reason;
   const long gaps = std::count_if(controller.begin(), controller.end(),
                                   [](const ControllerPart& c) { return c.status_name == "no_controller"; });
   out << YAML::Key << "controller_absent_slots" << YAML::Value << gaps;
@@ -182,6 +186,8 @@ std::string realtimeSection(const std::vector<NodeStats>& stats, const std::vect
         out << YAML::Key << q << YAML::Value << s.figures.at(hop + "_latency_ms_" + q);
       }
       out << YAML::Key << "samples" << YAML::Value << static_cast<long>(s.figures.at(hop + "_samples"));
+      out << YAML::Key << "network_dropped" << YAML::Value << static_cast<long>(s.figures.at(hop + "_network_dropped"));
+      out << YAML::Key << "network_late" << YAML::Value << static_cast<long>(s.figures.at(hop + "_network_late"));
       out << YAML::EndMap;
     }
   }
@@ -217,9 +223,19 @@ int merge(const ScenarioArgs& args, const std::string& run_dir) {
     rows.push_back(rowAt(parts, i));
     outputs.append(rows.back());
   }
-  const RunMetrics metrics = computeMetrics(rows, config);
+  RunMetrics metrics = computeMetrics(rows, config);
+  const RealtimeVerdict verdict = judgeRealtime(stats, config.run.max_deadline_miss_fraction);
+  if (realtime) {
+    for (auto [link, producer] : {std::pair{&metrics.sensor_to_controller, Duty::kSensor},
+                                  std::pair{&metrics.controller_to_actuator, Duty::kController}}) {
+      const LinkNetwork network = linkNetwork(stats, producer);
+      link->network_dropped = network.dropped;
+      link->network_late_slots = network.late;
+    }
+    if (verdict.degraded) spdlog::warn("degraded real-time run: {}", verdict.reason);
+  }
   outputs.writeMetrics(metricsYaml(metrics, config) + ddsSection(stats, run_id, complete, slots) +
-                       (realtime ? realtimeSection(stats, parts.controller) : ""));
+                       (realtime ? realtimeSection(stats, parts.controller, verdict) : ""));
   if (!complete) spdlog::warn("incomplete run: merged {} of {} slots", slots, config.totalSlots());
   for (const NodeStats& s : stats) {
     if (s.role_contested) spdlog::warn("the {} saw its role or a peer's contested: {}", s.role, s.outcome);

@@ -142,6 +142,8 @@ void emitLink(YAML::Emitter& out, const char* key, const LinkMetrics& l) {
   out << YAML::Key << "packet_error_rate" << YAML::Value << l.packet_error_rate;
   out << YAML::Key << "analytical_packet_error_rate" << YAML::Value << l.analytical_packet_error_rate;
   out << YAML::Key << "mean_delay_slots" << YAML::Value << l.mean_delay_slots;
+  if (l.network_dropped) out << YAML::Key << "network_dropped" << YAML::Value << *l.network_dropped;
+  if (l.network_late_slots) out << YAML::Key << "network_late_slots" << YAML::Value << *l.network_late_slots;
   out << YAML::EndMap;
 }
 

@@ -11,6 +11,7 @@
 //   collision        a slot with negative clearance
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,15 @@ struct LinkMetrics {
   double packet_error_rate = 0.0;
   double analytical_packet_error_rate = 0.0;
   double mean_delay_slots = 0.0;  ///< over delivered packets
+  /// A real-time distributed run only (ugv_merge fills them from the
+  /// processes' figures): what the real network added on the link's two DDS
+  /// hops to what the emulator did. `dropped` above counts a packet missing
+  /// at its slot whatever the cause.
+  /// Packets lost on the network (or more than kMaxLateSlots late).
+  std::optional<long> network_dropped;
+  /// Packets sent in time for their slot that arrived after its point, so
+  /// they counted for a later slot.
+  std::optional<long> network_late_slots;
 };
 
 struct RunMetrics {

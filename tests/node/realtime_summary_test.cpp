@@ -1,0 +1,48 @@
+// ugv_merge's conclusions from the processes' real-time figures: the network
+// figures of a link are its two hops' sums, and a run is degraded exactly
+// when a process's miss fraction is over the threshold.
+#include <gtest/gtest.h>
+
+#include "node/realtime_summary.hpp"
+
+namespace ugv {
+namespace {
+
+NodeStats process(const std::string& role, std::map<std::string, double> figures) {
+  NodeStats stats;
+  stats.role = role;
+  stats.figures = std::move(figures);
+  return stats;
+}
+
+TEST(RealtimeSummary, ALinksNetworkFiguresAreItsTwoHops) {
+  const std::vector<NodeStats> stats = {
+      process("channel", {{"sensor_to_channel_network_dropped", 7}, {"sensor_to_channel_network_late", 2},
+                          {"controller_to_channel_network_dropped", 1}}),
+      process("controller", {{"channel_to_controller_network_dropped", 3}, {"channel_to_controller_network_late", 1}}),
+      process("actuator", {{"channel_to_actuator_network_dropped", 5}, {"channel_to_actuator_network_late", 4}}),
+      process("sensor", {{"actuator_to_plant_network_dropped", 100}})};  // on neither link
+  const LinkNetwork s2c = linkNetwork(stats, Duty::kSensor);
+  EXPECT_EQ(s2c.dropped, 10);
+  EXPECT_EQ(s2c.late, 3);
+  const LinkNetwork c2a = linkNetwork(stats, Duty::kController);
+  EXPECT_EQ(c2a.dropped, 6);
+  EXPECT_EQ(c2a.late, 4);
+}
+
+TEST(RealtimeSummary, DegradedWhenAProcessMissesMoreThanTheThreshold) {
+  const std::vector<NodeStats> fine = {process("sensor", {{"deadline_miss_fraction", 0.01}}),
+                                       process("controller", {{"deadline_miss_fraction", 0.0}})};
+  EXPECT_FALSE(judgeRealtime(fine, 0.01).degraded);  // at the threshold is not over it
+  EXPECT_TRUE(judgeRealtime(fine, 0.01).reason.empty());
+  const std::vector<NodeStats> bad = {process("sensor", {{"deadline_miss_fraction", 0.5}}),
+                                      process("channel", {{"deadline_miss_fraction", 0.02}})};
+  const RealtimeVerdict verdict = judgeRealtime(bad, 0.01);
+  EXPECT_TRUE(verdict.degraded);
+  EXPECT_EQ(verdict.reason,
+            "sensor missed 50.00 % of its deadlines; channel missed 2.00 % of its deadlines "
+            "(run.max_deadline_miss_fraction 1.00 %)");
+}
+
+}  // namespace
+}  // namespace ugv
