@@ -84,12 +84,15 @@ netns_hosts() {
 }
 
 # netns_multihost_profile I FILE: deploy/profiles/multihost.xml filled in for
-# host I of the four (this host = its address, peers = the other three).
+# host I of the hosts made by netns_hosts (this host = its address; peers =
+# the other hosts, then this host itself, so that two processes on one host
+# find each other, repeated to fill the template's three peers).
 netns_multihost_profile() {
   local i=$1 j peers=()
-  for j in 1 2 3 4; do
+  for ((j = 1; j <= ${#NETNS_HOSTS[@]}; j++)); do
     (( j == i )) || peers+=("$NETNS_SUBNET.$j")
   done
+  while (( ${#peers[@]} < 3 )); do peers+=("$NETNS_SUBNET.$i"); done
   sed -e "s/@HOST_IP@/$NETNS_SUBNET.$i/g" -e "s/@PEER_1_IP@/${peers[0]}/g" \
       -e "s/@PEER_2_IP@/${peers[1]}/g" -e "s/@PEER_3_IP@/${peers[2]}/g" \
       "$NETNS_REPO/deploy/profiles/multihost.xml" >"$2"
@@ -110,4 +113,38 @@ netns_traffic() {
     echo "$ns eth0: $(ip netns exec "$ns" cat /sys/class/net/eth0/statistics/rx_packets) packets in," \
          "$(ip netns exec "$ns" cat /sys/class/net/eth0/statistics/tx_packets) out"
   done
+}
+
+# netns_impair I DELAY_MS LOSS_PERCENT: every UDP packet host I sends on its
+# eth0 is dropped with probability LOSS_PERCENT % (nftables numgen) and the
+# others are held DELAY_MS ms (NFQUEUE to $NETNS_BUILD/nfqueue_delay, queue I,
+# started first and waited for; it ends with the test). Traffic between the
+# processes of one host (lo) is left alone. Skips (77) if the rules cannot be
+# installed.
+netns_impair() {
+  local i=$1 delay_ms=$2 loss=$3 ns=${NETNS_HOSTS[$1 - 1]} log=$NETNS_WORK/nfqueue_delay_$1.log waited
+  [[ -x $NETNS_BUILD/nfqueue_delay ]] || { echo "FAILED: $NETNS_BUILD/nfqueue_delay is missing" >&2; exit 1; }
+  timeout -k 5 600 ip netns exec "$ns" "$NETNS_BUILD/nfqueue_delay" --queue "$i" --delay-ms "$delay_ms" >"$log" 2>&1 &
+  for ((waited = 0; waited < 50; waited++)); do
+    grep -q '^ready' "$log" && break
+    sleep 0.1
+  done
+  grep -q '^ready' "$log" || netns_skip "nfqueue_delay could not bind its queue: $(cat "$log")"
+  ip netns exec "$ns" iptables -A OUTPUT -o eth0 -p udp -j NFQUEUE --queue-num "$i" 2>"$NETNS_WORK/iptables.err" ||
+    netns_skip "iptables NFQUEUE rule refused: $(cat "$NETNS_WORK/iptables.err")"
+  ip netns exec "$ns" nft -f - <<NFT 2>"$NETNS_WORK/nft.err" || netns_skip "nftables loss rule refused: $(cat "$NETNS_WORK/nft.err")"
+table inet ugv_loss {
+  chain out {
+    type filter hook output priority 0;
+    oifname "eth0" meta l4proto udp numgen random mod 100 < $loss counter drop
+  }
+}
+NFT
+}
+
+# netns_impairment I: what nftables dropped and nfqueue_delay delayed on host I.
+netns_impairment() {
+  local ns=${NETNS_HOSTS[$1 - 1]}
+  echo "$ns: $(ip netns exec "$ns" nft list table inet ugv_loss | grep -o 'packets [0-9]* bytes [0-9]*' | head -n 1) dropped," \
+       "queue: $(ip netns exec "$ns" iptables -L OUTPUT -v -n | awk '/NFQUEUE/ {print $1 " packets"}') delayed"
 }

@@ -8,7 +8,9 @@
 //
 //   nfqueue_delay --queue N --delay-ms D
 //
-// It prints "ready" once bound to the queue, and on SIGINT/SIGTERM accepts
+// It runs at SCHED_FIFO priority 50 where allowed (a wire does not wait for
+// a busy host's scheduler), prints "ready" once bound to the queue, and on
+// SIGINT/SIGTERM accepts
 // everything it still holds, prints how many packets it delayed and exits 0.
 // Exit 2 on a bad argument, 1 if the queue cannot be bound (root needed).
 // Only packet metadata is copied from the kernel; verdicts are issued later,
@@ -18,6 +20,7 @@
 #include <libnetfilter_queue/libnetfilter_queue.h>
 #include <linux/netfilter.h>
 #include <poll.h>
+#include <sched.h>
 #include <signal.h>
 #include <time.h>
 
@@ -113,9 +116,12 @@ int main(int argc, char** argv) {
     return 1;
   }
   nfq_set_queue_maxlen(handle, 65536);
+  sched_param priority{};
+  priority.sched_priority = 50;
+  const bool fifo = sched_setscheduler(0, SCHED_FIFO, &priority) == 0;
   signal(SIGINT, onStop);
   signal(SIGTERM, onStop);
-  std::printf("ready\n");
+  std::printf("ready (%s)\n", fifo ? "SCHED_FIFO 50" : "normal scheduling: the delays may overshoot on a busy host");
   std::fflush(stdout);
 
   const int fd = nfq_fd(library);
