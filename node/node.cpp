@@ -12,6 +12,7 @@
 
 #include "scenario/config_error.hpp"
 #include "node/node_error.hpp"
+#include "node/link_budget.hpp"
 #include "node/node_stats.hpp"
 #include "node/stop_signal.hpp"
 
@@ -154,11 +155,28 @@ void Node::start(const std::vector<WriterTo>& writers, const std::vector<ReaderF
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  if (realtime()) startClock(deadline);
+  if (realtime()) {
+    checkLinkBudget();
+    startClock(deadline);
+  }
   peers_->announce(ugv_msgs::RUNNING);
   spdlog::info("all peers ready after {:.2f} s; running slots {}..{} {}",
                std::chrono::duration<double>(Clock::now() - begin).count(), first_slot_, config_.totalSlots() - 1,
                realtime() ? fmt::format("in real time from epoch {} ns", clock_->epochNs()) : "in lock-step");
+}
+
+void Node::checkLinkBudget() {
+  for (const PathBudget& budget : linkBudget(peers_->ownDuties(), peers_->oneWayMs(), config_.ts_s)) {
+    figures_.setLinkBudget(budget.path, budget.need_ms, budget.allowed_ms);
+    if (budget.fits()) {
+      spdlog::info("link budget: {} needs {:.2f} ms of the {:.2f} ms the slot's schedule leaves it", budget.path,
+                   budget.need_ms, budget.allowed_ms);
+    } else {
+      spdlog::warn("link budget: {} needs {:.2f} ms, more than the {:.2f} ms the slot's schedule leaves it: expect "
+                   "deadline misses (docs/distributed.md, \"Real-time mode\")",
+                   budget.path, budget.need_ms, budget.allowed_ms);
+    }
+  }
 }
 
 void Node::startClock(Clock::time_point deadline) {

@@ -115,6 +115,9 @@ class Node {
   RejectionLog rejections_;
   DdsParticipant participant_;
   std::unique_ptr<PeerSet> peers_;
+  /// Real time: logs (warns when it does not fit) and records the link
+  /// budget of the paths this process can judge (link_budget.hpp).
+  void checkLinkBudget();
   /// Real time: waits for (or, as the plant, sets) the start epoch.
   void startClock(std::chrono::steady_clock::time_point deadline);
   /// Lock-step: once a role is contested, waits a contest window (still

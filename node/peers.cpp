@@ -181,6 +181,9 @@ void PeerSet::accept(const Received<ugv_msgs::PeerStatus>& received, const std::
   }
   peer->state = status.state();
   peer->start_epoch_ns = status.start_epoch_ns();
+  if (peer->one_way_ms.size() < kOneWaySamples) {
+    peer->one_way_ms.push_back(static_cast<double>(received.received_ns - status.header().sender_stamp_ns()) * 1e-6);
+  }
   peer->last_heard = Clock::now();
 }
 
@@ -243,6 +246,17 @@ std::vector<std::string> PeerSet::newlyLost() {
                                std::chrono::duration<double>(now - peer.last_heard).count()));
   }
   return lost;
+}
+
+std::map<Duty, double> PeerSet::oneWayMs() const {
+  std::map<Duty, double> medians;
+  for (const auto& [duty, index] : bound_) {
+    std::vector<double> samples = peers_[index].one_way_ms;
+    if (samples.empty()) continue;
+    std::nth_element(samples.begin(), samples.begin() + samples.size() / 2, samples.end());
+    medians[duty] = samples[samples.size() / 2];
+  }
+  return medians;
 }
 
 const SenderId* PeerSet::participantOf(Duty duty) const {

@@ -114,6 +114,13 @@ class PeerSet {
   /// The first contested claim heard, e.g. "a second participant claims to
   /// be the controller"; nullopt if none. Once set it stays set.
   const std::optional<std::string>& contested() const { return contested_; }
+  /// Per duty of a bound peer: the median one-way time, ms, of its first
+  /// statuses (kOneWaySamples at most: arrival stamp minus sender stamp,
+  /// meaningful where the clocks are synchronised). For the link budget.
+  std::map<Duty, double> oneWayMs() const;
+  static constexpr std::size_t kOneWaySamples = 50;
+  /// The duties this process serves.
+  const std::vector<Duty>& ownDuties() const { return self_.duties; }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -125,6 +132,7 @@ class PeerSet {
     Clock::time_point last_heard;
     std::int64_t start_epoch_ns = 0;
     bool reported_lost = false;
+    std::vector<double> one_way_ms{};  ///< of its first kOneWaySamples statuses
   };
 
   void publish();

@@ -69,6 +69,10 @@ std::map<std::string, double> RealtimeFigures::summary(Slot first, Slot end) con
   }
   for (const auto& [hop, count] : network_dropped_) out[hop + "_network_dropped"] = static_cast<double>(count);
   for (const auto& [hop, count] : network_late_) out[hop + "_network_late"] = static_cast<double>(count);
+  for (const auto& [path, budget] : link_budget_ms_) {
+    out["link_budget_" + path + "_ms"] = budget.first;
+    out["link_budget_" + path + "_allowed_ms"] = budget.second;
+  }
   return out;
 }
 

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/types.hpp"
@@ -79,13 +80,18 @@ class RealtimeFigures {
   /// A packet on `hop` was sent in time for its slot and arrived after the
   /// receiver's point for it (it counts for a later slot).
   void countNetworkLate(const std::string& hop) { ++network_late_[hop]; }
+  /// The link budget of `path` (link_budget.hpp), measured at start-up.
+  void setLinkBudget(const std::string& path, double need_ms, double allowed_ms) {
+    link_budget_ms_[path] = {need_ms, allowed_ms};
+  }
   /// Slots of [first, end) that missed a deadline.
   long missedSlots(Slot first, Slot end) const;
   /// Over the slots [first, end): "deadline_misses" (slots),
   /// "deadline_miss_fraction" (of end - first, so at most 1),
   /// "<deadline>_deadline_misses" per deadline; per hop
   /// "<hop>_latency_ms_{median,p99,max}", "<hop>_samples",
-  /// "<hop>_network_dropped" and "<hop>_network_late".
+  /// "<hop>_network_dropped" and "<hop>_network_late"; per path judged
+  /// "link_budget_<path>_ms" and "link_budget_<path>_allowed_ms".
   std::map<std::string, double> summary(Slot first, Slot end) const;
 
  private:
@@ -94,6 +100,7 @@ class RealtimeFigures {
   std::map<std::string, long> misses_;
   std::map<std::string, long> network_dropped_;
   std::map<std::string, long> network_late_;
+  std::map<std::string, std::pair<double, double>> link_budget_ms_;  ///< need, allowed
 };
 
 }  // namespace ugv

@@ -176,6 +176,20 @@ std::string realtimeSection(const std::vector<NodeStats>& stats, const std::vect
     }
     out << YAML::EndMap;
   }
+  out << YAML::Key << "link_budget_ms" << YAML::Value << YAML::BeginMap;
+  for (const char* path : {"sensor_to_controller", "controller_to_actuator", "actuator_to_plant"}) {
+    const std::string need = std::string("link_budget_") + path + "_ms";
+    const std::string allowed = std::string("link_budget_") + path + "_allowed_ms";
+    for (const NodeStats& s : stats) {
+      if (s.figures.count(need) == 0) continue;
+      out << YAML::Key << path << YAML::Value << YAML::Flow << YAML::BeginMap;
+      out << YAML::Key << "need" << YAML::Value << s.figures.at(need);
+      out << YAML::Key << "allowed" << YAML::Value << s.figures.at(allowed);
+      out << YAML::Key << "measured_by" << YAML::Value << s.role << YAML::EndMap;
+      break;
+    }
+  }
+  out << YAML::EndMap;
   out << YAML::Key << "hop_latency_ms" << YAML::Value << YAML::BeginMap;
   for (Duty producer : {Duty::kSensor, Duty::kS2cLink, Duty::kController, Duty::kC2aLink, Duty::kActuator}) {
     const std::string hop = hopFrom(producer);

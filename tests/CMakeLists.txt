@@ -50,6 +50,13 @@ if(TARGET ugv_node)
   ugv_test_area(distributed distributed SERIAL "Realtime*" DEPS ugv_node ugv_simcore)
   add_dependencies(test_distributed ugv_sim ugv_merge ugv_sensor_app ugv_channel_app ugv_controller_app
                    ugv_actuator_app)
+  # The 50 s circle in real time on loopback, against ugv_sim.
+  add_test(NAME distributed.realtime_circle_50s
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/distributed/realtime_circle_test.sh
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(distributed.realtime_circle_50s PROPERTIES
+                       ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
+                       RUN_SERIAL TRUE LABELS "serial;slow" TIMEOUT 240)
 endif()
 # The paper's experiments (deploy/experiments/ with --quick).
 add_subdirectory(experiments)
