@@ -78,6 +78,14 @@ ParticipantOptions participantOptions(const NodeOptions& options, const Role& ro
   return dds;
 }
 
+/// The controller, the one process that computes for milliseconds, runs one
+/// below the others, so that a long solve never holds up a hop of the slot
+/// (packets relayed, inputs applied, the plant stepped) on a busy host.
+int realtimePriority(const RunConfig& run, const Role& role) {
+  const bool computes = std::find(role.duties.begin(), role.duties.end(), Duty::kController) != role.duties.end();
+  return computes ? std::max(0, run.realtime_priority - 1) : run.realtime_priority;
+}
+
 /// Real time: run this process, and every thread it starts from now on (the
 /// DDS participant's included), at SCHED_FIFO `priority` (run.realtime_priority).
 void useRealtimePriority(int priority) {
@@ -282,7 +290,7 @@ int nodeMain(int argc, char** argv, const NodeSpec& spec) {
   }
 
   installStopHandlers();
-  if (config.run.mode == RunMode::kRealtime) useRealtimePriority(config.run.realtime_priority);
+  if (config.run.mode == RunMode::kRealtime) useRealtimePriority(realtimePriority(config.run, role));
   NodeStats stats;
   stats.role = role.name;
   stats.run_id = runIdText(run_id);

@@ -60,7 +60,8 @@ struct RunConfig {
   double startup_timeout_s = 30.0;
   /// Real time: the SCHED_FIFO priority (1..99) every process and all its
   /// threads (DDS included) run at, so that the slots hold on a host busy
-  /// with other work; 0 keeps the normal scheduler. Needs root or
+  /// with other work, the controller one below (its solve must not hold up
+  /// the others' hops); 0 keeps the normal scheduler. Needs root or
   /// CAP_SYS_NICE / an RLIMIT_RTPRIO; without, the process warns and runs
   /// normally. The kernel keeps 5 % of every core for others
   /// (sched_rt_runtime_us), and every process sleeps between its points of
@@ -68,7 +69,7 @@ struct RunConfig {
   int realtime_priority = 10;
   /// Real time: a process that misses more than this fraction of its slots'
   /// deadlines makes the run degraded (realtime.degraded and
-  /// realtime.degraded_reason in metrics.yaml, a warning, exit 5 from
+  /// realtime.degraded_reason in metrics.yaml, a warning, exit 6 from
   /// run_scenario.sh). In [0, 1]. Default: 0.01.
   double max_deadline_miss_fraction = 0.01;
 };
