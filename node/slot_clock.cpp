@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 namespace ugv {
 
@@ -42,12 +43,11 @@ void RealtimeFigures::addLatency(const std::string& hop, std::int64_t sent_ns, s
 
 void RealtimeFigures::countMiss(Slot k, const std::string& deadline) {
   ++misses_[deadline];
-  if (missed_slots_.empty() || missed_slots_.back() < k) missed_slots_.push_back(k);
+  missed_slots_.insert(k);
 }
 
 long RealtimeFigures::missedSlots(Slot first, Slot end) const {
-  return std::lower_bound(missed_slots_.begin(), missed_slots_.end(), end) -
-         std::lower_bound(missed_slots_.begin(), missed_slots_.end(), first);
+  return std::distance(missed_slots_.lower_bound(first), missed_slots_.lower_bound(end));
 }
 
 std::map<std::string, double> RealtimeFigures::summary(Slot first, Slot end) const {

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <map>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -96,7 +97,7 @@ class RealtimeFigures {
 
  private:
   std::map<std::string, std::vector<double>> latency_ms_;
-  std::vector<Slot> missed_slots_;  ///< ascending, each once
+  std::set<Slot> missed_slots_;
   std::map<std::string, long> misses_;
   std::map<std::string, long> network_dropped_;
   std::map<std::string, long> network_late_;

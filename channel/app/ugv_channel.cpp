@@ -6,9 +6,10 @@
 // Packets are forwarded as received, headers included. In real time a link
 // waits for its producer's packet of slot k until its deadline (S->C: 0.3 Ts
 // into the slot; C->A: the slot's end), forwards the frame as soon as the
-// packet is in, and otherwise sends the frame at the deadline without it
-// (a deadline miss; the packet enters the link late, at the slot it arrives
-// in, if at most kMaxLateSlots late). Writes
+// packet is in, and otherwise sends the frame at the deadline without it;
+// the packet enters the link late, at the slot it arrives in, if at most
+// kMaxLateSlots late (a deadline miss of its slot), or never (a network
+// drop). Writes
 // channel_s2c.csv / channel_c2a.csv. Options and exit statuses:
 // node/node.hpp, node_error.hpp; --help.
 #include <optional>
@@ -74,8 +75,10 @@ class LinkRelay {
  private:
   /// The packets entering the link at slot k. Lock-step: the producer's
   /// packet of slot k (none if refused). Real time: what arrives by the
-  /// deadline, late packets of up to kMaxLateSlots before k included; one
-  /// later than that is as good as lost on the network.
+  /// deadline, late packets of up to kMaxLateSlots before k included (each a
+  /// missed deadline of its own slot); one later than that is as good as
+  /// lost on the network. A packet that never arrives is no missed
+  /// deadline but a network drop (NetworkTally, in the inbox).
   std::vector<Packet> inputs(Slot k) {
     std::vector<Packet> got;
     if (!node_.realtime()) {
@@ -83,13 +86,14 @@ class LinkRelay {
       return got;
     }
     for (Packet& packet : inbox_.collect(k, node_.clock().at(k, deadline_), true)) {
-      if (packet.header().generation_slot() >= k - kMaxLateSlots) {
-        got.push_back(std::move(packet));
-      } else {
+      const Slot slot = packet.header().generation_slot();
+      if (slot < k - kMaxLateSlots) {
         node_.figures().countNetworkDropped(hopFrom(inbox_.source().second), 1);
+        continue;
       }
+      if (slot < k) node_.figures().countMiss(slot, link_name_);
+      got.push_back(std::move(packet));
     }
-    if (got.empty() || got.back().header().generation_slot() != k) node_.figures().countMiss(k, link_name_);
     return got;
   }
 
