@@ -62,7 +62,7 @@ mkdir "$work/merged"
 for role in "${roles[@]}"; do cp "$work/parts/$role"/* "$work/merged/"; done
 merged=0
 "$NETNS_REPO/deploy/merge_run.sh" "$scenario" "$work/merged" --mode realtime --log-level warn || merged=$?
-(( merged == 0 || merged == 5 )) || { echo "FAILED: merge_run.sh exited $merged" >&2; exit 1; }
+(( merged == 0 || merged == 6 )) || { echo "FAILED: merge_run.sh exited $merged" >&2; exit 1; }
 "$NETNS_BUILD/ugv_sim" --config "$scenario" --out "$work/sim" --log-level warn
 sed -n '/^realtime:/,$p' "$work/merged/metrics.yaml"
 grep -A9 -E '^  (sensor_to_controller|controller_to_actuator):' "$work/merged/metrics.yaml"
