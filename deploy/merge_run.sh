@@ -5,9 +5,15 @@
 # every process wrote); --config (repeatable), --set and --seed replace it,
 # and their run id is checked against the processes' stats files.
 #
-#   deploy/merge_run.sh [SCENARIO.yaml] RUN_DIR [--config LAYER.yaml]... [--set key=value]... [--seed N]
+#   deploy/merge_run.sh [SCENARIO.yaml] RUN_DIR [--config LAYER.yaml]... [--mode lockstep|realtime]
+#                       [--set key=value]... [--seed N] [other options of ugv_merge]
 #
-# (A leading SCENARIO.yaml is the same as --config SCENARIO.yaml.)
+# (A leading SCENARIO.yaml is the same as --config SCENARIO.yaml; --mode M is
+# --set run.mode=M, as for run_node.sh.) Exit status: that of ugv_merge (0
+# merged, 1 failure, 2 configuration error, see docs/distributed.md), or 6
+# when merged but the real-time run was degraded (a process missed more than
+# run.max_deadline_miss_fraction of its deadlines): the reason is printed and
+# in metrics.yaml (realtime.degraded_reason).
 # Binaries come from ${UGV_BUILD_DIR:-<repo>/build}.
 set -euo pipefail
 
@@ -24,4 +30,18 @@ if [[ $# -ge 2 && -f $1 && $2 != -* ]]; then
 fi
 run_dir=$1
 shift
-exec "$build/ugv_merge" "${scenario_args[@]}" --run "$run_dir" "$@"
+while [[ $# -gt 0 ]]; do
+  case $1 in
+    --mode)
+      [[ $# -ge 2 ]] || { echo "merge_run.sh: --mode needs lockstep or realtime" >&2; exit 2; }
+      scenario_args+=(--set "run.mode=$2")
+      shift 2
+      ;;
+    *) scenario_args+=("$1"); shift ;;
+  esac
+done
+"$build/ugv_merge" --run "$run_dir" "${scenario_args[@]}"
+if grep -q '^  degraded: true' "$run_dir/metrics.yaml"; then
+  echo "merge_run.sh: warning: degraded real-time run: $(sed -n 's/^  degraded_reason: "\(.*\)"$/\1/p' "$run_dir/metrics.yaml")" >&2
+  exit 6
+fi

@@ -21,9 +21,12 @@
 # Binaries come from ${UGV_BUILD_DIR:-<repo>/build}. Ctrl-C stops every
 # process cleanly. Exit status: 0 if every process finished and the merge
 # succeeded; 5 if a role was contested (the finished slots are merged,
-# metrics.yaml has dds.role_contested: true); 2 if a process refused its
-# configuration or security material; otherwise 1, after naming each process
-# that failed and why.
+# metrics.yaml has dds.role_contested: true); 6 if the real-time run was
+# degraded (a process missed more than run.max_deadline_miss_fraction of its
+# deadlines; the reason is printed and in metrics.yaml,
+# realtime.degraded_reason); 2 if a process refused its configuration or
+# security material; otherwise 1, after naming each process that failed and
+# why.
 set -uo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -129,10 +132,9 @@ if (( failed )); then
   exit 1
 fi
 
-"$build/ugv_merge" --run "$out" --log-level warn || {
-  echo "run_scenario.sh: ugv_merge failed" >&2
-  exit 1
-}
+merged=0
+"$here/merge_run.sh" "$out" --log-level warn || merged=$?
+(( merged == 0 || merged == 6 )) || { echo "run_scenario.sh: ugv_merge failed" >&2; exit 1; }
 if (( summary )); then
   /usr/bin/python3 "$here/experiments/summary.py" "$out" || {
     echo "run_scenario.sh: the run is merged, but its summary failed (see above)" >&2
@@ -140,3 +142,4 @@ if (( summary )); then
   }
 fi
 echo "results in $out: trajectory.csv timing.csv obstacles.csv metrics.yaml config.yaml$( (( summary )) && echo " trajectory.png") (per-process parts, *.stats.yaml, logs/)"
+exit "$merged"

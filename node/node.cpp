@@ -2,6 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
@@ -9,6 +12,7 @@
 
 #include "scenario/config_error.hpp"
 #include "node/node_error.hpp"
+#include "node/link_budget.hpp"
 #include "node/node_stats.hpp"
 #include "node/stop_signal.hpp"
 
@@ -47,6 +51,29 @@ NodeAbort stopped(int signal_number, const std::string& when) {
                    "stopped by signal " + std::to_string(signal_number) + " (" + strsignal(signal_number) + ") " + when);
 }
 
+/// The controller, the one process that computes for milliseconds, runs one
+/// below the others, so that a long solve never holds up a hop of the slot
+/// (packets relayed, inputs applied, the plant stepped) on a busy host.
+int realtimePriority(const RunConfig& run, const Role& role) {
+  const bool computes = std::find(role.duties.begin(), role.duties.end(), Duty::kController) != role.duties.end();
+  return computes ? std::max(0, run.realtime_priority - 1) : run.realtime_priority;
+}
+
+/// Real time: run this process, and every thread it starts from now on (the
+/// DDS participant's included), at SCHED_FIFO `priority` (run.realtime_priority).
+void useRealtimePriority(int priority) {
+  if (priority == 0) return;
+  sched_param param{};
+  param.sched_priority = priority;
+  if (const int error = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param)) {
+    spdlog::warn("cannot run at real-time priority {} (SCHED_FIFO: {}); deadlines now depend on the host's load "
+                 "(run.realtime_priority: needs root or CAP_SYS_NICE)",
+                 priority, std::strerror(error));
+    return;
+  }
+  spdlog::info("running at real-time priority {} (SCHED_FIFO)", priority);
+}
+
 }  // namespace
 
 Node::Node(const NodeOptions& options, const ScenarioConfig& config, Role role, std::uint64_t run_id,
@@ -58,6 +85,18 @@ Node::Node(const NodeOptions& options, const ScenarioConfig& config, Role role, 
       plant_(std::find(role.duties.begin(), role.duties.end(), Duty::kSensor) != role.duties.end()),
       participant_(participant),
       peers_(std::make_unique<PeerSet>(participant_, std::move(role), run_id, rejections_, realtime())) {}
+
+WriterOptions Node::writerOptions() const {
+  WriterOptions options;
+  options.delivery = realtime() ? Delivery::kLatestOnly : Delivery::kEverySample;
+  return options;
+}
+
+ReaderOptions Node::readerOptions() const {
+  ReaderOptions options;
+  options.delivery = realtime() ? Delivery::kLatestOnly : Delivery::kEverySample;
+  return options;
+}
 
 void Node::start(const std::vector<WriterTo>& writers, const std::vector<ReaderFrom>& readers) {
   const auto begin = Clock::now();
@@ -97,11 +136,28 @@ void Node::start(const std::vector<WriterTo>& writers, const std::vector<ReaderF
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  if (realtime()) startClock(deadline);
+  if (realtime()) {
+    checkLinkBudget();
+    startClock(deadline);
+  }
   peers_->announce(ugv_msgs::RUNNING);
   spdlog::info("all peers ready after {:.2f} s; running slots {}..{} {}",
                std::chrono::duration<double>(Clock::now() - begin).count(), first_slot_, config_.totalSlots() - 1,
                realtime() ? fmt::format("in real time from epoch {} ns", clock_->epochNs()) : "in lock-step");
+}
+
+void Node::checkLinkBudget() {
+  for (const PathBudget& budget : linkBudget(peers_->ownDuties(), peers_->oneWayMs(), config_.ts_s)) {
+    figures_.setLinkBudget(budget.path, budget.need_ms, budget.allowed_ms);
+    if (budget.fits()) {
+      spdlog::info("link budget: {} needs {:.2f} ms of the {:.2f} ms the slot's schedule leaves it", budget.path,
+                   budget.need_ms, budget.allowed_ms);
+    } else {
+      spdlog::warn("link budget: {} needs {:.2f} ms, more than the {:.2f} ms the slot's schedule leaves it: expect "
+                   "deadline misses (docs/distributed.md, \"Real-time mode\")",
+                   budget.path, budget.need_ms, budget.allowed_ms);
+    }
+  }
 }
 
 void Node::startClock(Clock::time_point deadline) {
@@ -213,6 +269,7 @@ int nodeMain(int argc, char** argv, const NodeSpec& spec) {
   }
 
   installStopHandlers();
+  if (config.run.mode == RunMode::kRealtime) useRealtimePriority(realtimePriority(config.run, role));
   NodeStats stats;
   stats.role = role.name;
   stats.run_id = runIdText(run_id);
@@ -244,7 +301,14 @@ int nodeMain(int argc, char** argv, const NodeSpec& spec) {
       stats.exit_code = kExitRoleContested;
       stats.outcome += "; role contested: " + *node->peers().contested();
     }
-    if (node->realtime()) stats.figures = node->figures().summary(node->slotsDone() - node->firstSlot());
+    if (node->realtime()) {
+      stats.figures = node->figures().summary(node->firstSlot(), node->slotsDone());
+      const double missed = stats.figures.at("deadline_miss_fraction");
+      if (missed > config.run.max_deadline_miss_fraction) {
+        spdlog::warn("degraded real-time run: missed {:.2f} % of the deadlines (run.max_deadline_miss_fraction {:.2f} %)",
+                     missed * 100.0, config.run.max_deadline_miss_fraction * 100.0);
+      }
+    }
     if (node->rejections().total() > 0) {
       spdlog::warn("refused {} packets in all (see {})", node->rejections().total(), statsFileName(role.name));
     }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 namespace ugv {
 
@@ -40,10 +41,21 @@ void RealtimeFigures::addLatency(const std::string& hop, std::int64_t sent_ns, s
   latency_ms_[hop].push_back(static_cast<double>(received_ns - sent_ns) * 1e-6);
 }
 
-std::map<std::string, double> RealtimeFigures::summary(long slots) const {
+void RealtimeFigures::countMiss(Slot k, const std::string& deadline) {
+  ++misses_[deadline];
+  missed_slots_.insert(k);
+}
+
+long RealtimeFigures::missedSlots(Slot first, Slot end) const {
+  return std::distance(missed_slots_.lower_bound(first), missed_slots_.lower_bound(end));
+}
+
+std::map<std::string, double> RealtimeFigures::summary(Slot first, Slot end) const {
   std::map<std::string, double> out;
-  out["deadline_misses"] = static_cast<double>(misses_);
-  out["deadline_miss_fraction"] = slots > 0 ? static_cast<double>(misses_) / static_cast<double>(slots) : 0.0;
+  const long missed = missedSlots(first, end);
+  out["deadline_misses"] = static_cast<double>(missed);
+  out["deadline_miss_fraction"] = end > first ? static_cast<double>(missed) / static_cast<double>(end - first) : 0.0;
+  for (const auto& [deadline, count] : misses_) out[deadline + "_deadline_misses"] = static_cast<double>(count);
   for (const auto& [hop, values] : latency_ms_) {
     if (values.empty()) continue;
     std::vector<double> sorted = values;
@@ -52,6 +64,14 @@ std::map<std::string, double> RealtimeFigures::summary(long slots) const {
     out[hop + "_latency_ms_p99"] = quantile(sorted, 0.99);
     out[hop + "_latency_ms_max"] = sorted.back();
     out[hop + "_samples"] = static_cast<double>(sorted.size());
+    out[hop + "_network_dropped"] = 0.0;
+    out[hop + "_network_late"] = 0.0;
+  }
+  for (const auto& [hop, count] : network_dropped_) out[hop + "_network_dropped"] = static_cast<double>(count);
+  for (const auto& [hop, count] : network_late_) out[hop + "_network_late"] = static_cast<double>(count);
+  for (const auto& [path, budget] : link_budget_ms_) {
+    out["link_budget_" + path + "_ms"] = budget.first;
+    out["link_budget_" + path + "_allowed_ms"] = budget.second;
   }
   return out;
 }

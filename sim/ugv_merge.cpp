@@ -32,6 +32,7 @@
 #include "node/node_options.hpp"
 #include "node/node_stats.hpp"
 #include "node/peers.hpp"
+#include "node/realtime_summary.hpp"
 #include "node/run_parts.hpp"
 #include "sim/core/metrics.hpp"
 #include "sim/core/run_outputs.hpp"
@@ -160,10 +161,13 @@ std::string ddsSection(const std::vector<NodeStats>& stats, const std::string& r
 
 /// The `realtime:` section: each process's deadline misses and the hop
 /// latencies it measured on its inputs.
-std::string realtimeSection(const std::vector<NodeStats>& stats, const std::vector<ControllerPart>& controller) {
+std::string realtimeSection(const std::vector<NodeStats>& stats, const std::vector<ControllerPart>& controller,
+                            const RealtimeVerdict& verdict) {
   YAML::Emitter out;
   out.SetDoublePrecision(4);
   out << YAML::BeginMap << YAML::Key << "realtime" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "degraded" << YAML::Value << verdict.degraded;
+  if (verdict.degraded) out << YAML::Key << "degraded_reason" << YAML::Value << YAML::DoubleQuoted << verdict.reason;
   const long gaps = std::count_if(controller.begin(), controller.end(),
                                   [](const ControllerPart& c) { return c.status_name == "no_controller"; });
   out << YAML::Key << "controller_absent_slots" << YAML::Value << gaps;
@@ -174,6 +178,20 @@ std::string realtimeSection(const std::vector<NodeStats>& stats, const std::vect
     }
     out << YAML::EndMap;
   }
+  out << YAML::Key << "link_budget_ms" << YAML::Value << YAML::BeginMap;
+  for (const char* path : {"sensor_to_controller", "controller_to_actuator", "actuator_to_plant"}) {
+    const std::string need = std::string("link_budget_") + path + "_ms";
+    const std::string allowed = std::string("link_budget_") + path + "_allowed_ms";
+    for (const NodeStats& s : stats) {
+      if (s.figures.count(need) == 0) continue;
+      out << YAML::Key << path << YAML::Value << YAML::Flow << YAML::BeginMap;
+      out << YAML::Key << "need" << YAML::Value << s.figures.at(need);
+      out << YAML::Key << "allowed" << YAML::Value << s.figures.at(allowed);
+      out << YAML::Key << "measured_by" << YAML::Value << s.role << YAML::EndMap;
+      break;
+    }
+  }
+  out << YAML::EndMap;
   out << YAML::Key << "hop_latency_ms" << YAML::Value << YAML::BeginMap;
   for (Duty producer : {Duty::kSensor, Duty::kS2cLink, Duty::kController, Duty::kC2aLink, Duty::kActuator}) {
     const std::string hop = hopFrom(producer);
@@ -184,6 +202,8 @@ std::string realtimeSection(const std::vector<NodeStats>& stats, const std::vect
         out << YAML::Key << q << YAML::Value << s.figures.at(hop + "_latency_ms_" + q);
       }
       out << YAML::Key << "samples" << YAML::Value << static_cast<long>(s.figures.at(hop + "_samples"));
+      out << YAML::Key << "network_dropped" << YAML::Value << static_cast<long>(s.figures.at(hop + "_network_dropped"));
+      out << YAML::Key << "network_late" << YAML::Value << static_cast<long>(s.figures.at(hop + "_network_late"));
       out << YAML::EndMap;
     }
   }
@@ -226,9 +246,19 @@ int merge(ScenarioArgs args, const std::string& run_dir) {
     rows.push_back(rowAt(parts, i));
     outputs.append(rows.back());
   }
-  const RunMetrics metrics = computeMetrics(rows, config);
+  RunMetrics metrics = computeMetrics(rows, config);
+  const RealtimeVerdict verdict = judgeRealtime(stats, config.run.max_deadline_miss_fraction);
+  if (realtime) {
+    for (auto [link, producer] : {std::pair{&metrics.sensor_to_controller, Duty::kSensor},
+                                  std::pair{&metrics.controller_to_actuator, Duty::kController}}) {
+      const LinkNetwork network = linkNetwork(stats, producer);
+      link->network_dropped = network.dropped;
+      link->network_late_slots = network.late;
+    }
+    if (verdict.degraded) spdlog::warn("degraded real-time run: {}", verdict.reason);
+  }
   outputs.writeMetrics(metricsYaml(metrics, config) + ddsSection(stats, run_id, complete, slots) +
-                       (realtime ? realtimeSection(stats, parts.controller) : ""));
+                       (realtime ? realtimeSection(stats, parts.controller, verdict) : ""));
   if (!complete) spdlog::warn("incomplete run: merged {} of {} slots", slots, config.totalSlots());
   for (const NodeStats& s : stats) {
     if (s.role_contested) spdlog::warn("the {} saw its role or a peer's contested: {}", s.role, s.outcome);

@@ -60,7 +60,7 @@ const char* stateName(ugv_msgs::PeerState state) {
 ReaderOptions observer() {
   ReaderOptions options;
   options.max_samples = 100000;
-  options.best_effort = true;
+  options.delivery = Delivery::kLatestOnly;  // best effort: never holds a writer back
   return options;
 }
 

@@ -120,7 +120,7 @@ TEST(DdsExchange, ABestEffortObserverThatNeverTakesHoldsNoWriterBack) {
   Writer<ugv_msgs::SensorPacket> writer(sender, topic, small);
   ReaderOptions watching;
   watching.max_samples = 2;
-  watching.best_effort = true;
+  watching.delivery = Delivery::kLatestOnly;
   Reader<ugv_msgs::SensorPacket> reader(observer, topic, watching);
   ASSERT_TRUE(writer.waitForMatched(1, 5s));
   ASSERT_TRUE(reader.waitForMatched(1, 5s));
