@@ -7,7 +7,9 @@
 #                          [--set key=value]... [--seed N] [--out DIR] [--secure PKI]
 #
 # --out defaults to results/<scenario>-dds; each process's log is in
-# DIR/logs/<role>.log, its parts and <role>.stats.yaml in DIR. --domain
+# DIR/logs/<role>.log, its parts and <role>.stats.yaml in DIR. A new run
+# starts afresh: the parts, stats, logs and outputs an earlier run left in
+# DIR are removed first (to restart one process of a run, use run_node.sh). --domain
 # defaults to $UGV_DOMAIN or 0: concurrent runs need different domains.
 # --secure PKI runs with DDS-Security, each process with its role's identity
 # and permissions from PKI (made by deploy/security/make_pki.sh).
@@ -24,6 +26,8 @@ repo=$(dirname "$here")
 build=${UGV_BUILD_DIR:-$repo/build}
 
 usage() { sed -n '2,/^set -uo/p' "${BASH_SOURCE[0]}" | sed '$d; s/^# \{0,1\}//' >&2; exit 2; }
+help() { sed -n '2,/^set -uo/p' "${BASH_SOURCE[0]}" | sed '$d; s/^# \{0,1\}//'; exit 0; }
+case ${1:-} in -h|--help) help ;; esac
 [[ $# -ge 1 && $1 != -* ]] || usage
 scenario=$1
 shift
@@ -39,7 +43,7 @@ while [[ $# -gt 0 ]]; do
     --seed) [[ $# -ge 2 ]] || usage; scenario_args+=(--seed "$2"); shift 2 ;;
     --out) [[ $# -ge 2 ]] || usage; out=$2; shift 2 ;;
     --secure) [[ $# -ge 2 ]] || usage; node_args+=(--secure "$2"); shift 2 ;;
-    -h|--help) usage ;;
+    -h|--help) help ;;
     *) echo "run_scenario.sh: unknown argument '$1'" >&2; usage ;;
   esac
 done
@@ -50,6 +54,8 @@ for role in "${roles[@]}" merge; do
   [[ -x $build/ugv_$role ]] || { echo "run_scenario.sh: $build/ugv_$role is missing (build first, or set UGV_BUILD_DIR)" >&2; exit 1; }
 done
 
+rm -rf "$out/logs"
+rm -f "$out"/*.csv "$out"/*.stats.yaml "$out/metrics.yaml"
 mkdir -p "$out/logs"
 declare -A pids
 for role in "${roles[@]}"; do

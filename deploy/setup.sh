@@ -2,8 +2,15 @@
 # Installs the Debian bookworm packages the testbed needs (only those that are
 # missing), then configures and builds it in ${UGV_BUILD_DIR:-build}.
 # Safe to run again: a second run installs nothing and rebuilds incrementally.
+#
+#   deploy/setup.sh
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+usage() { sed -n '2,/^set -euo/p' "${BASH_SOURCE[0]}" | sed '$d; s/^# \{0,1\}//'; }
+case ${1:-} in
+  -h|--help) usage; exit 0 ;;
+  ?*) echo "setup.sh: no arguments expected, got '$1'" >&2; usage >&2; exit 2 ;;
+esac
 build="${UGV_BUILD_DIR:-$repo/build}"
 
 packages=(

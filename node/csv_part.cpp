@@ -1,6 +1,7 @@
 #include "node/csv_part.hpp"
 
-#include <filesystem>
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -16,22 +17,16 @@ std::string csvLine(const std::vector<std::string>& fields) {
   return line + '\n';
 }
 
-/// True when `path` starts with `header`; then cuts a partial last line.
-bool prepareResume(const std::string& path, const std::string& header) {
-  std::ifstream in(path, std::ios::binary);
-  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  if (text.compare(0, header.size(), header) != 0) return false;
-  std::filesystem::resize_file(path, text.rfind('\n') + 1);
-  return true;
-}
-
 }  // namespace
 
-CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& columns, bool resume) : path_(path) {
-  const bool append = resume && prepareResume(path, csvLine(columns));
-  file_.reset(std::fopen(path.c_str(), append ? "a" : "w"));
-  if (!file_) throw std::runtime_error("cannot open " + path + " for writing");
-  if (!append) writeRow(columns);
+CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& columns) : path_(path) {
+  // "x": exclusive creation; an existing file is never truncated.
+  file_.reset(std::fopen(path.c_str(), "wx"));
+  if (!file_) {
+    throw std::runtime_error("cannot create " + path + ": " + std::strerror(errno) +
+                             (errno == EEXIST ? " (written by an earlier process; never overwritten)" : ""));
+  }
+  writeRow(columns);
 }
 
 void CsvWriter::writeRow(const std::vector<std::string>& fields) {

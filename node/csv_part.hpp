@@ -9,7 +9,8 @@
 //
 // Rows are written with one write and flushed to the OS one by one, so a
 // process that is killed leaves every finished row and at most one partial
-// last line, which readPart() ignores.
+// last line, which readPart() ignores. A restarted process writes a file of
+// its own (node/incarnation.hpp) and never touches an earlier one's.
 #pragma once
 
 #include <cstdio>
@@ -21,6 +22,7 @@
 #include <vector>
 
 #include "common/csv_value.hpp"
+#include "node/incarnation.hpp"
 
 namespace ugv {
 
@@ -28,10 +30,10 @@ namespace ugv {
 /// Movable, not copyable.
 class CsvWriter {
  public:
-  /// Creates (truncates) `path`, or with `resume` appends to it if it has
-  /// the same header (dropping a partial last line); throws
-  /// std::runtime_error naming it on failure.
-  CsvWriter(const std::string& path, const std::vector<std::string>& columns, bool resume = false);
+  /// Creates `path`, which must not exist yet (nothing written earlier is
+  /// ever overwritten: see node/incarnation.hpp), and writes the header;
+  /// throws std::runtime_error naming it on failure.
+  CsvWriter(const std::string& path, const std::vector<std::string>& columns);
   /// Appends one row and flushes it; throws std::runtime_error on failure.
   void writeRow(const std::vector<std::string>& fields);
 
@@ -61,14 +63,13 @@ std::vector<std::string> partColumns() {
   return columns;
 }
 
-/// Writes the rows of one part into `directory`/Part::kFile.
+/// Writes the rows of one part into `directory`, in the file of the
+/// process's incarnation (incarnationFile(Part::kFile, incarnation)).
 template <typename Part>
 class PartWriter {
  public:
-  /// `resume`: append to the part a previous process of the role left
-  /// (a restarted process joining a real-time run).
-  explicit PartWriter(const std::string& directory, bool resume = false)
-      : writer_(directory + "/" + Part::kFile, partColumns<Part>(), resume) {}
+  PartWriter(const std::string& directory, int incarnation)
+      : writer_(directory + "/" + incarnationFile(Part::kFile, incarnation), partColumns<Part>()) {}
 
   /// Appends `record` (a Part is a record with a file name).
   template <typename Record>
@@ -83,12 +84,11 @@ class PartWriter {
   CsvWriter writer_;
 };
 
-/// The rows of `directory`/Part::kFile, in file order. Throws
+/// The rows of the part file `path`, in file order. Throws
 /// std::runtime_error naming the file and line on a header mismatch or a
 /// malformed complete line.
 template <typename Part>
-std::vector<Part> readPart(const std::string& directory, bool* truncated = nullptr) {
-  const std::string path = directory + "/" + Part::kFile;
+std::vector<Part> readPartFile(const std::string& path, bool* truncated = nullptr) {
   const CsvTable table = readCsv(path);
   if (table.columns != partColumns<Part>()) throw std::runtime_error(path + ": unexpected header");
   std::vector<Part> parts;
@@ -108,6 +108,12 @@ std::vector<Part> readPart(const std::string& directory, bool* truncated = nullp
   }
   if (truncated != nullptr) *truncated = table.truncated;
   return parts;
+}
+
+/// The rows of `directory`/Part::kFile (incarnation 1), in file order.
+template <typename Part>
+std::vector<Part> readPart(const std::string& directory, bool* truncated = nullptr) {
+  return readPartFile<Part>(directory + "/" + Part::kFile, truncated);
 }
 
 }  // namespace ugv

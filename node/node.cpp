@@ -7,9 +7,12 @@
 #include <filesystem>
 #include <thread>
 
+#include "scenario/command_line.hpp"
 #include "scenario/config_error.hpp"
+#include "node/incarnation.hpp"
 #include "node/node_error.hpp"
 #include "node/node_stats.hpp"
+#include "node/profile_check.hpp"
 #include "node/stop_signal.hpp"
 
 namespace ugv {
@@ -58,6 +61,7 @@ ParticipantOptions participantOptions(const NodeOptions& options, const Role& ro
                           std::string(UGV_REPO_ROOT) + ")");
   }
   dds.profile_file = *profile;
+  checkDdsSetup(*profile);
   dds.profile_name = options.profile_name.empty() ? firstParticipantProfile(*profile) : options.profile_name;
   if (dds.profile_name.empty()) throw ConfigError(*profile, "--profile", "a file with a <participant> profile");
   dds.domain_id = options.domain;
@@ -74,17 +78,23 @@ ParticipantOptions participantOptions(const NodeOptions& options, const Role& ro
   return dds;
 }
 
+std::chrono::nanoseconds seconds(double s) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(s));
+}
+
 }  // namespace
 
 Node::Node(const NodeOptions& options, const ScenarioConfig& config, Role role, std::uint64_t run_id,
-           const ParticipantOptions& participant)
+           const ParticipantOptions& participant, int incarnation)
     : config_(config),
       run_id_(run_id),
       limits_(packetLimits(config, run_id)),
       out_dir_(options.out_dir),
+      incarnation_(incarnation),
       plant_(std::find(role.duties.begin(), role.duties.end(), Duty::kSensor) != role.duties.end()),
       participant_(participant),
-      peers_(std::make_unique<PeerSet>(participant_, std::move(role), run_id, rejections_, realtime())) {}
+      peers_(std::make_unique<PeerSet>(participant_, std::move(role), run_id, rejections_,
+                                       seconds(config.run.peer_timeout_s), realtime())) {}
 
 void Node::start(const std::vector<WriterTo>& writers, const std::vector<ReaderFrom>& readers) {
   const auto begin = Clock::now();
@@ -96,6 +106,16 @@ void Node::start(const std::vector<WriterTo>& writers, const std::vector<ReaderF
   auto next_report = begin + std::chrono::seconds(5);
   for (;;) {
     peers_->poll();
+    const std::optional<std::string> running = ready ? std::nullopt : peers_->runningPeer();
+    if (running && !realtime()) {
+      throw NodeAbort(kExitStartupTimeout,
+                      "the " + *running + " is already running: a lock-step run under way cannot take a restarted "
+                      "process in (its peers end after run.peer_timeout_s; merge the parts for the slots finished)");
+    }
+    if (running && plant_) {
+      throw NodeAbort(kExitStartupTimeout, "the " + *running + " is already running: the plant cannot rejoin a "
+                                           "real-time run under way (its truth was lost with it)");
+    }
     const std::vector<std::string> own = unmatched(writers, readers, *peers_);
     if (own.empty() && !ready) {
       peers_->announce(ugv_msgs::READY);
@@ -180,6 +200,18 @@ void Node::pulse() {
   if (const int signal_number = stopSignal()) throw stopped(signal_number, "at slot " + std::to_string(slot_));
   peers_->poll();
   checkContest();
+  const double stalled_s = std::chrono::duration<double>(peers_->takeOwnStall()).count();
+  if (stalled_s > config_.run.peer_timeout_s && !realtime()) {
+    throw NodeAbort(kExitPeerLost,
+                    fmt::format("this process stalled for {:.1f} s at slot {} (frozen: nothing of it ran), longer "
+                                "than run.peer_timeout_s = {} s, so its peers have given up on it",
+                                stalled_s, slot_, config_.run.peer_timeout_s));
+  }
+  if (stalled_s > 0.0) {
+    spdlog::warn("this process stalled for {:.1f} s at slot {} (frozen: nothing of it ran); {}", stalled_s, slot_,
+                 stalled_s > config_.run.peer_timeout_s ? "its peers may have taken it for lost; going on"
+                                                          : "within run.peer_timeout_s, going on");
+  }
   if (realtime()) {
     for (const std::string& lost : peers_->newlyLost()) spdlog::warn("lost peer {} at slot {}; going on", lost, slot_);
   } else if (const std::optional<std::string> lost = peers_->lostPeer()) {
@@ -210,7 +242,7 @@ int nodeMain(int argc, char** argv, const NodeSpec& spec) {
   NodeOptions options;
   addNodeOptions(app, options);
   if (spec.add_options) spec.add_options(app);
-  CLI11_PARSE(app, argc, argv);
+  if (const std::optional<int> status = parseCommandLine(app, argc, argv)) return *status;
   const Role role = spec.role();
   spdlog::set_level(spdlog::level::from_str(options.log_level));
   spdlog::set_pattern("[%Y-%m-%d %H:%M:%S.%e] [" + role.name + "] [%^%l%$] %v");
@@ -218,30 +250,39 @@ int nodeMain(int argc, char** argv, const NodeSpec& spec) {
   ScenarioConfig config;
   std::uint64_t run_id = 0;
   ParticipantOptions dds;
+  NodeStats stats;
+  stats.role = role.name;
   try {
     config = loadScenario(options.scenario);
     run_id = scenarioRunId(options.scenario, config.seed);
     dds = participantOptions(options, role);
+    std::error_code error;
+    std::filesystem::create_directories(options.out_dir, error);
+    if (error) throw ConfigError(options.out_dir, "--out", "a folder this process can create (" + error.message() + ")");
+    stats.run_id = runIdText(run_id);
+    stats.incarnation = claimIncarnation(options.out_dir, role.name, stats.run_id);
   } catch (const ConfigError& e) {
     spdlog::error("config error: {}", e.what());
     return kConfigErrorExitCode;
-  }
-  std::error_code error;
-  std::filesystem::create_directories(options.out_dir, error);
-  if (error) {
-    spdlog::error("cannot create output folder {}: {}", options.out_dir, error.message());
+  } catch (const std::runtime_error& e) {
+    spdlog::error("{}", e.what());
     return kExitRuntimeFailure;
   }
+  if (stats.incarnation > 1) {
+    spdlog::warn("restarted: incarnation {} of the {} in {}; the earlier ones' files stay as they are", stats.incarnation,
+                 role.name, options.out_dir);
+  }
+  stats.exit_code = kNoFinalReport;
+  stats.outcome = "no final report (killed, or still running)";
+  writeNodeStats(options.out_dir, stats);
 
   installStopHandlers();
-  NodeStats stats;
-  stats.role = role.name;
-  stats.run_id = runIdText(run_id);
   std::unique_ptr<Node> node;
   try {
-    node = std::make_unique<Node>(options, config, role, run_id, dds);
+    node = std::make_unique<Node>(options, config, role, run_id, dds, stats.incarnation);
     spec.run(*node);
-    stats.outcome = "finished " + std::to_string(node->slotsDone()) + " slots";
+    stats.exit_code = 0;
+    stats.outcome = "finished " + std::to_string(node->slotsRun()) + " slots";
     spdlog::info("{}", stats.outcome);
   } catch (const NodeAbort& e) {
     stats.exit_code = e.exitCode();
@@ -253,7 +294,8 @@ int nodeMain(int argc, char** argv, const NodeSpec& spec) {
     spdlog::error("run failed: {}", stats.outcome);
   }
   if (node) {
-    stats.slots = node->slotsDone();
+    stats.first_slot = node->firstSlot();
+    stats.slots = node->slotsRun();
     stats.rejected = node->rejections().counts();
     stats.counters = node->counters();
     stats.secure = node->participant().secure();
@@ -263,9 +305,10 @@ int nodeMain(int argc, char** argv, const NodeSpec& spec) {
       stats.exit_code = kExitRoleContested;
       stats.outcome += "; role contested: " + *node->peers().contested();
     }
-    if (node->realtime()) stats.figures = node->figures().summary(node->slotsDone() - node->firstSlot());
+    if (node->realtime()) stats.figures = node->figures().summary(node->slotsRun());
     if (node->rejections().total() > 0) {
-      spdlog::warn("refused {} packets in all (see {})", node->rejections().total(), statsFileName(role.name));
+      spdlog::warn("refused {} packets in all (see {})", node->rejections().total(),
+                   incarnationFile(statsFileName(role.name), stats.incarnation));
     }
   }
   try {

@@ -19,6 +19,7 @@
 // one of the same role takes its place (peers.hpp).
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <functional>
 #include <map>
@@ -44,14 +45,17 @@ using ReaderFrom = std::pair<const detail::ReaderBase*, Duty>;
 
 class Node {
  public:
+  /// `incarnation`: which process of its role in the --out folder this
+  /// is (node/incarnation.hpp; > 1 after a restart).
   Node(const NodeOptions& options, const ScenarioConfig& config, Role role, std::uint64_t run_id,
-       const ParticipantOptions& participant);
+       const ParticipantOptions& participant, int incarnation = 1);
 
   const ScenarioConfig& config() const { return config_; }
   std::uint64_t runId() const { return run_id_; }
   const PacketLimits& limits() const { return limits_; }
   const DdsParticipant& participant() const { return participant_; }
   const std::string& outDir() const { return out_dir_; }
+  int incarnation() const { return incarnation_; }
   PeerSet& peers() { return *peers_; }
   RejectionLog& rejections() { return rejections_; }
   bool realtime() const { return config_.run.mode == RunMode::kRealtime; }
@@ -68,6 +72,10 @@ class Node {
   /// packet is written before its reader can get it, even with strangers on
   /// the topics. Throws NodeAbort(kExitStartupTimeout) naming what is
   /// missing after run.startup_timeout_s, or NodeAbort on a stop signal.
+  /// In lock-step, a peer found RUNNING before this process is READY means
+  /// the run is under way without it (a restart): kExitStartupTimeout at
+  /// once, naming that peer; so in real time for the plant, which cannot
+  /// rejoin.
   void start(const std::vector<WriterTo>& writers, const std::vector<ReaderFrom>& readers);
   /// How far ahead of the moment all peers are ready the plant puts slot 0.
   static constexpr std::chrono::milliseconds kStartDelay{500};
@@ -79,7 +87,10 @@ class Node {
   void endSlot(Slot k) { slots_done_ = k + 1; }
   /// Called between waits: throws NodeAbort on a stop signal
   /// (128 + signal), a lost peer (kExitPeerLost) or, in lock-step, a
-  /// contested role (kExitRoleContested).
+  /// contested role (kExitRoleContested). A process that was itself frozen
+  /// (StallDetector) says so: in lock-step, for longer than
+  /// run.peer_timeout_s, it ends with kExitPeerLost naming itself (its peers
+  /// have ended, naming it); otherwise it logs the stall and goes on.
   void pulse();
   /// A role is contested (PeerSet::contested()): in real time the actuator
   /// stops safely from then on, and the process exits kExitRoleContested.
@@ -89,6 +100,8 @@ class Node {
   void finish(const std::vector<WriterTo>& writers);
 
   long slotsDone() const { return slots_done_; }
+  /// Slots this process finished itself (from firstSlot()).
+  long slotsRun() const { return std::max(0L, slots_done_ - static_cast<long>(first_slot_)); }
   /// A role's own figure for the stats file (e.g. invalid readings).
   void setCounter(const std::string& name, long value) { counters_[name] = value; }
   /// The counters of a smart receiver of `packets` (e.g. "readings"):
@@ -106,6 +119,7 @@ class Node {
   std::uint64_t run_id_;
   PacketLimits limits_;
   std::string out_dir_;
+  int incarnation_;
   bool plant_;  ///< serves the sensor duty: announces the start epoch
   RejectionLog rejections_;
   DdsParticipant participant_;

@@ -1,5 +1,7 @@
 #include "node/node_stats.hpp"
 
+#include "node/incarnation.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <fstream>
@@ -9,11 +11,17 @@ namespace ugv {
 
 std::string statsFileName(const std::string& role) { return role + ".stats.yaml"; }
 
+std::string processName(const NodeStats& stats) {
+  return stats.incarnation == 1 ? stats.role : stats.role + "." + std::to_string(stats.incarnation);
+}
+
 void writeNodeStats(const std::string& directory, const NodeStats& stats) {
   YAML::Emitter out;
   out << YAML::BeginMap;
   out << YAML::Key << "role" << YAML::Value << stats.role;
   out << YAML::Key << "run_id" << YAML::Value << YAML::DoubleQuoted << stats.run_id;
+  out << YAML::Key << "incarnation" << YAML::Value << stats.incarnation;
+  out << YAML::Key << "first_slot" << YAML::Value << stats.first_slot;
   out << YAML::Key << "exit_code" << YAML::Value << stats.exit_code;
   out << YAML::Key << "outcome" << YAML::Value << YAML::DoubleQuoted << stats.outcome;
   out << YAML::Key << "slots" << YAML::Value << stats.slots;
@@ -35,7 +43,7 @@ void writeNodeStats(const std::string& directory, const NodeStats& stats) {
     out << YAML::EndMap;
   }
   out << YAML::EndMap;
-  const std::string path = directory + "/" + statsFileName(stats.role);
+  const std::string path = directory + "/" + incarnationFile(statsFileName(stats.role), stats.incarnation);
   std::ofstream file(path);
   file << out.c_str() << "\n";
   if (!file.flush()) throw std::runtime_error("cannot write " + path);
@@ -47,6 +55,8 @@ NodeStats readNodeStats(const std::string& path) {
     NodeStats stats;
     stats.role = root["role"].as<std::string>();
     stats.run_id = root["run_id"].as<std::string>();
+    stats.incarnation = root["incarnation"].as<int>(1);
+    stats.first_slot = root["first_slot"].as<long>(0);
     stats.exit_code = root["exit_code"].as<int>();
     stats.outcome = root["outcome"].as<std::string>();
     stats.slots = root["slots"].as<long>();

@@ -62,11 +62,12 @@ std::optional<Role> knownRole(const std::string& name) {
 }
 
 PeerSet::PeerSet(const DdsParticipant& participant, Role self, std::uint64_t run_id, RejectionLog& rejections,
-                 bool allow_rebind)
+                 std::chrono::nanoseconds silence_limit, bool allow_rebind)
     : self_(std::move(self)),
       own_id_(participant.id()),
       run_id_(run_id),
       rejections_(rejections),
+      silence_limit_(silence_limit),
       allow_rebind_(allow_rebind),
       writer_(participant, statusTopic(self_.identity)),
       stamper_(run_id) {
@@ -100,6 +101,7 @@ void PeerSet::heartbeatLoop() {
   std::unique_lock<std::mutex> lock(stop_mutex_);
   while (!stop_cv_.wait_for(lock, kHeartbeatPeriod, [this] { return stopping_; })) {
     lock.unlock();
+    stall_detector_.tick();
     publish();
     lock.lock();
   }
@@ -117,6 +119,13 @@ void PeerSet::announce(ugv_msgs::PeerState state) {
 }
 
 void PeerSet::poll() {
+  stall_detector_.tick();
+  if (const Clock::duration frozen = stall_detector_.takeFrozen(); frozen > Clock::duration::zero()) {
+    // Nothing was heard while this process could not listen: not the peers' silence.
+    const auto now = Clock::now();
+    for (Peer& peer : peers_) peer.last_heard = std::min(now, peer.last_heard + frozen);
+    own_stall_ += frozen;
+  }
   for (std::size_t i = 0; i < readers_.size(); ++i) {
     for (const Received<ugv_msgs::PeerStatus>& status : readers_[i]->takeAllWithSenders()) {
       accept(status, readers_[i]->topicName(), roleIdentities()[i]);
@@ -193,13 +202,19 @@ std::optional<std::size_t> PeerSet::replaceable(const Role& role, const std::str
   return it->second;
 }
 
+std::chrono::steady_clock::duration PeerSet::takeOwnStall() {
+  const Clock::duration stall = own_stall_;
+  own_stall_ = Clock::duration::zero();
+  return stall;
+}
+
 std::int64_t PeerSet::startEpochNs() const {
   const Peer* plant = peerFor(Duty::kSensor);
   return plant == nullptr ? 0 : plant->start_epoch_ns;
 }
 
 bool PeerSet::isLost(const Peer& peer, Clock::time_point now) const {
-  return peer.state != ugv_msgs::DONE && now - peer.last_heard > kSilenceLimit;
+  return peer.state != ugv_msgs::DONE && now - peer.last_heard > silence_limit_;
 }
 
 const PeerSet::Peer* PeerSet::peerFor(Duty duty) const {
@@ -222,6 +237,13 @@ std::vector<std::string> PeerSet::notReady() const {
     }
   }
   return missing;
+}
+
+std::optional<std::string> PeerSet::runningPeer() const {
+  for (const Peer& peer : peers_) {
+    if (peer.state == ugv_msgs::RUNNING || peer.state == ugv_msgs::DONE) return peer.role;
+  }
+  return std::nullopt;
 }
 
 std::optional<std::string> PeerSet::lostPeer() const {

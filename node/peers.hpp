@@ -19,10 +19,13 @@
 // it, so nobody can tell which is the launcher's. Statuses of another run
 // (run id) are refused too. With rebinding allowed (real-time mode), a new
 // participant of the same role takes over a duty whose bound peer is lost
-// (silent for over kSilenceLimit): a restarted process rejoins the run; its
-// claims before then, with the old holder silent for over kContestWindow,
-// are refused but contest nothing. The plant's statuses carry the run's start
-// epoch in real-time mode.
+// (silent for over the silence limit, run.peer_timeout_s): a restarted
+// process rejoins the run; its claims before then, with the old holder silent
+// for over kContestWindow, are refused but contest nothing.
+// Time in which this process was itself frozen (StallDetector) does not count
+// as its peers' silence: after a stall each peer's last status is taken as
+// that much later, and takeOwnStall() tells the owner how long it stalled.
+// The plant's statuses carry the run's start epoch in real-time mode.
 //
 // Not copyable. poll(), notReady(), lostPeer() and isFrom() belong to the
 // owner's thread; the heartbeat thread only publishes.
@@ -42,6 +45,7 @@
 #include "common/dds/endpoints.hpp"
 #include "common/dds/packet_header.hpp"
 #include "node/rejections.hpp"
+#include "node/stall_detector.hpp"
 
 namespace ugv {
 
@@ -75,14 +79,18 @@ std::optional<Role> knownRole(const std::string& name);
 class PeerSet {
  public:
   static constexpr std::chrono::milliseconds kHeartbeatPeriod{200};
-  /// A running peer not heard from for this long is lost.
-  static constexpr std::chrono::milliseconds kSilenceLimit{2500};
   /// A second claim of a duty contests it when the duty's holder was heard
   /// within this long (five heartbeats): both are there.
   static constexpr std::chrono::milliseconds kContestWindow{1000};
+  /// A gap of this long in which none of this process's threads ran is a
+  /// stall of the process (2.5 heartbeat periods: more than a busy host's
+  /// scheduling delays, less than any silence limit).
+  static constexpr std::chrono::milliseconds kStallThreshold{500};
 
+  /// `silence_limit`: a running peer not heard from for this long is lost
+  /// (run.peer_timeout_s; at least kStallThreshold).
   PeerSet(const DdsParticipant& participant, Role self, std::uint64_t run_id, RejectionLog& rejections,
-          bool allow_rebind = false);
+          std::chrono::nanoseconds silence_limit, bool allow_rebind = false);
   ~PeerSet();
   PeerSet(const PeerSet&) = delete;
   PeerSet& operator=(const PeerSet&) = delete;
@@ -102,7 +110,13 @@ class PeerSet {
   /// The other duties not yet served by a READY (or later) peer, each with
   /// what is known about it, e.g. "controller (no status heard)".
   std::vector<std::string> notReady() const;
-  /// A bound peer that is not DONE and silent for over kSilenceLimit, named
+  /// How long this process was frozen since the last call (zero if it was
+  /// not), as found by poll().
+  std::chrono::steady_clock::duration takeOwnStall();
+  /// A bound peer already RUNNING (or DONE), named; nullopt if none. Seen
+  /// before this process is READY, the run started without it.
+  std::optional<std::string> runningPeer() const;
+  /// A bound peer that is not DONE and silent for over the silence limit, named
   /// with its duty and silence; nullopt if none.
   std::optional<std::string> lostPeer() const;
   /// The lost peers (as lostPeer()) not returned by an earlier call.
@@ -143,7 +157,10 @@ class PeerSet {
   SenderId own_id_;
   std::uint64_t run_id_;
   RejectionLog& rejections_;
+  std::chrono::nanoseconds silence_limit_;
   bool allow_rebind_;
+  StallDetector stall_detector_{kStallThreshold};
+  Clock::duration own_stall_{0};  ///< found by poll(), not yet taken
   Writer<ugv_msgs::PeerStatus> writer_;
   /// One per identity, in roleIdentities() order.
   std::vector<std::unique_ptr<Reader<ugv_msgs::PeerStatus>>> readers_;

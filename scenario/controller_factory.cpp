@@ -2,10 +2,26 @@
 
 #include "controller/baselines/lqr_controller.hpp"
 #include "controller/baselines/mpc_basic_controller.hpp"
+#include "common/angles.hpp"
 #include "controller/mpc/mpc_controller.hpp"
 #include "controller/baselines/pid_controller.hpp"
 
 namespace ugv {
+
+namespace {
+
+/// The MPC of a controller joining a run under way: an uninformative prior at
+/// the beacon (the first reading is fused as a position fix), held until
+/// the estimate is trusted (estimate_trust.hpp).
+std::unique_ptr<Controller> rejoiningMpc(const ControllerConfig& c, const ReferenceTrajectory& reference) {
+  StateEstimatorOptions estimator = c.estimator;
+  estimator.ekf.initial_pose = Pose{0.0, 0.0, c.rejoin.last_heading_rad.value_or(c.estimator.ekf.initial_pose.theta)};
+  estimator.ekf.initial_std = {c.rejoin.position_std_m, c.rejoin.position_std_m,
+                               c.rejoin.last_heading_rad ? c.rejoin.heading_std_rad : kPi};
+  return std::make_unique<MpcController>(estimator, c.mpc, reference, c.rejoin.trust);
+}
+
+}  // namespace
 
 std::unique_ptr<Controller> makeController(const ScenarioConfig& config) {
   const ReferenceTrajectory reference(config.reference);
@@ -14,6 +30,7 @@ std::unique_ptr<Controller> makeController(const ScenarioConfig& config) {
   const Pose& initial = c.estimator.ekf.initial_pose;
   switch (c.algorithm) {
     case ControllerAlgorithm::kMpc:
+      if (c.estimator.first_slot > 0) return rejoiningMpc(c, reference);
       return std::make_unique<MpcController>(c.estimator, c.mpc, reference);
     case ControllerAlgorithm::kMpcBasic:
       return std::make_unique<MpcBasicController>(initial, c.mpc, reference);

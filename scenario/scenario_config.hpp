@@ -19,6 +19,7 @@
 #include "controller/baselines/lqr_controller.hpp"
 #include "controller/mpc/mpc_planner.hpp"
 #include "controller/baselines/pid_controller.hpp"
+#include "controller/estimation/estimate_trust.hpp"
 #include "controller/estimation/state_estimator.hpp"
 #include "sensor/beacon_sensor.hpp"
 #include "sensor/plant.hpp"
@@ -52,12 +53,21 @@ struct ControllerConfig {
   MpcOptions mpc;                   ///< mpc and mpc_basic
   PidOptions pid;
   LqrOptions lqr;
+  /// mpc only: a controller joining a run under way (a restart) holds the
+  /// vehicle until its estimate is trustworthy (estimate_trust.hpp).
+  RejoinOptions rejoin;
 };
 
 struct RunConfig {
   RunMode mode = RunMode::kLockstep;
   /// Distributed runs: give up waiting for peers after this long (exit 3).
   double startup_timeout_s = 30.0;
+  /// Distributed runs: a peer silent for longer than this is lost (lock-step:
+  /// exit 4; real time: logged, and a restarted process of its role may take
+  /// over), and a process that was itself frozen for longer says so instead
+  /// of blaming its peers. Seconds, 0.5..3600: peers announce themselves
+  /// every 0.2 s, so a shorter limit would take scheduling hiccups for losses.
+  double peer_timeout_s = 2.5;
 };
 
 struct ScenarioConfig {

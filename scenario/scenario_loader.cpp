@@ -66,6 +66,16 @@ LinkOptions readLink(const YamlSection& s, LinkOptions link, double ts_s) {
   return link;
 }
 
+void readRejoin(const YamlSection& s, RejoinOptions& rejoin) {
+  rejoin.trust.min_fused_readings =
+      static_cast<int>(s.integer("min_fused_readings", rejoin.trust.min_fused_readings, 1, 1000000));
+  rejoin.trust.max_position_std_m = s.number("max_position_std_m", rejoin.trust.max_position_std_m, Range::positive());
+  rejoin.position_std_m = s.number("prior_position_std_m", rejoin.position_std_m, Range::positive());
+  rejoin.heading_std_rad =
+      s.number("known_heading_std_deg", rejoin.heading_std_rad * 180.0 / kPi, Range::positive()) * kPi / 180.0;
+  s.finish();
+}
+
 void readEkf(const YamlSection& s, EkfOptions& ekf) {
   const auto initial = s.numbers("initial_std", {ekf.initial_std[0], ekf.initial_std[1], ekf.initial_std[2]},
                                  Range::positive());
@@ -332,6 +342,7 @@ ScenarioConfig readScenario(const std::string& file, const std::vector<std::stri
   lqr.horizon_slots = mpc.problem.horizon_slots;
   lqr.limits = c.robot.limits;
   readLqr(controller.section("lqr"), lqr);
+  readRejoin(controller.section("rejoin"), c.controller.rejoin);
   controller.finish();
 
   // Between shooting nodes robot and obstacle close in by at most
@@ -361,6 +372,7 @@ ScenarioConfig readScenario(const std::string& file, const std::vector<std::stri
   c.run.mode = run.choice("mode", "lockstep", {"lockstep", "realtime"}) == "lockstep" ? RunMode::kLockstep
                                                                                        : RunMode::kRealtime;
   c.run.startup_timeout_s = run.number("startup_timeout_s", c.run.startup_timeout_s, Range::positive());
+  c.run.peer_timeout_s = run.number("peer_timeout_s", c.run.peer_timeout_s, Range::between(0.5, 3600.0));
   run.finish();
 
   top.finish();

@@ -3,19 +3,27 @@
 // actuator.csv; see node/run_parts.hpp) by slot into the outputs of
 // ugv_sim, written by the same code (TrajectoryRow, RunOutputs,
 // computeMetrics): trajectory.csv, timing.csv, obstacles.csv, metrics.yaml.
-// metrics.yaml gets a `dds:` section from the processes' <role>.stats.yaml,
-// and for a real-time run a `realtime:` section (deadline misses per
-// process, per-hop latencies). In a real-time run controller.csv may lack
-// slots (a controller outage before a restart): they are merged as
-// controller_status_name "no_controller", holding the last estimate.
+// metrics.yaml gets a `dds:` section from the processes' stats files, and
+// for a real-time run a `realtime:` section (deadline misses per process,
+// per-hop latencies, controller absent and held slots).
+//
+// A restarted process leaves its rows in a file of its own incarnation
+// (node/incarnation.hpp); each part's incarnations are joined by slot
+// (node/part_history.hpp), dds.restarts lists where they start and dds.gaps
+// the slot ranges a part lacks. Lock-step: the slots merged are those every
+// part holds from slot 0 on, each exactly ugv_sim's, so an interrupted run
+// merges to a prefix of ugv_sim's trajectory.csv. Real time: every slot the
+// plant wrote, with the rows of an absent controller, channel or actuator
+// filled in (rowAt()).
 //
 // Give the scenario exactly as the run got it (--config, --set, --seed):
-// its run id must match the one the processes recorded. A run that ended
-// early is merged up to the last slot every part finished (dds.complete
-// false). dds.secure: every process ran with --secure; dds.role_contested:
-// a process saw a role claimed twice (node/peers.hpp).
-// Exit status: 0 merged, 1 runtime failure (missing or malformed part),
-// 2 configuration error (including a run id mismatch).
+// its run id must match the one the processes recorded. dds.secure: every
+// process ran with --secure; dds.role_contested: a process saw a role
+// claimed twice (node/peers.hpp).
+// Exit status: 0 merged (dds.complete says whether the whole run),
+// 1 runtime failure (malformed part), 2 configuration or command-line error
+// (including a run id mismatch), 10 no slot merged (a part missing or
+// without slot 0), 11 conflicting parts (two incarnations disagree on a slot).
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 #include <yaml-cpp/yaml.h>
@@ -25,10 +33,12 @@
 #include <string>
 #include <vector>
 
+#include "scenario/command_line.hpp"
 #include "scenario/config_error.hpp"
 #include "node/csv_part.hpp"
 #include "node/node_options.hpp"
 #include "node/node_stats.hpp"
+#include "node/part_history.hpp"
 #include "node/peers.hpp"
 #include "node/run_parts.hpp"
 #include "sim/core/metrics.hpp"
@@ -37,71 +47,84 @@
 namespace ugv {
 namespace {
 
-struct Parts {
-  std::vector<SensorPart> sensor;
-  std::vector<ControllerPart> controller;
-  std::vector<S2cPart> s2c;
-  std::vector<C2aPart> c2a;
-  std::vector<ActuatorPart> actuator;
-  bool truncated = false;  ///< some part ended in a partial line
+/// Exit statuses beyond 0 merged, 1 runtime failure, 2 configuration error.
+constexpr int kMergeExitNothing = 10;   ///< no slot could be merged
+constexpr int kMergeExitConflict = 11;  ///< two incarnations disagree on a slot
 
-  std::size_t commonSlots() const {
-    return std::min({sensor.size(), controller.size(), s2c.size(), c2a.size(), actuator.size()});
+struct Parts {
+  PartHistory<SensorPart> sensor;
+  PartHistory<ControllerPart> controller;
+  PartHistory<S2cPart> s2c;
+  PartHistory<C2aPart> c2a;
+  PartHistory<ActuatorPart> actuator;
+
+  bool truncated() const {
+    return sensor.truncated || controller.truncated || s2c.truncated || c2a.truncated || actuator.truncated;
+  }
+  /// Calls f(name, history) for each part, named by its file's stem.
+  template <typename F>
+  void forEach(F&& f) const {
+    f("sensor", sensor);
+    f("controller", controller);
+    f("channel_s2c", s2c);
+    f("channel_c2a", c2a);
+    f("actuator", actuator);
+  }
+  /// Slots merged: lock-step, the prefix every part holds (each of its
+  /// slots is then exactly ugv_sim's); real time, the plant's prefix (the
+  /// plant cannot rejoin), other parts' gaps filled in (below).
+  Slot mergeable(bool realtime) const {
+    if (realtime) return sensor.prefix();
+    return std::min({sensor.prefix(), controller.prefix(), s2c.prefix(), c2a.prefix(), actuator.prefix()});
+  }
+  /// One past the last slot any part holds.
+  Slot seen() const {
+    Slot end = 0;
+    forEach([&](const char*, const auto& history) {
+      if (!history.rows.empty()) end = std::max(end, history.rows.rbegin()->first + 1);
+    });
+    return end;
   }
 };
 
-template <typename Part>
-std::vector<Part> read(const std::string& dir, bool& truncated) {
-  bool part_truncated = false;
-  std::vector<Part> parts = readPart<Part>(dir, &part_truncated);
-  truncated |= part_truncated;
-  for (std::size_t i = 0; i < parts.size(); ++i) {
-    if (parts[i].slot != static_cast<Slot>(i)) {
-      throw std::runtime_error(dir + "/" + Part::kFile + ": row " + std::to_string(i + 1) + " is slot " +
-                               std::to_string(parts[i].slot));
-    }
-  }
-  return parts;
-}
-
-/// Real time: controller rows by slot, the slots without a row filled in.
-std::vector<ControllerPart> withGaps(const std::string& dir, bool& truncated) {
-  std::vector<ControllerPart> rows;
-  for (ControllerPart& part : readPart<ControllerPart>(dir, &truncated)) {
-    if (part.slot < static_cast<Slot>(rows.size())) {
-      throw std::runtime_error(dir + "/" + ControllerPart::kFile + ": slot " + std::to_string(part.slot) +
-                               " out of order");
-    }
-    while (static_cast<Slot>(rows.size()) < part.slot) {
-      ControllerPart gap;
-      gap.slot = static_cast<Slot>(rows.size());
-      if (!rows.empty()) gap.estimate = rows.back().estimate;
-      gap.status = -1;
-      gap.status_name = "no_controller";
-      rows.push_back(gap);
-    }
-    rows.push_back(std::move(part));
-  }
-  return rows;
-}
-
-Parts readParts(const std::string& dir, bool realtime) {
+Parts readParts(const std::string& dir) {
   Parts p;
-  p.sensor = read<SensorPart>(dir, p.truncated);
-  p.controller = realtime ? withGaps(dir, p.truncated) : read<ControllerPart>(dir, p.truncated);
-  p.s2c = read<S2cPart>(dir, p.truncated);
-  p.c2a = read<C2aPart>(dir, p.truncated);
-  p.actuator = read<ActuatorPart>(dir, p.truncated);
+  p.sensor = readPartHistory<SensorPart>(dir);
+  p.controller = readPartHistory<ControllerPart>(dir);
+  p.s2c = readPartHistory<S2cPart>(dir);
+  p.c2a = readPartHistory<C2aPart>(dir);
+  p.actuator = readPartHistory<ActuatorPart>(dir);
   return p;
 }
 
-/// Slot i of the run: the five parts' records side by side.
-TrajectoryRow rowAt(const Parts& p, std::size_t i) {
-  const ControllerRecord& c = p.controller[i];
+/// Part's row of slot k: the one its process wrote, or, where it wrote none
+/// (real time: it was dead), what the slot was without it (`absent`).
+template <typename Part, typename Absent>
+Part rowOrGap(const PartHistory<Part>& history, Slot k, Absent absent) {
+  if (const Part* row = history.at(k)) return *row;
+  Part gap;
+  gap.slot = k;
+  absent(gap);
+  return gap;
+}
+
+/// Slot k of the run: the five parts' records side by side. No controller:
+/// the last estimate held, status no_controller (`previous`: the row of
+/// slot k - 1). No channel: the packet of the slot lost, nothing delivered.
+/// No actuator: v = omega = 0, what the plant applies without an input,
+/// counted as a safe stop.
+TrajectoryRow rowAt(const Parts& p, Slot k, const ControllerRecord* previous) {
+  const ControllerPart c = rowOrGap(p.controller, k, [&](ControllerPart& gap) {
+    if (previous != nullptr) gap.estimate = previous->estimate;
+    gap.status = -1;
+    gap.status_name = "no_controller";
+  });
   if (c.meas_slot.has_value() != c.meas_range.has_value() || c.meas_slot.has_value() != c.meas_bearing.has_value()) {
-    throw std::runtime_error("controller.csv: partial measurement at slot " + std::to_string(i));
+    throw std::runtime_error("controller.csv: partial measurement at slot " + std::to_string(k));
   }
-  return TrajectoryRow{p.sensor[i], c, p.s2c[i], p.c2a[i], p.actuator[i]};
+  const auto lost = [](LinkRecord& gap) { gap.dropped = true; };
+  return TrajectoryRow{*p.sensor.at(k), c, rowOrGap(p.s2c, k, lost), rowOrGap(p.c2a, k, lost),
+                       rowOrGap(p.actuator, k, [](ActuatorRecord& gap) { gap.buffer_exhausted = true; })};
 }
 
 std::vector<NodeStats> readAllStats(const std::string& dir) {
@@ -112,12 +135,24 @@ std::vector<NodeStats> readAllStats(const std::string& dir) {
   }
   std::sort(paths.begin(), paths.end());
   std::vector<NodeStats> stats;
-  for (const std::string& path : paths) stats.push_back(readNodeStats(path));
+  for (const std::string& path : paths) {
+    if (std::filesystem::file_size(path) == 0) {
+      spdlog::warn("{} is empty (its process died as it started); left out", path);
+      continue;
+    }
+    stats.push_back(readNodeStats(path));
+  }
   return stats;
 }
 
+void emitRanges(YAML::Emitter& out, const SlotRanges& ranges) {
+  out << YAML::Flow << YAML::BeginSeq;
+  for (const auto& [first, last] : ranges) out << YAML::Flow << YAML::BeginSeq << first << last << YAML::EndSeq;
+  out << YAML::EndSeq;
+}
+
 std::string ddsSection(const std::vector<NodeStats>& stats, const std::string& run_id, bool complete,
-                       std::size_t slots) {
+                       std::size_t slots, const Parts& parts) {
   long rejected = 0;
   bool contested = false;
   bool secure = !stats.empty();
@@ -131,13 +166,32 @@ std::string ddsSection(const std::vector<NodeStats>& stats, const std::string& r
   out << YAML::Key << "run_id" << YAML::Value << YAML::DoubleQuoted << run_id;
   out << YAML::Key << "complete" << YAML::Value << complete;
   out << YAML::Key << "slots_merged" << YAML::Value << slots;
+  // Slots a part lacks up to the last slot any part holds, and the slots at
+  // which a restarted process (incarnation > 1) wrote its first row.
+  const Slot seen = parts.seen();
+  out << YAML::Key << "gaps" << YAML::Value << YAML::BeginMap;
+  parts.forEach([&](const char* name, const auto& history) {
+    out << YAML::Key << name << YAML::Value;
+    emitRanges(out, history.gaps(seen));
+  });
+  out << YAML::EndMap;
+  out << YAML::Key << "restarts" << YAML::Value << YAML::BeginMap;
+  parts.forEach([&](const char* name, const auto& history) {
+    out << YAML::Key << name << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (const auto& [incarnation, first] : history.starts) {
+      if (incarnation > 1) out << first;
+    }
+    out << YAML::EndSeq;
+  });
+  out << YAML::EndMap;
   out << YAML::Key << "rejected_packets" << YAML::Value << rejected;
   out << YAML::Key << "secure" << YAML::Value << secure;
   out << YAML::Key << "role_contested" << YAML::Value << contested;
   out << YAML::Key << "processes" << YAML::Value << YAML::BeginMap;
   for (const NodeStats& s : stats) {
-    out << YAML::Key << s.role << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << processName(s) << YAML::Value << YAML::BeginMap;
     out << YAML::Key << "exit_code" << YAML::Value << s.exit_code;
+    out << YAML::Key << "first_slot" << YAML::Value << s.first_slot;
     out << YAML::Key << "outcome" << YAML::Value << YAML::DoubleQuoted << s.outcome;
     out << YAML::Key << "slots" << YAML::Value << s.slots;
     out << YAML::Key << "rejected_packets" << YAML::Value << totalRejected(s);
@@ -158,17 +212,20 @@ std::string ddsSection(const std::vector<NodeStats>& stats, const std::string& r
 
 /// The `realtime:` section: each process's deadline misses and the hop
 /// latencies it measured on its inputs.
-std::string realtimeSection(const std::vector<NodeStats>& stats, const std::vector<ControllerPart>& controller) {
+std::string realtimeSection(const std::vector<NodeStats>& stats, const std::vector<ControllerRecord>& controller) {
   YAML::Emitter out;
   out.SetDoublePrecision(4);
   out << YAML::BeginMap << YAML::Key << "realtime" << YAML::Value << YAML::BeginMap;
-  const long gaps = std::count_if(controller.begin(), controller.end(),
-                                  [](const ControllerPart& c) { return c.status_name == "no_controller"; });
-  out << YAML::Key << "controller_absent_slots" << YAML::Value << gaps;
+  const auto count = [&](const char* status) {
+    return std::count_if(controller.begin(), controller.end(),
+                         [&](const ControllerRecord& c) { return c.status_name == status; });
+  };
+  out << YAML::Key << "controller_absent_slots" << YAML::Value << count("no_controller");
+  out << YAML::Key << "controller_held_slots" << YAML::Value << count(kHeldStatusName);
   for (const char* figure : {"deadline_misses", "deadline_miss_fraction"}) {
     out << YAML::Key << figure << YAML::Value << YAML::Flow << YAML::BeginMap;
     for (const NodeStats& s : stats) {
-      if (s.figures.count(figure) != 0) out << YAML::Key << s.role << YAML::Value << s.figures.at(figure);
+      if (s.figures.count(figure) != 0) out << YAML::Key << processName(s) << YAML::Value << s.figures.at(figure);
     }
     out << YAML::EndMap;
   }
@@ -200,26 +257,48 @@ int merge(const ScenarioArgs& args, const std::string& run_dir) {
     return kConfigErrorExitCode;
   }
   const bool realtime = config.run.mode == RunMode::kRealtime;
-  const Parts parts = readParts(run_dir, realtime);
   const std::vector<NodeStats> stats = readAllStats(run_dir);
   for (const NodeStats& s : stats) {
     if (s.run_id != run_id) {
       spdlog::error("{}/{} is of run {}, but this scenario (with these --set and --seed) is run {}", run_dir,
-                    statsFileName(s.role), s.run_id, run_id);
+                    incarnationFile(statsFileName(s.role), s.incarnation), s.run_id, run_id);
       return kConfigErrorExitCode;
     }
   }
-  const std::size_t slots = parts.commonSlots();
-  const bool complete = slots == static_cast<std::size_t>(config.totalSlots()) && !parts.truncated;
+  Parts parts;
+  try {
+    parts = readParts(run_dir);
+  } catch (const PartConflict& e) {
+    spdlog::error("conflicting parts: {}", e.what());
+    return kMergeExitConflict;
+  }
+  const Slot slots = parts.mergeable(realtime);
+  if (slots == 0) {
+    std::string why;
+    parts.forEach([&](const char* name, const auto& history) {
+      if (history.at(0) == nullptr) {
+        why += std::string(why.empty() ? "" : ", ") + name + (history.found ? " has no slot 0" : ".csv is missing");
+      }
+    });
+    spdlog::error("merged no slot of run {} in {}: {}", run_id, run_dir, why);
+    return kMergeExitNothing;
+  }
+  const bool complete = slots == config.totalSlots() && !parts.truncated() && parts.seen() == slots;
   RunOutputs outputs(run_dir, config);
   std::vector<TrajectoryRow> rows;
-  for (std::size_t i = 0; i < slots; ++i) {
-    rows.push_back(rowAt(parts, i));
+  std::vector<ControllerRecord> controller;
+  for (Slot k = 0; k < slots; ++k) {
+    rows.push_back(rowAt(parts, k, controller.empty() ? nullptr : &controller.back()));
+    controller.push_back(rows.back().controller);
     outputs.append(rows.back());
   }
   const RunMetrics metrics = computeMetrics(rows, config);
-  outputs.writeMetrics(metricsYaml(metrics, config) + ddsSection(stats, run_id, complete, slots) +
-                       (realtime ? realtimeSection(stats, parts.controller) : ""));
+  outputs.writeMetrics(metricsYaml(metrics, config) +
+                       ddsSection(stats, run_id, complete, static_cast<std::size_t>(slots), parts) +
+                       (realtime ? realtimeSection(stats, controller) : ""));
+  parts.forEach([&](const char* name, const auto& history) {
+    for (const auto& [first, last] : history.gaps(parts.seen())) spdlog::warn("{}: no rows for slots {}..{}", name, first, last);
+  });
   if (!complete) spdlog::warn("incomplete run: merged {} of {} slots", slots, config.totalSlots());
   for (const NodeStats& s : stats) {
     if (s.role_contested) spdlog::warn("the {} saw its role or a peer's contested: {}", s.role, s.outcome);
@@ -238,10 +317,12 @@ int main(int argc, char** argv) {
   ugv::ScenarioArgs args;
   std::string run_dir, log_level = "info";
   ugv::addScenarioOptions(app, args);
-  app.add_option("--run", run_dir, "Folder holding the run's parts; the outputs are written there")->required();
+  app.add_option("--run", run_dir, "Folder holding the run's parts; the outputs are written there")
+      ->required()
+      ->check(CLI::ExistingDirectory);
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
-  CLI11_PARSE(app, argc, argv);
+  if (const std::optional<int> status = ugv::parseCommandLine(app, argc, argv)) return *status;
   spdlog::set_level(spdlog::level::from_str(log_level));
   try {
     return ugv::merge(args, run_dir);

@@ -1,13 +1,18 @@
 // ugv_sim: runs a whole scenario in one process, slot by slot, and writes
 // trajectory.csv, timing.csv, obstacles.csv, predictions.csv and metrics.yaml
 // to --out.
-// Exit status: 0 done, 1 runtime failure, 2 configuration error.
+// ugv_sim always runs lock-step: it refuses run.mode realtime (from the file
+// or --set) and any --set run.<key> (those keys only steer the distributed
+// processes; a scenario file shared with them may still hold run.* keys).
+// Exit status: 0 done, 1 runtime failure, 2 configuration or command-line
+// error.
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
 #include <csignal>
 #include <vector>
 
+#include "scenario/command_line.hpp"
 #include "scenario/config_error.hpp"
 #include "scenario/scenario_config.hpp"
 #include "sim/core/metrics.hpp"
@@ -18,6 +23,20 @@ namespace {
 
 volatile std::sig_atomic_t g_stop_requested = 0;
 void requestStop(int) { g_stop_requested = 1; }
+
+/// Throws ConfigError for a run.* setting ugv_sim would silently ignore.
+void refuseDistributedOnlyKeys(const ugv::ScenarioConfig& config, const std::vector<std::string>& overrides) {
+  for (const std::string& text : overrides) {
+    const std::string key = text.substr(0, text.find('='));
+    if (key.rfind("run.", 0) == 0) {
+      throw ugv::ConfigError("--set", key, "not a key of ugv_sim: run.* keys steer the distributed processes only");
+    }
+  }
+  if (config.run.mode == ugv::RunMode::kRealtime) {
+    throw ugv::ConfigError(config.file, "run.mode",
+                           "lockstep: ugv_sim has no real-time mode (deploy/run_scenario.sh --mode realtime runs one)");
+  }
+}
 
 }  // namespace
 
@@ -32,12 +51,13 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "Output folder")->required();
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
-  CLI11_PARSE(app, argc, argv);
+  if (const std::optional<int> status = ugv::parseCommandLine(app, argc, argv)) return *status;
   spdlog::set_level(spdlog::level::from_str(log_level));
 
   ugv::ScenarioConfig config;
   try {
     config = ugv::loadScenario(config_file, overrides, seed);
+    refuseDistributedOnlyKeys(config, overrides);
   } catch (const ugv::ConfigError& e) {
     spdlog::error("config error: {}", e.what());
     return ugv::kConfigErrorExitCode;

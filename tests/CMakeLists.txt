@@ -59,3 +59,8 @@ add_subdirectory(experiments)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME architecture.layering
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layering_check.py ${PROJECT_SOURCE_DIR})
+
+# Every deploy/ script answers --help with its usage and no side effect, and
+# refuses misuse with exit 2.
+add_test(NAME deploy.scripts_answer_help
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/help_test.sh)

@@ -53,7 +53,7 @@ void runActuator(Node& node) {
   FrameInbox frames(node, Duty::kC2aLink, [&node](auto& frame, Slot k, const InnerReport& report) {
     return sanitizeFrame(frame, k, node.limits(), report);
   });
-  PartWriter<ActuatorPart> part(node.outDir());
+  PartWriter<ActuatorPart> part(node.outDir(), node.incarnation());
 
   const WriterTo sink{&out, Duty::kSensor};
   long contested_stop_slots = 0;

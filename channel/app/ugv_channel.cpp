@@ -39,7 +39,7 @@ class LinkRelay {
         inbox_(node, producer, [&node](auto& packet, Slot, const InnerReport&) { return checkContent(packet, node.limits()); }),
         out_(node.participant()),
         stamper_(node.runId()),
-        part_(node.outDir()) {}
+        part_(node.outDir(), node.incarnation()) {}
 
   ReaderFrom source() const { return inbox_.source(); }
   WriterTo sink() const { return {&out_, consumer_}; }

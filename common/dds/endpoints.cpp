@@ -137,6 +137,8 @@ WriterBase::WriterBase(const DdsParticipant& participant, std::string topic_name
   applyCommonQos(qos, options.max_samples);
   qos.reliability().max_blocking_time = toDuration(options.max_blocking_time);
   qos.reliable_writer_qos().times.heartbeatPeriod = toDuration(options.heartbeat_period);
+  // Resend as soon as a reader asks (Fast DDS waits 5 ms by default).
+  qos.reliable_writer_qos().times.nackResponseDelay = toDuration(std::chrono::milliseconds(0));
   publisher_ = participant_->get()->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   if (publisher_ != nullptr) {
     writer_ = publisher_->create_datawriter(topic, qos, matched_.get(), fdds::StatusMask::publication_matched());
@@ -184,6 +186,8 @@ ReaderBase::ReaderBase(const DdsParticipant& participant, std::string topic_name
   fdds::Topic* topic = participant_->topic(topic_name_, new_type);
   fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
   applyCommonQos(qos, options.max_samples);
+  // Ask for a missing sample as soon as a heartbeat shows it (default: 5 ms later).
+  qos.reliable_reader_qos().times.heartbeatResponseDelay = toDuration(std::chrono::milliseconds(0));
   subscriber_ = participant_->get()->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (subscriber_ != nullptr) {
     reader_ = subscriber_->create_datareader(topic, qos, matched_.get(), fdds::StatusMask::subscription_matched());

@@ -41,9 +41,14 @@ struct WriterOptions {
   /// History capacity: unacknowledged samples kept for retransmission.
   /// Default: 1000.
   std::int32_t max_samples = 1000;
-  /// Heartbeat period; bounds the time to repair a lost last sample (the
-  /// Fast DDS default is 3 s). Default: 100 ms.
-  std::chrono::milliseconds heartbeat_period{100};
+  /// Heartbeat period, sent only while samples are unacknowledged; bounds
+  /// the time to repair a lost sample: in lock-step the ring waits for it,
+  /// so every frame lost costs about one period (the Fast DDS default is
+  /// 3 s). With 5 ms (and no NACK or heartbeat response delay, see
+  /// endpoints.cpp) 5 % frame loss between hosts costs the lock-step circle
+  /// about 1.4x its clean wall time; with 100 ms it cost 13x
+  /// (docs/distributed.md, "Lossy links"). Default: 5 ms.
+  std::chrono::milliseconds heartbeat_period{5};
 };
 
 struct ReaderOptions {

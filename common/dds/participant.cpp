@@ -71,10 +71,9 @@ fdds::DomainParticipant* createParticipant(const ParticipantOptions& options,
   // Refuse a template (multihost.xml) whose placeholders were not filled in:
   // Fast DDS would take "@HOST_IP@" for a host name and query DNS for it.
   const std::string text{std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
-  std::smatch placeholder;
-  if (std::regex_search(text, placeholder, std::regex("@[A-Z0-9_]+@"))) {
+  if (const std::optional<std::string> placeholder = unfilledPlaceholder(text)) {
     throw std::runtime_error("DDS profiles file '" + options.profile_file +
-                             "' still has the template placeholder " + placeholder.str());
+                             "' still has the template placeholder " + *placeholder);
   }
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   // Loading the same file again (a second participant in this process) is a
@@ -119,6 +118,12 @@ std::optional<std::string> secureProfileProblem(const ParticipantOptions& option
            "' uses a discovery server, which Fast DDS 2.9 cannot secure; use SIMPLE discovery "
            "(loopback.xml, multihost.xml)";
   }
+  return std::nullopt;
+}
+
+std::optional<std::string> unfilledPlaceholder(const std::string& profile_text) {
+  std::smatch placeholder;
+  if (std::regex_search(profile_text, placeholder, std::regex("@[A-Z0-9_]+@"))) return placeholder.str();
   return std::nullopt;
 }
 

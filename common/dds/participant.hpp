@@ -98,6 +98,12 @@ class ParticipantHandle {
 /// discover each other, so profiles that use one are refused.
 std::optional<std::string> secureProfileProblem(const ParticipantOptions& options);
 
+/// The first template placeholder ("@HOST_IP@" and the like, see
+/// deploy/profiles/multihost.xml) left in a profiles file's text; nullopt if
+/// none. DdsParticipant refuses such a file: Fast DDS would take the
+/// placeholder for a host name and query DNS for it.
+std::optional<std::string> unfilledPlaceholder(const std::string& profile_text);
+
 /// A DDS participant created from an XML profile. Movable (a moved-from
 /// object may only be destroyed or assigned to), not copyable.
 class DdsParticipant {

@@ -7,13 +7,19 @@
 // 0.6 Ts) and publishes; a packet published after the actuation point (0.8 Ts)
 // is a deadline miss (a controller behind the clock catches up: its frames
 // are already in). A restarted controller joining a run under way starts its
-// MPC at the next slot from the EKF prior (controller.ekf.*) and appends to
-// controller.csv. Options and exit statuses: node/node.hpp,
+// MPC at the next slot from an uninformative prior and holds the vehicle
+// with stop sequences until its estimate is trustworthy
+// (controller.rejoin.*, controller/estimation/estimate_trust.hpp), counting
+// the held slots (counter held_slots); it writes controller.<n>.csv
+// (node/incarnation.hpp). Options and exit statuses: node/node.hpp,
 // node_error.hpp; --help.
+#include <spdlog/spdlog.h>
+
 #include "scenario/controller_factory.hpp"
 #include "common/dds/converters.hpp"
 #include "node/csv_part.hpp"
 #include "node/inbox.hpp"
+#include "node/part_history.hpp"
 #include "node/run_parts.hpp"
 #include "controller/controller_station.hpp"
 
@@ -46,6 +52,15 @@ std::unique_ptr<Controller> controllerFor(const Node& node) {
                              toString(c.controller.algorithm));
   }
   c.controller.estimator.first_slot = node.firstSlot();
+  if (node.firstSlot() > 0) {
+    // The heading the previous incarnation last estimated, if its part is here.
+    const PartHistory<ControllerPart> earlier = readPartHistory<ControllerPart>(node.outDir());
+    if (!earlier.rows.empty()) {
+      c.controller.rejoin.last_heading_rad = earlier.rows.rbegin()->second.estimate.theta;
+      spdlog::info("rejoining: prior heading {:.1f} deg, the last estimate of slot {}",
+                   *c.controller.rejoin.last_heading_rad * 180.0 / kPi, earlier.rows.rbegin()->first);
+    }
+  }
   return makeController(c);
 }
 
@@ -57,13 +72,12 @@ void runController(Node& node) {
   });
 
   const WriterTo sink{&out, Duty::kC2aLink};
-  // Lock-step: the part exists before start-up, so that a run that fails
-  // there (a contested role) still has every part to merge, with no slot.
-  std::optional<PartWriter<ControllerPart>> part;
-  if (!node.realtime()) part.emplace(node.outDir());
+  // The part exists before start-up, so that a run that fails there (a
+  // contested role) still has every part to merge, with no slot.
+  PartWriter<ControllerPart> part(node.outDir(), node.incarnation());
   node.start({sink}, {frames.source()});
-  if (!part) part.emplace(node.outDir(), node.firstSlot() > 0);
   ControllerStation station(controllerFor(node));
+  long held_slots = 0;
   node.runSlots({sink}, [&](Slot k) {
     std::vector<SensorReading> readings;
     for (const ugv_msgs::SensorFrame& frame : framesAt(node, frames, k)) {
@@ -75,7 +89,9 @@ void runController(Node& node) {
     out.writeOrThrow(toMsg(decision.decision.sequence, stamper.next(k), solver),
                      "the control packet of slot " + std::to_string(k));
     if (node.realtime() && systemClockNs() > node.clock().at(k, kActuationPoint)) node.figures().countMiss();
-    part->write(controllerRecord(k, decision, delivered));
+    part.write(controllerRecord(k, decision, delivered));
+    held_slots += decision.decision.status_code == kHeldStatusCode ? 1 : 0;
+    node.setCounter("held_slots", held_slots);
     node.setReceiverCounters("readings", station.invalidReadings(), station.receiver());
   });
 }

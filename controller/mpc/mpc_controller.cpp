@@ -6,15 +6,21 @@
 namespace ugv {
 
 MpcController::MpcController(const StateEstimatorOptions& estimator, const MpcOptions& mpc,
-                             const ReferenceTrajectory& reference)
-    : estimator_(estimator), planner_(mpc, reference) {}
+                             const ReferenceTrajectory& reference,
+                             const std::optional<EstimateTrustOptions>& hold_until_trusted)
+    : estimator_(estimator), planner_(mpc, reference) {
+  if (hold_until_trusted) trust_.emplace(*hold_until_trusted);
+}
 
 ControlDecision MpcController::step(Slot k, const SensorReading* fresh) {
+  bool fused = false;
   if (fresh) {
-    estimator_.fuseMeasurement(fresh->measurement, fresh->generation_slot, k);
+    const FuseResult result = estimator_.fuseMeasurement(fresh->measurement, fresh->generation_slot, k);
+    fused = result.update.has_value() && *result.update != UpdateStatus::kRejectedNonFinite;
     observed_obstacles_ = fresh->obstacles;
     obstacles_observed_at_ = fresh->generation_slot;
   }
+  if (trust_ && !trust_->observe(fused, estimator_.covariance())) return hold(k);
   const double age_s = static_cast<double>(k - obstacles_observed_at_) * planner_.options().problem.ts_s;
   std::vector<Obstacle> obstacles_now;
   obstacles_now.reserve(observed_obstacles_.size());
@@ -22,6 +28,16 @@ ControlDecision MpcController::step(Slot k, const SensorReading* fresh) {
 
   const Pose estimate = estimator_.estimate();
   ControlDecision decision = decisionFromPlan(k, estimate, planner_.plan(k, estimate, obstacles_now));
+  estimator_.commitPlan(k, decision.sequence);
+  return decision;
+}
+
+ControlDecision MpcController::hold(Slot k) {
+  ControlDecision decision;
+  decision.estimate = estimator_.estimate();
+  decision.sequence = ControlSequence{k, std::vector<Input>(static_cast<std::size_t>(planner_.options().problem.horizon_slots))};
+  decision.status_code = kHeldStatusCode;
+  decision.status = kHeldStatusName;
   estimator_.commitPlan(k, decision.sequence);
   return decision;
 }

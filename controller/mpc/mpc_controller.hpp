@@ -5,13 +5,20 @@
 // constant velocity from the slot they were observed in to the current slot,
 // and further over the horizon by the planner.
 //
+// A controller joining a run under way (a restart) is built with
+// `hold_until_trusted`: until EstimateTrust says its estimate is trustworthy
+// it fuses readings but plans nothing and sends stop sequences (status
+// kHeldStatusName), believing the vehicle stopped, which it then is.
+//
 // Owns its estimator and planner; not copyable (held by pointer as a Controller).
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "controller/controller.hpp"
 #include "controller/mpc/mpc_planner.hpp"
+#include "controller/estimation/estimate_trust.hpp"
 #include "controller/estimation/state_estimator.hpp"
 
 namespace ugv {
@@ -19,7 +26,8 @@ namespace ugv {
 class MpcController final : public Controller {
  public:
   MpcController(const StateEstimatorOptions& estimator, const MpcOptions& mpc,
-                const ReferenceTrajectory& reference);
+                const ReferenceTrajectory& reference,
+                const std::optional<EstimateTrustOptions>& hold_until_trusted = std::nullopt);
 
   ControlDecision step(Slot k, const SensorReading* fresh) override;
 
@@ -27,8 +35,12 @@ class MpcController final : public Controller {
   const MpcPlanner& planner() const { return planner_; }
 
  private:
+  /// A stop sequence, committed to the estimator.
+  ControlDecision hold(Slot k);
+
   StateEstimator estimator_;
   MpcPlanner planner_;
+  std::optional<EstimateTrust> trust_;
   std::vector<Obstacle> observed_obstacles_;
   Slot obstacles_observed_at_ = 0;
 };

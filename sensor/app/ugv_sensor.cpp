@@ -37,7 +37,7 @@ void runSensor(Node& node) {
   PacketStamper stamper(node.runId());
   AppliedInbox applied(
       node, Duty::kActuator, [&node](auto& packet, Slot, const InnerReport&) { return checkContent(packet, node.limits()); });
-  PartWriter<SensorPart> part(node.outDir());
+  PartWriter<SensorPart> part(node.outDir(), node.incarnation());
   long invalid_inputs = 0;
 
   const WriterTo sink{&out, Duty::kS2cLink};

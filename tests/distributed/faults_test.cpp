@@ -1,9 +1,13 @@
 // Start-up and mid-run faults of a distributed lock-step run: a missing peer
 // (exit 3), a killed peer (exit 4 within 5 s), a stopped peer (exit 128+n),
-// and the files every process leaves: whole rows only, mergeable.
+// and the files every process leaves: whole rows only, mergeable. Stalls
+// (SIGSTOP): longer than run.peer_timeout_s, the peers name the stalled
+// process and it names itself, blaming nobody; shorter, the run goes on.
 #include <gtest/gtest.h>
 
 #include <signal.h>
+
+#include <fstream>
 
 #include "node/csv_part.hpp"
 #include "node/node_stats.hpp"
@@ -87,6 +91,85 @@ TEST(Faults, SigtermEndsAProcessCleanly) {
   const NodeStats stats = readNodeStats(dir + "/actuator.stats.yaml");
   EXPECT_EQ(stats.exit_code, 128 + SIGTERM);
   EXPECT_EQ(stats.slots, test::rowsIn(dir + "/actuator.csv"));
+}
+
+/// Waits until `dir`/actuator.csv has `rows` rows (at most 30 s).
+void awaitRows(const std::string& dir, long rows) {
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  while (test::rowsIn(dir + "/actuator.csv") < rows && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(5ms);
+  }
+  ASSERT_GE(test::rowsIn(dir + "/actuator.csv"), rows) << "the run did not get going";
+}
+
+TEST(Faults, TheMergeRefusesAFolderWithoutPartsAndConflictingIncarnations) {
+  const std::string dir = test::freshDir("merge_codes");
+  std::vector<std::string> merge = test::scenarioArgs("circle", {"duration_s=1"});
+  merge.insert(merge.end(), {"--run", dir});
+  EXPECT_EQ(test::runToEnd(test::binary("ugv_merge"), merge, dir + "/merge.log"), 10);
+  EXPECT_NE(test::readText(dir + "/merge.log").find("sensor.csv is missing"), std::string::npos);
+  Children children;
+  test::startRoles(children, test::kRoles, "circle", {"duration_s=1"}, test::claimDomain(), dir);
+  for (const std::string& role : test::kRoles) ASSERT_EQ(children.wait(role, 30s), 0) << role;
+  EXPECT_EQ(test::runToEnd(test::binary("ugv_merge"), merge, dir + "/merge.log"), 0);
+  // A second incarnation's actuator part that disagrees at slot 0.
+  std::string text = test::readText(dir + "/actuator.csv");
+  const std::size_t row = text.find('\n') + 1;
+  text.replace(row, text.find(',', row) - row + 1, "0,");  // keep the slot
+  text.insert(text.find(',', row) + 1, "9");                // v = 9...
+  std::ofstream(dir + "/actuator.2.csv") << text;
+  EXPECT_EQ(test::runToEnd(test::binary("ugv_merge"), merge, dir + "/merge.log"), 11);
+  EXPECT_NE(test::readText(dir + "/merge.log").find("actuator.2.csv: slot 0 differs"), std::string::npos)
+      << test::readText(dir + "/merge.log");
+}
+
+class LongStall : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(LongStall, TheStalledProcessNamesItselfAndThePeersNameIt) {
+  const std::string victim = GetParam();
+  const std::string dir = test::freshDir("long_stall_" + victim);
+  const std::vector<std::string> sets = {"run.peer_timeout_s=1"};
+  Children children;
+  test::startRoles(children, test::kRoles, "circle", sets, test::claimDomain(), dir);
+  awaitRows(dir, 200);
+  children.signal(victim, SIGSTOP);
+  std::this_thread::sleep_for(2500ms);  // 2.5 x the timeout
+  children.signal(victim, SIGCONT);
+  for (const std::string& role : test::kRoles) {
+    EXPECT_EQ(children.wait(role, 10s), 4) << role;
+    const std::string log = test::readText(dir + "/" + role + ".log");
+    if (role == victim) {
+      EXPECT_NE(log.find("this process stalled for"), std::string::npos) << log;
+      EXPECT_EQ(log.find("lost peer"), std::string::npos) << "the stalled process blamed a peer:\n" << log;
+      EXPECT_NE(readNodeStats(dir + "/" + role + ".stats.yaml").outcome.find("stalled"), std::string::npos);
+    } else {
+      EXPECT_NE(log.find("lost peer " + victim), std::string::npos) << log;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Faults, LongStall, ::testing::Values("channel", "controller", "actuator"));
+
+TEST(Faults, AStallShorterThanTheTimeoutDoesNotEndTheRun) {
+  const std::string dir = test::freshDir("short_stall");
+  const std::vector<std::string> sets = {"duration_s=8"};  // run.peer_timeout_s 2.5 by default
+  Children children;
+  test::startRoles(children, test::kRoles, "circle", sets, test::claimDomain(), dir);
+  awaitRows(dir, 200);
+  children.signal("controller", SIGSTOP);
+  std::this_thread::sleep_for(1500ms);
+  children.signal("controller", SIGCONT);
+  for (const std::string& role : test::kRoles) {
+    EXPECT_EQ(children.wait(role, 60s), 0) << role << ":\n" << test::readText(dir + "/" + role + ".log");
+  }
+  EXPECT_NE(test::readText(dir + "/controller.log").find("within run.peer_timeout_s, going on"), std::string::npos);
+  std::vector<std::string> merge = test::scenarioArgs("circle", sets);
+  merge.insert(merge.end(), {"--run", dir});
+  ASSERT_EQ(test::runToEnd(test::binary("ugv_merge"), merge, dir + "/merge.log"), 0) << test::readText(dir + "/merge.log");
+  std::vector<std::string> sim = test::scenarioArgs("circle", sets);
+  sim.insert(sim.end(), {"--out", dir + "/sim"});
+  ASSERT_EQ(test::runToEnd(test::binary("ugv_sim"), sim, dir + "/sim.log"), 0);
+  EXPECT_EQ(test::readText(dir + "/trajectory.csv"), test::readText(dir + "/sim/trajectory.csv"));
 }
 
 }  // namespace

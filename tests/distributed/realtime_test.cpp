@@ -2,7 +2,10 @@
 // and merges with the realtime: figures, and a controller killed mid-run and
 // restarted is re-bound: the actuator exhausts its buffer (safe stop) about
 // 1 s into the outage and applies inputs again once the new controller is
-// in. Wall-clock figures are only bounded loosely (the tests share 2 cores
+// in. The channel, the controller and the actuator can each be killed and
+// restarted: the merge reports the gap and the restart; a restarted
+// controller holds the vehicle until its estimate is trusted, with an
+// obstacle near. Wall-clock figures are only bounded loosely (the tests share 2 cores
 // with each other); the measured ones are in docs/distributed.md.
 #include <gtest/gtest.h>
 
@@ -32,13 +35,13 @@ void finishAndMerge(Children& children, const std::vector<std::string>& roles, c
       << test::readText(dir + "/merge.log");
 }
 
-/// Waits until `dir`/actuator.csv has `rows` rows (at most 30 s).
-void awaitRows(const std::string& dir, long rows) {
+/// Waits until `dir`/`part` (default actuator.csv) has `rows` rows (at most 30 s).
+void awaitRows(const std::string& dir, long rows, const std::string& part = "actuator.csv") {
   const auto deadline = std::chrono::steady_clock::now() + 30s;
-  while (test::rowsIn(dir + "/actuator.csv") < rows && std::chrono::steady_clock::now() < deadline) {
+  while (test::rowsIn(dir + "/" + part) < rows && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(5ms);
   }
-  ASSERT_GE(test::rowsIn(dir + "/actuator.csv"), rows);
+  ASSERT_GE(test::rowsIn(dir + "/" + part), rows) << part;
 }
 
 /// The values of `column` in `dir`/trajectory.csv, as numbers.
@@ -112,6 +115,74 @@ TEST(Realtime, RestartedControllerTakesOverAfterTheOutage) {
   const YAML::Node metrics = YAML::LoadFile(dir + "/metrics.yaml");
   EXPECT_GT(metrics["realtime"]["controller_absent_slots"].as<long>(), 100);
   EXPECT_GT(metrics["actuator"]["safe_stop_slots"].as<long>(), 50);
+}
+
+/// Kills `victim` of a real-time circle run of `sets` once the plant has
+/// `kill_at` rows and starts it again (same command) at `restart_at`; every
+/// process must finish and the merge succeed. The merged metrics.
+YAML::Node killAndRestart(const std::string& victim, long kill_at, long restart_at,
+                          const std::vector<std::string>& sets, const std::string& dir) {
+  const int domain = test::claimDomain();
+  Children children;
+  test::startRoles(children, test::kRoles, "circle", sets, domain, dir);
+  awaitRows(dir, kill_at, "sensor.csv");  // the plant's part: it is never the one killed
+  children.signal(victim, SIGKILL);
+  EXPECT_EQ(children.wait(victim, 5s), 128 + SIGKILL);
+  awaitRows(dir, restart_at, "sensor.csv");
+  std::vector<std::string> args = test::scenarioArgs("circle", sets);
+  args.insert(args.end(), {"--domain", std::to_string(domain), "--out", dir});
+  children.launch(victim, test::binary("ugv_" + victim), args, dir + "/" + victim + "2.log");
+  finishAndMerge(children, test::kRoles, sets, dir);
+  return YAML::LoadFile(dir + "/metrics.yaml");
+}
+
+class RealtimeRestart : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(RealtimeRestart, ARestartedProcessTakesOverAndItsGapIsReported) {
+  const std::string victim = GetParam();
+  const std::string part = victim == "channel" ? "channel_c2a" : victim;
+  const std::string dir = test::freshDir("realtime_restart_" + victim);
+  const YAML::Node metrics = killAndRestart(victim, 150, 250, {"run.mode=realtime", "duration_s=5",
+                                                              "run.peer_timeout_s=1"}, dir);
+  // Its rows stop at the kill and start again after the restart: one gap,
+  // one restart, and rows to the end of the run.
+  const YAML::Node gaps = metrics["dds"]["gaps"][part];
+  ASSERT_EQ(gaps.size(), 1u) << gaps;
+  EXPECT_GE(gaps[0][0].as<long>(), 140);
+  EXPECT_LE(gaps[0][1].as<long>(), 450);
+  ASSERT_EQ(metrics["dds"]["restarts"][part].size(), 1u);
+  EXPECT_EQ(metrics["dds"]["restarts"][part][0].as<long>(), gaps[0][1].as<long>() + 1);
+  EXPECT_EQ(metrics["dds"]["slots_merged"].as<long>(), 500);
+  EXPECT_EQ(metrics["dds"]["processes"][victim + ".2"]["exit_code"].as<int>(), 0);
+  EXPECT_EQ(metrics["dds"]["processes"][victim]["exit_code"].as<int>(), -1) << "the killed one left no report";
+}
+
+INSTANTIATE_TEST_SUITE_P(Realtime, RealtimeRestart, ::testing::Values("channel", "controller", "actuator"));
+
+TEST(Realtime, ARestartedControllerHoldsTheVehicleUntilItsEstimateIsTrusted) {
+  // Killed at 3 s, as moving obstacle 4 closes in (clearance 0.7 m at slot
+  // 300, 0.2 m at 450 in ugv_sim), restarted at 3.5 s.
+  const std::string dir = test::freshDir("realtime_hold");
+  const YAML::Node metrics = killAndRestart("controller", 300, 350, {"run.mode=realtime", "duration_s=8",
+                                                                    "run.peer_timeout_s=1"}, dir);
+  EXPECT_EQ(metrics["safety"]["collisions"].as<long>(), 0);
+  EXPECT_GE(metrics["safety"]["min_clearance_m"].as<double>(), 0.10);
+  const long held = metrics["realtime"]["controller_held_slots"].as<long>();
+  EXPECT_GE(held, 20) << "at least min_fused_readings slots";
+  EXPECT_LT(held, 200);
+  EXPECT_EQ(metrics["dds"]["processes"]["controller.2"]["counters"]["held_slots"].as<long>(), held);
+  // Then it steers again: inputs other than stops after the held slots.
+  const CsvTable table = readCsv(dir + "/trajectory.csv");
+  const auto status = std::find(table.columns.begin(), table.columns.end(), "controller_status_name") -
+                      table.columns.begin();
+  const std::vector<double> v = column(dir, "v");
+  long last_held = -1, moving_after = 0;
+  for (std::size_t k = 0; k < table.rows.size(); ++k) {
+    if (table.rows[k][static_cast<std::size_t>(status)] == "held") last_held = static_cast<long>(k);
+  }
+  ASSERT_GT(last_held, 300);
+  for (std::size_t k = static_cast<std::size_t>(last_held) + 1; k < v.size(); ++k) moving_after += v[k] != 0.0;
+  EXPECT_GT(moving_after, 100) << "control did not resume";
 }
 
 }  // namespace

@@ -19,3 +19,29 @@ set_tests_properties(netns.secure_lockstep_circle_four_hosts PROPERTIES
                      SKIP_RETURN_CODE 77
                      RUN_SERIAL TRUE LABELS "netns;serial"
                      TIMEOUT 180)
+# Restarts lose no data: a process of a four-host lock-step run killed with
+# SIGKILL mid-run and started again (netns_restart_test.sh ROLE SLOT).
+foreach(victim actuator:500 controller:500 channel:300)
+  string(REPLACE ":" ";" victim_slot ${victim})
+  list(GET victim_slot 0 role)
+  list(GET victim_slot 1 slot)
+  add_test(NAME netns.restart_${role}_lockstep
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_restart_test.sh ${role} ${slot}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(netns.restart_${role}_lockstep PROPERTIES
+                       ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
+                       SKIP_RETURN_CODE 77
+                       RUN_SERIAL TRUE LABELS "netns;serial"
+                       TIMEOUT 180)
+endforeach()
+# Lock-step under 5 % frame loss between the hosts stays byte-identical
+# (netns_loss_bench.sh; its wall times are figures for docs/distributed.md,
+# not asserted).
+add_test(NAME netns.lockstep_five_percent_loss
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_loss_bench.sh --duration 3 0 5
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(netns.lockstep_five_percent_loss PROPERTIES
+                     ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
+                     SKIP_RETURN_CODE 77
+                     RUN_SERIAL TRUE LABELS "netns;serial;slow"
+                     TIMEOUT 300)

@@ -41,6 +41,7 @@ netns_cleanup() {
   for ns in "${netns_created[@]}"; do
     ip netns delete "$ns" 2>/dev/null || echo "warning: cannot delete network namespace $ns" >&2
   done
+  [[ -n ${NETNS_KEEP:-} ]] && { echo "kept $NETNS_WORK" >&2; return; }
   rm -rf "$NETNS_WORK"
 }
 
@@ -110,4 +111,71 @@ netns_traffic() {
     echo "$ns eth0: $(ip netns exec "$ns" cat /sys/class/net/eth0/statistics/rx_packets) packets in," \
          "$(ip netns exec "$ns" cat /sys/class/net/eth0/statistics/tx_packets) out"
   done
+}
+
+# netns_four_hosts_lockstep SCENARIO_ARGS...: the four-host layout of the
+# README (sensor, channel, controller, actuator on hosts 1-4, each with its
+# filled-in multihost profile); sets NETNS_ROLES, NETNS_SCENARIO and
+# NETNS_ARGS (the scenario arguments every process and the merge get).
+NETNS_ROLES=(sensor channel controller actuator)
+netns_four_hosts_lockstep() {
+  NETNS_SCENARIO=$NETNS_REPO/deploy/scenarios/circle.yaml
+  NETNS_ARGS=("$@")
+  netns_hosts 4
+  local i
+  for i in 1 2 3 4; do
+    netns_multihost_profile "$i" "$NETNS_WORK/multihost_$i.xml"
+  done
+}
+
+# netns_start_role I LIMIT LOG [OPTION...]: starts role I (1-4) on host I
+# through deploy/run_node.sh, parts in $NETNS_WORK/parts/<role>, OPTIONs
+# appended (e.g. --secure PKI); its PID in $!.
+netns_start_role() {
+  local i=$1 limit=$2 log=$3 role=${NETNS_ROLES[$1 - 1]}
+  shift 3
+  netns_run "$i" "$limit" "$log" \
+    "$NETNS_REPO/deploy/run_node.sh" "$role" "$NETNS_SCENARIO" "${NETNS_ARGS[@]}" \
+    --profile "$NETNS_WORK/multihost_$i.xml" --domain 0 --out "$NETNS_WORK/parts/$role" "$@"
+}
+
+# netns_kill_host I SIGNAL: sends SIGNAL to every process in host I.
+netns_kill_host() {
+  ip netns pids "${NETNS_HOSTS[$1 - 1]}" | xargs -r kill "-$2"
+}
+
+# netns_loss I PERCENT: host I drops PERCENT % of the frames it receives
+# (nftables, numgen random), below DDS; 0 removes the rule.
+netns_loss() {
+  local ns=${NETNS_HOSTS[$1 - 1]}
+  ip netns exec "$ns" nft delete table inet ugv_loss 2>/dev/null || true
+  (( $2 > 0 )) || return 0
+  ip netns exec "$ns" nft -f - <<NFT
+table inet ugv_loss {
+  chain input {
+    type filter hook input priority 0; policy accept;
+    numgen random mod 100 < $2 drop
+  }
+}
+NFT
+}
+
+# netns_merge_and_compare DIR: gathers every role's parts into DIR, merges
+# them and runs ugv_sim into $NETNS_WORK/sim; returns ugv_merge's status.
+netns_merge_and_compare() {
+  local dir=$1 role rc=0
+  mkdir -p "$dir"
+  for role in "${NETNS_ROLES[@]}"; do
+    cp "$NETNS_WORK/parts/$role"/* "$dir/"
+  done
+  "$NETNS_REPO/deploy/merge_run.sh" "$NETNS_SCENARIO" "$dir" "${NETNS_ARGS[@]}" --log-level warn || rc=$?
+  local sim_args=()
+  local a
+  for a in "${NETNS_ARGS[@]}"; do
+    # ugv_sim refuses run.* keys (they steer the distributed processes only).
+    [[ $a == run.* ]] && { unset 'sim_args[-1]'; continue; }
+    sim_args+=("$a")
+  done
+  "$NETNS_BUILD/ugv_sim" --config "$NETNS_SCENARIO" "${sim_args[@]}" --out "$NETNS_WORK/sim" --log-level warn
+  return $rc
 }

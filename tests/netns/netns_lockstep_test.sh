@@ -12,30 +12,22 @@
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/netns_lib.sh"
 
-scenario=$NETNS_REPO/deploy/scenarios/circle.yaml
-scenario_args=(--set duration_s=3)
-roles=(sensor channel controller actuator)
-domain=0           # the namespaces keep this run apart from any other
 process_timeout=90 # s, per process, start-up (30 s at most) included
 
-netns_init ugv_sim ugv_merge "${roles[@]/#/ugv_}"
-netns_hosts 4
+netns_init ugv_sim ugv_merge "${NETNS_ROLES[@]/#/ugv_}"
+netns_four_hosts_lockstep --set duration_s=3
 work=$NETNS_WORK
 
 pids=()
 for i in 1 2 3 4; do
-  role=${roles[i - 1]}
-  echo "${NETNS_HOSTS[i - 1]}: $role at $NETNS_SUBNET.$i"
-  netns_multihost_profile "$i" "$work/multihost_$i.xml"
-  netns_run "$i" "$process_timeout" "$work/$role.log" \
-    "$NETNS_REPO/deploy/run_node.sh" "$role" "$scenario" "${scenario_args[@]}" \
-    --profile "$work/multihost_$i.xml" --domain "$domain" --out "$work/parts/$role" "$@"
+  echo "${NETNS_HOSTS[i - 1]}: ${NETNS_ROLES[i - 1]} at $NETNS_SUBNET.$i"
+  netns_start_role "$i" "$process_timeout" "$work/${NETNS_ROLES[i - 1]}.log" "$@"
   pids+=($!)
 done
 
 failed=0
 for i in 1 2 3 4; do
-  role=${roles[i - 1]}
+  role=${NETNS_ROLES[i - 1]}
   rc=0
   wait "${pids[i - 1]}" || rc=$?
   if (( rc != 0 )); then
@@ -49,12 +41,7 @@ done
 netns_traffic
 (( failed == 0 )) || exit 1
 
-mkdir "$work/merged"
-for role in "${roles[@]}"; do
-  cp "$work/parts/$role"/* "$work/merged/"
-done
-"$NETNS_REPO/deploy/merge_run.sh" "$scenario" "$work/merged" "${scenario_args[@]}" --log-level warn
-"$NETNS_BUILD/ugv_sim" --config "$scenario" "${scenario_args[@]}" --out "$work/sim" --log-level warn
+netns_merge_and_compare "$work/merged"
 if ! cmp "$work/sim/trajectory.csv" "$work/merged/trajectory.csv"; then
   echo "FAILED: the four-host trajectory.csv differs from ugv_sim's" >&2
   exit 1

@@ -155,7 +155,7 @@ TEST(RunParts, RoundTripEveryValueExactlyAndIgnoreAPartialLastLine) {
   const std::vector<double> awkward = {1.0 / 3.0, -0.0, std::numeric_limits<double>::denorm_min(),
                                        std::numeric_limits<double>::max(), 5e-324 * 3, -2.718281828459045};
   {
-    PartWriter<ControllerPart> writer(dir);
+    PartWriter<ControllerPart> writer(dir, 1);
     for (std::size_t i = 0; i < awkward.size(); ++i) {
       ControllerPart part;
       part.slot = static_cast<Slot>(i);

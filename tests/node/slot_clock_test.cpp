@@ -1,12 +1,7 @@
-// SlotClock arithmetic, RealtimeFigures summaries and CsvWriter's resume
-// mode (a restarted process appending to its part).
+// SlotClock arithmetic and RealtimeFigures summaries.
 #include <gtest/gtest.h>
 
-#include <filesystem>
-
-#include "node/csv_part.hpp"
 #include "node/slot_clock.hpp"
-#include "tests/distributed/harness.hpp"
 
 namespace ugv {
 namespace {
@@ -33,20 +28,6 @@ TEST(RealtimeFigures, SummarisesLatenciesAndMisses) {
   EXPECT_DOUBLE_EQ(summary.at("hop_latency_ms_p99"), 99.0);
   EXPECT_DOUBLE_EQ(summary.at("hop_latency_ms_max"), 100.0);
   EXPECT_EQ(summary.at("hop_samples"), 100.0);
-}
-
-TEST(CsvWriter, ResumeAppendsAfterTheLastWholeRow) {
-  const std::string path = test::freshDir("csv_resume") + "/part.csv";
-  {
-    CsvWriter first(path, {"a", "b"});
-    first.writeRow({"1", "2"});
-  }
-  { std::ofstream(path, std::ios::app) << "3,"; }  // a row cut by a kill
-  CsvWriter resumed(path, {"a", "b"}, true);
-  resumed.writeRow({"5", "6"});
-  EXPECT_EQ(test::readText(path), "a,b\n1,2\n5,6\n");
-  CsvWriter other(path, {"c"}, true);  // another header: starts afresh
-  EXPECT_EQ(test::readText(path), "c\n");
 }
 
 }  // namespace

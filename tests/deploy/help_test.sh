@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Every script of deploy/ answers --help with its usage (exit 0) and does
+# nothing else: no build (UGV_BUILD_DIR points at a folder that must not
+# appear), no results folder, no process left. The experiments (Python) too,
+# where their imports are installed (deploy/setup.sh installs them).
+set -uo pipefail
+repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+work=$(mktemp -d /tmp/ugv_help_test.XXXXXX)
+trap 'rm -rf "$work"' EXIT
+export UGV_BUILD_DIR=$work/never_built
+failed=0
+check() {  # check NAME COMMAND...: exit 0, some usage text, no side effect
+  local name=$1 out rc
+  shift
+  out=$(cd "$work" && timeout 20 "$@" 2>&1)
+  rc=$?
+  if (( rc != 0 )) || [[ $out != *[Uu]sage* && $out != *"deploy/"* ]]; then
+    echo "FAILED: $name --help exited $rc:"; echo "$out" | head -5
+    failed=1
+  fi
+  if [[ -e $UGV_BUILD_DIR || -e $work/results ]]; then
+    echo "FAILED: $name --help had a side effect"; failed=1
+  fi
+}
+for script in main run_scenario run_node merge_run setup test; do
+  check "$script.sh" bash "$repo/deploy/$script.sh" --help
+done
+if python3 -c 'import matplotlib, numpy, yaml' 2>/dev/null; then
+  for script in "$repo"/deploy/experiments/*.py; do
+    [[ $(basename "$script") == common.py ]] && continue
+    check "$(basename "$script")" python3 "$script" --help
+  done
+else
+  echo "note: matplotlib/numpy/yaml missing: the experiments' --help not checked (deploy/setup.sh installs them)"
+fi
+# Misuse is refused with exit 2 and the usage on stderr.
+for script in run_scenario run_node merge_run; do
+  (cd "$work" && bash "$repo/deploy/$script.sh" >/dev/null 2>&1)
+  rc=$?
+  (( rc == 2 )) || { echo "FAILED: $script.sh without arguments exited $rc, not 2"; failed=1; }
+done
+(cd "$work" && bash "$repo/deploy/main.sh" --bogus >/dev/null 2>&1)
+rc=$?
+(( rc == 2 )) || { echo "FAILED: main.sh --bogus exited $rc, not 2"; failed=1; }
+[[ ! -e $UGV_BUILD_DIR ]] || { echo "FAILED: a misuse started a build"; failed=1; }
+(( failed == 0 )) && echo "PASSED: every deploy script answers --help without side effects"
+exit $failed

@@ -1,0 +1,68 @@
+// A controller joining a run under way (estimator.first_slot > 0): the
+// factory gives it an uninformative prior and holds the vehicle (zero
+// sequences of the horizon's length, status "held") until EstimateTrust
+// trusts the estimate, then it plans; a controller from slot 0 never holds.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "common/beacon_model.hpp"
+#include "controller/estimation/estimate_trust.hpp"
+#include "scenario/controller_factory.hpp"
+#include "scenario/scenario_config.hpp"
+
+namespace ugv {
+namespace {
+
+const std::string kCircle = std::string(UGV_SOURCE_DIR) + "/deploy/scenarios/circle.yaml";
+
+/// Steps `controller` from slot `first` with an exact reading of a vehicle
+/// standing at `truth` every slot; the number of held decisions before the
+/// first planned one (-1 if it never plans within `limit` slots).
+int heldSlots(Controller& controller, Slot first, const Pose& truth, int horizon, int limit = 200) {
+  for (int i = 0; i < limit; ++i) {
+    SensorReading reading;
+    reading.generation_slot = first + i;
+    reading.measurement = beaconRangeBearing(truth);
+    const ControlDecision decision = controller.step(first + i, &reading);
+    if (decision.status != kHeldStatusName) return i;
+    EXPECT_EQ(decision.status_code, kHeldStatusCode);
+    EXPECT_EQ(decision.sequence.inputs.size(), static_cast<std::size_t>(horizon));
+    for (const Input& u : decision.sequence.inputs) EXPECT_TRUE(u.v == 0.0 && u.omega == 0.0);
+  }
+  return -1;
+}
+
+TEST(Rejoin, HoldsUntilTheEstimateIsTrustedThenPlans) {
+  ScenarioConfig config = loadScenario(kCircle);
+  config.controller.estimator.first_slot = 300;
+  config.controller.rejoin.last_heading_rad = 2.0;
+  const auto controller = makeController(config);
+  // Readings at r = 5 m: variances 0.1^2 along and (5 * 0.0349)^2 across,
+  // about 0.04 m^2 in all per reading, so the trace falls under 0.05^2 after
+  // 17 readings; the 20 readings of min_fused_readings decide: 19 held
+  // slots, planned at the 20th.
+  EXPECT_EQ(heldSlots(*controller, 300, Pose{5.0 * std::cos(2.0), 5.0 * std::sin(2.0), 2.0},
+                      config.controller.mpc.problem.horizon_slots),
+            19);
+}
+
+TEST(Rejoin, TheCovarianceBoundCanBeTheLastCondition) {
+  ScenarioConfig config = loadScenario(kCircle, {"controller.rejoin.min_fused_readings=1",
+                                                 "controller.rejoin.max_position_std_m=0.1"});
+  config.controller.estimator.first_slot = 50;
+  const auto controller = makeController(config);
+  // 0.04 / n <= 0.01 from n = 5 on (the first reading, a position fix at
+  // range 5.2 m, a little above 0.04): 4 held slots.
+  EXPECT_EQ(heldSlots(*controller, 50, Pose{5.0, 0.0, 1.5}, config.controller.mpc.problem.horizon_slots), 4);
+}
+
+TEST(Rejoin, AControllerFromSlotZeroNeverHolds) {
+  const ScenarioConfig config = loadScenario(kCircle);
+  const auto controller = makeController(config);
+  EXPECT_EQ(heldSlots(*controller, 0, Pose{5.0, 0.0, 1.5}, config.controller.mpc.problem.horizon_slots), 0);
+}
+
+}  // namespace
+}  // namespace ugv
