@@ -273,16 +273,6 @@ int merge(const ScenarioArgs& args, const std::string& run_dir) {
     return kMergeExitConflict;
   }
   const Slot slots = parts.mergeable(realtime);
-  if (slots == 0) {
-    std::string why;
-    parts.forEach([&](const char* name, const auto& history) {
-      if (history.at(0) == nullptr) {
-        why += std::string(why.empty() ? "" : ", ") + name + (history.found ? " has no slot 0" : ".csv is missing");
-      }
-    });
-    spdlog::error("merged no slot of run {} in {}: {}", run_id, run_dir, why);
-    return kMergeExitNothing;
-  }
   const bool complete = slots == config.totalSlots() && !parts.truncated() && parts.seen() == slots;
   RunOutputs outputs(run_dir, config);
   std::vector<TrajectoryRow> rows;
@@ -299,6 +289,18 @@ int merge(const ScenarioArgs& args, const std::string& run_dir) {
   parts.forEach([&](const char* name, const auto& history) {
     for (const auto& [first, last] : history.gaps(parts.seen())) spdlog::warn("{}: no rows for slots {}..{}", name, first, last);
   });
+  if (slots == 0) {
+    // metrics.yaml is written all the same: its dds: section tells how the
+    // processes ended (e.g. a role contested at start-up).
+    std::string why;
+    parts.forEach([&](const char* name, const auto& history) {
+      if (history.at(0) == nullptr) {
+        why += std::string(why.empty() ? "" : ", ") + name + (history.found ? " has no slot 0" : ".csv is missing");
+      }
+    });
+    spdlog::error("merged no slot of run {} in {}: {}", run_id, run_dir, why);
+    return kMergeExitNothing;
+  }
   if (!complete) spdlog::warn("incomplete run: merged {} of {} slots", slots, config.totalSlots());
   for (const NodeStats& s : stats) {
     if (s.role_contested) spdlog::warn("the {} saw its role or a peer's contested: {}", s.role, s.outcome);

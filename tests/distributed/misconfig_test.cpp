@@ -12,6 +12,7 @@
 #include <fstream>
 #include <regex>
 
+#include "node/node_stats.hpp"
 #include "tests/distributed/harness.hpp"
 
 namespace ugv {
@@ -106,8 +107,10 @@ TEST(Misconfig, RosDiscoveryServerIsRefused) {
 
 TEST(Misconfig, AnOutFolderOfAnotherRunIsRefused) {
   const std::string dir = test::freshDir("misconfig_other_run");
-  std::ofstream(dir + "/sensor.stats.yaml") << "role: sensor\nrun_id: \"0123456789abcdef\"\nexit_code: 0\n"
-                                               "outcome: \"finished\"\nslots: 1\nrejected: {}\ncounters: {}\n";
+  NodeStats other;
+  other.role = "sensor";
+  other.run_id = "0123456789abcdef";
+  writeNodeStats(dir, other);
   expectConfigError("ugv_channel", validArgs("ugv_channel", dir), "is of run 0123456789abcdef", dir);
 }
 

@@ -142,7 +142,7 @@ TEST_P(RealtimeRestart, ARestartedProcessTakesOverAndItsGapIsReported) {
   const std::string victim = GetParam();
   const std::string part = victim == "channel" ? "channel_c2a" : victim;
   const std::string dir = test::freshDir("realtime_restart_" + victim);
-  const YAML::Node metrics = killAndRestart(victim, 150, 250, {"run.mode=realtime", "duration_s=5",
+  const YAML::Node metrics = killAndRestart(victim, 150, 280, {"run.mode=realtime", "duration_s=5",
                                                               "run.peer_timeout_s=1"}, dir);
   // Its rows stop at the kill and start again after the restart: one gap,
   // one restart, and rows to the end of the run.
@@ -161,9 +161,10 @@ INSTANTIATE_TEST_SUITE_P(Realtime, RealtimeRestart, ::testing::Values("channel",
 
 TEST(Realtime, ARestartedControllerHoldsTheVehicleUntilItsEstimateIsTrusted) {
   // Killed at 3 s, as moving obstacle 4 closes in (clearance 0.7 m at slot
-  // 300, 0.2 m at 450 in ugv_sim), restarted at 3.5 s.
+  // 300, 0.2 m at 450 in ugv_sim), restarted at 4.3 s (a restart within 1 s
+  // of the old one's last status would contest the role, contest_test.cpp).
   const std::string dir = test::freshDir("realtime_hold");
-  const YAML::Node metrics = killAndRestart("controller", 300, 350, {"run.mode=realtime", "duration_s=8",
+  const YAML::Node metrics = killAndRestart("controller", 300, 430, {"run.mode=realtime", "duration_s=8",
                                                                     "run.peer_timeout_s=1"}, dir);
   EXPECT_EQ(metrics["safety"]["collisions"].as<long>(), 0);
   EXPECT_GE(metrics["safety"]["min_clearance_m"].as<double>(), 0.10);
