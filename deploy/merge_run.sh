@@ -9,18 +9,21 @@
 #                       [--set key=value]... [--seed N] [other options of ugv_merge]
 #
 # (A leading SCENARIO.yaml is the same as --config SCENARIO.yaml; --mode M is
-# --set run.mode=M, as for run_node.sh.) Exit status: that of ugv_merge (0
-# merged, 1 failure, 2 configuration error, see docs/distributed.md), or 6
-# when merged but the real-time run was degraded (a process missed more than
-# run.max_deadline_miss_fraction of its deadlines): the reason is printed and
-# in metrics.yaml (realtime.degraded_reason).
+# --set run.mode=M, as for run_node.sh.) Exit status: ugv_merge's (0 merged,
+# 2 bad arguments or another run's parts, 10 no slot merged, 11 conflicting
+# parts; see docs/distributed.md), or 6 when merged but the real-time run was
+# degraded (a process missed more than run.max_deadline_miss_fraction of its
+# deadlines): the reason is printed and in metrics.yaml
+# (realtime.degraded_reason).
 # Binaries come from ${UGV_BUILD_DIR:-<repo>/build}.
 set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 build=${UGV_BUILD_DIR:-$(dirname "$here")/build}
+usage() { sed -n '2,/^set -euo/p' "${BASH_SOURCE[0]}" | sed '$d; s/^# \{0,1\}//'; }
+case ${1:-} in -h|--help) usage; exit 0 ;; esac
 if [[ $# -lt 1 || $1 == -* ]]; then
-  sed -n '2,/^set -euo/p' "${BASH_SOURCE[0]}" | sed '$d; s/^# \{0,1\}//' >&2
+  usage >&2
   exit 2
 fi
 scenario_args=()

@@ -10,6 +10,7 @@
 #include "scenario/config_error.hpp"
 #include "common/dds/packet_header.hpp"
 #include "common/dds/security.hpp"
+#include "node/profile_check.hpp"
 
 namespace ugv {
 
@@ -51,6 +52,7 @@ ParticipantOptions participantOptions(const NodeOptions& options, const std::str
                           std::string(UGV_REPO_ROOT) + ")");
   }
   dds.profile_file = *profile;
+  checkDdsSetup(*profile);
   dds.profile_name = options.profile_name.empty() ? firstParticipantProfile(*profile) : options.profile_name;
   if (dds.profile_name.empty()) throw ConfigError(*profile, "--profile", "a file with a <participant> profile");
   dds.domain_id = options.domain;

@@ -19,6 +19,7 @@
 #include "controller/baselines/lqr_controller.hpp"
 #include "controller/mpc/mpc_planner.hpp"
 #include "controller/baselines/pid_controller.hpp"
+#include "controller/estimation/estimate_trust.hpp"
 #include "controller/estimation/state_estimator.hpp"
 #include "sensor/beacon_sensor.hpp"
 #include "sensor/plant.hpp"
@@ -52,6 +53,9 @@ struct ControllerConfig {
   MpcOptions mpc;                   ///< mpc and mpc_basic
   PidOptions pid;
   LqrOptions lqr;
+  /// mpc only: a controller joining a run under way (a restart) holds the
+  /// vehicle until its estimate is trustworthy (estimate_trust.hpp).
+  RejoinOptions rejoin;
 };
 
 struct RunConfig {
@@ -72,6 +76,12 @@ struct RunConfig {
   /// realtime.degraded_reason in metrics.yaml, a warning, exit 6 from
   /// run_scenario.sh). In [0, 1]. Default: 0.01.
   double max_deadline_miss_fraction = 0.01;
+  /// Distributed runs: a peer silent for longer than this is lost (lock-step:
+  /// exit 4; real time: logged, and a restarted process of its role may take
+  /// over), and a process that was itself frozen for longer says so instead
+  /// of blaming its peers. Seconds, 0.5..3600: peers announce themselves
+  /// every 0.2 s, so a shorter limit would take scheduling hiccups for losses.
+  double peer_timeout_s = 2.5;
 };
 
 struct ScenarioConfig {

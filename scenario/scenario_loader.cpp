@@ -51,6 +51,16 @@ std::vector<Obstacle> readObstacles(const YamlSection& s) {
   return obstacles;
 }
 
+void readRejoin(const YamlSection& s, RejoinOptions& rejoin) {
+  rejoin.trust.min_fused_readings =
+      static_cast<int>(s.integer("min_fused_readings", rejoin.trust.min_fused_readings, 1, 1000000));
+  rejoin.trust.max_position_std_m = s.number("max_position_std_m", rejoin.trust.max_position_std_m, Range::positive());
+  rejoin.position_std_m = s.number("prior_position_std_m", rejoin.position_std_m, Range::positive());
+  rejoin.heading_std_rad =
+      s.number("known_heading_std_deg", rejoin.heading_std_rad * 180.0 / kPi, Range::positive()) * kPi / 180.0;
+  s.finish();
+}
+
 void readEkf(const YamlSection& s, EkfOptions& ekf) {
   const auto initial = s.numbers("initial_std", {ekf.initial_std[0], ekf.initial_std[1], ekf.initial_std[2]},
                                  Range::positive());
@@ -321,6 +331,7 @@ ScenarioConfig readScenario(const std::vector<std::string>& files, const std::ve
   lqr.horizon_slots = mpc.problem.horizon_slots;
   lqr.limits = c.robot.limits;
   readLqr(controller.section("lqr"), lqr);
+  readRejoin(controller.section("rejoin"), c.controller.rejoin);
   controller.finish();
 
   // Between shooting nodes robot and obstacle close in by at most
@@ -353,6 +364,7 @@ ScenarioConfig readScenario(const std::vector<std::string>& files, const std::ve
   c.run.realtime_priority = static_cast<int>(run.integer("realtime_priority", c.run.realtime_priority, 0, 99));
   c.run.max_deadline_miss_fraction =
       run.number("max_deadline_miss_fraction", c.run.max_deadline_miss_fraction, Range::between(0.0, 1.0));
+  c.run.peer_timeout_s = run.number("peer_timeout_s", c.run.peer_timeout_s, Range::between(0.5, 3600.0));
   run.finish();
 
   top.finish();

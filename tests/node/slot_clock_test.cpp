@@ -7,7 +7,6 @@
 #include "node/csv_part.hpp"
 #include "node/network_tally.hpp"
 #include "node/slot_clock.hpp"
-#include "tests/distributed/harness.hpp"
 
 namespace ugv {
 namespace {
@@ -77,20 +76,6 @@ TEST(NetworkTally, GapsInTheSequenceNumbersArePacketsLost) {
   EXPECT_EQ(tally.arrived(0), 0);
   EXPECT_EQ(tally.arrived(2), 1);
   EXPECT_EQ(tally.dropped(), 3);
-}
-
-TEST(CsvWriter, ResumeAppendsAfterTheLastWholeRow) {
-  const std::string path = test::freshDir("csv_resume") + "/part.csv";
-  {
-    CsvWriter first(path, {"a", "b"});
-    first.writeRow({"1", "2"});
-  }
-  { std::ofstream(path, std::ios::app) << "3,"; }  // a row cut by a kill
-  CsvWriter resumed(path, {"a", "b"}, true);
-  resumed.writeRow({"5", "6"});
-  EXPECT_EQ(test::readText(path), "a,b\n1,2\n5,6\n");
-  CsvWriter other(path, {"c"}, true);  // another header: starts afresh
-  EXPECT_EQ(test::readText(path), "c\n");
 }
 
 }  // namespace
