@@ -36,7 +36,7 @@ void refuseDistributedOnlyKeys(const ugv::ScenarioConfig& config, const std::vec
     }
   }
   if (config.run.mode == ugv::RunMode::kRealtime) {
-    throw ugv::ConfigError(config.file, "run.mode",
+    throw ugv::ConfigError(config.files.empty() ? std::string("--config") : config.files.back(), "run.mode",
                            "lockstep: ugv_sim has no real-time mode (deploy/run_scenario.sh --mode realtime runs one)");
   }
 }

@@ -89,7 +89,7 @@ void runController(Node& node) {
     out.writeOrThrow(toMsg(decision.decision.sequence, stamper.next(k), solver),
                      "the control packet of slot " + std::to_string(k));
     if (node.realtime() && systemClockNs() > node.clock().at(k, kControlDeadline)) node.figures().countMiss(k, "control");
-    part->write(controllerRecord(k, decision, delivered));
+    part.write(controllerRecord(k, decision, delivered));
     held_slots += decision.decision.status_code == kHeldStatusCode ? 1 : 0;
     node.setCounter("held_slots", held_slots);
     node.setReceiverCounters("readings", station.invalidReadings(), station.receiver());
