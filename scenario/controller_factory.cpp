@@ -14,7 +14,7 @@ std::unique_ptr<Controller> makeController(const ScenarioConfig& config) {
   const Pose& initial = c.estimator.ekf.initial_pose;
   switch (c.algorithm) {
     case ControllerAlgorithm::kMpc:
-      return std::make_unique<MpcController>(c.estimator, c.mpc, reference);
+      return std::make_unique<MpcController>(c.estimator, c.mpc, c.uncertainty_margin, reference);
     case ControllerAlgorithm::kMpcBasic:
       return std::make_unique<MpcBasicController>(initial, c.mpc, reference);
     case ControllerAlgorithm::kPid:

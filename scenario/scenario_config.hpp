@@ -20,6 +20,7 @@
 #include "controller/mpc/mpc_planner.hpp"
 #include "controller/baselines/pid_controller.hpp"
 #include "controller/estimation/state_estimator.hpp"
+#include "controller/mpc/uncertainty_margin.hpp"
 #include "sensor/beacon_sensor.hpp"
 #include "sensor/plant.hpp"
 
@@ -50,6 +51,7 @@ struct ControllerConfig {
   ControllerAlgorithm algorithm = ControllerAlgorithm::kMpc;
   StateEstimatorOptions estimator;  ///< mpc only
   MpcOptions mpc;                   ///< mpc and mpc_basic
+  UncertaintyMarginOptions uncertainty_margin;  ///< mpc only: it needs the EKF's covariance
   PidOptions pid;
   LqrOptions lqr;
 };

@@ -84,6 +84,10 @@ void readEkf(const YamlSection& s, EkfOptions& ekf) {
   ekf.input_proportional_std = {proportional[0], proportional[1]};
   ekf.min_bearing_range_m = s.number("min_bearing_range_m", ekf.min_bearing_range_m, Range::nonNegative());
   ekf.min_range_m = s.number("min_range_m", ekf.min_range_m, Range::nonNegative());
+  ekf.outlier_gate_probability =
+      s.number("outlier_gate_probability", ekf.outlier_gate_probability, Range::between(0.0, 0.999999));
+  ekf.max_consecutive_outliers = static_cast<int>(
+      s.integer("max_consecutive_outliers", ekf.max_consecutive_outliers, 0, 1000000));
   s.finish();
 }
 
@@ -198,6 +202,13 @@ void readMpc(const YamlSection& s, MpcOptions& mpc) {
       detour_section.number("lead_angle_deg", radToDeg(detour.lead_angle_rad), Range::between(1.0, 90.0)));
   detour_section.finish();
   readRoute(s.section("route"), mpc.guidance.route, mpc.limits);
+  s.finish();
+}
+
+void readUncertaintyMargin(const YamlSection& s, UncertaintyMarginOptions& margin) {
+  margin.enabled = s.boolean("enabled", margin.enabled);
+  margin.sigmas = s.number("sigmas", margin.sigmas, Range::between(0.0, 10.0));
+  margin.max_margin_m = s.number("max_margin_m", margin.max_margin_m, Range::between(0.0, 1.0));
   s.finish();
 }
 
@@ -320,6 +331,7 @@ ScenarioConfig readScenario(const std::string& file, const std::vector<std::stri
   mpc.problem.ts_s = c.ts_s;
   mpc.problem.safety_radius = c.robot.safety_radius_m;
   readMpc(controller.section("mpc"), mpc);
+  readUncertaintyMargin(controller.section("uncertainty_margin"), c.controller.uncertainty_margin);
   // The baselines share the robot's limits and the MPC's horizon, so every
   // method sends sequences of the same length within the same bounds.
   PidOptions& pid = c.controller.pid;

@@ -19,7 +19,7 @@ void validate(const EkfOptions& o) {
   const double values[] = {o.ts_s, o.initial_pose.x, o.initial_pose.y, o.initial_pose.theta,
                            o.initial_std[0], o.initial_std[1], o.initial_std[2],
                            o.process_speed_std, o.process_yaw_rate_std, o.range_std, o.bearing_std,
-                           o.min_bearing_range_m, o.min_range_m};
+                           o.min_bearing_range_m, o.min_range_m, o.outlier_gate_probability};
   // clang-format on
   for (double v : values) {
     if (!std::isfinite(v)) throw std::invalid_argument("EkfOptions: all options must be finite");
@@ -37,33 +37,72 @@ void validate(const EkfOptions& o) {
   if (o.min_range_m <= 0.0 || o.min_bearing_range_m < o.min_range_m) {
     throw std::invalid_argument("EkfOptions: need 0 < min_range_m <= min_bearing_range_m");
   }
+  if (o.outlier_gate_probability < 0.0 || o.outlier_gate_probability >= 1.0) {
+    throw std::invalid_argument("EkfOptions: outlier_gate_probability must be in [0, 1)");
+  }
+  if (o.max_consecutive_outliers < 0) {
+    throw std::invalid_argument("EkfOptions: max_consecutive_outliers must be >= 0");
+  }
 }
 
 bool isFinite(const Pose& s) {
   return std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(s.theta);
 }
 
+enum class JosephResult { kApplied, kOutsideGate, kNonFinite };
+
 // One Joseph-form update with an M-dimensional linearised measurement:
-// innovation nu, Jacobian c (M x 3), noise covariance r (M x M). Returns false
-// and leaves the outputs untouched if the result is not finite.
+// innovation nu, Jacobian c (M x 3), noise covariance r (M x M). Leaves the
+// outputs untouched when nu^T S^-1 nu > gate or the result is not finite.
 template <int M>
-bool josephUpdate(const Eigen::Matrix<double, M, 1>& nu, const Eigen::Matrix<double, M, 3>& c,
-                  const Eigen::Matrix<double, M, M>& r, Pose* estimate, Eigen::Matrix3d* p) {
+JosephResult josephUpdate(const Eigen::Matrix<double, M, 1>& nu, const Eigen::Matrix<double, M, 3>& c,
+                          const Eigen::Matrix<double, M, M>& r, double gate, Pose* estimate,
+                          Eigen::Matrix3d* p) {
   const Eigen::Matrix<double, M, M> s = c * (*p) * c.transpose() + r;
-  const Eigen::Matrix<double, 3, M> k = (*p) * c.transpose() * s.inverse();
+  const Eigen::Matrix<double, M, M> s_inverse = s.inverse();
+  if (nu.dot(s_inverse * nu) > gate) return JosephResult::kOutsideGate;
+  const Eigen::Matrix<double, 3, M> k = (*p) * c.transpose() * s_inverse;
   const Eigen::Vector3d dx = k * nu;
   const Eigen::Matrix3d i_kc = Eigen::Matrix3d::Identity() - k * c;
   Eigen::Matrix3d p_new = i_kc * (*p) * i_kc.transpose() + k * r * k.transpose();
   p_new = 0.5 * (p_new + p_new.transpose());
-  if (!dx.allFinite() || !p_new.allFinite()) return false;
+  if (!dx.allFinite() || !p_new.allFinite()) return JosephResult::kNonFinite;
   estimate->x += dx(0);
   estimate->y += dx(1);
   estimate->theta = wrapAngle(estimate->theta + dx(2));
   *p = p_new;
-  return true;
+  return JosephResult::kApplied;
 }
 
 }  // namespace
+
+double chiSquareQuantile(double p, int degrees_of_freedom) {
+  if (degrees_of_freedom == 2) return -2.0 * std::log1p(-p);
+  // erfc(z / sqrt 2) falls monotonically from 1 at z = 0: bisect.
+  double low = 0.0, high = 40.0;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (low + high);
+    (std::erfc(mid / std::sqrt(2.0)) > 1.0 - p ? low : high) = mid;
+  }
+  return low * low;
+}
+
+template <int M>
+UpdateStatus Ekf::fuse(const Eigen::Matrix<double, M, 1>& nu, const Eigen::Matrix<double, M, 3>& c,
+                       const Eigen::Matrix<double, M, M>& r, UpdateStatus fused) {
+  const bool gated = consecutive_outliers_ < options_.max_consecutive_outliers;
+  switch (josephUpdate<M>(nu, c, r, gated ? gate_[M - 1] : HUGE_VAL, &estimate_, &covariance_)) {
+    case JosephResult::kApplied:
+      consecutive_outliers_ = 0;
+      return fused;
+    case JosephResult::kOutsideGate:
+      ++consecutive_outliers_;
+      return UpdateStatus::kRejectedOutlier;
+    case JosephResult::kNonFinite:
+      break;
+  }
+  return UpdateStatus::kRejectedNonFinite;
+}
 
 Ekf::Ekf(const EkfOptions& options) : options_(options), estimate_(options.initial_pose) {
   validate(options_);
@@ -73,6 +112,9 @@ Ekf::Ekf(const EkfOptions& options) : options_(options), estimate_(options.initi
   process_noise_.setZero();
   process_noise_(0, 0) = options_.process_speed_std * options_.process_speed_std;
   process_noise_(1, 1) = options_.process_yaw_rate_std * options_.process_yaw_rate_std;
+  if (options_.outlier_gate_probability > 0.0) {
+    for (int dof = 1; dof <= 2; ++dof) gate_[dof - 1] = chiSquareQuantile(options_.outlier_gate_probability, dof);
+  }
 }
 
 PredictStatus Ekf::predict(const Input& u) {
@@ -102,15 +144,12 @@ UpdateStatus Ekf::update(const RangeBearing& z) {
     const Eigen::Matrix<double, 1, 1> nu(z.range - predicted.range);
     const Eigen::Matrix<double, 1, 1> r(var_r);
     const Eigen::Matrix<double, 1, 3> c_range = c.topRows<1>();
-    return josephUpdate<1>(nu, c_range, r, &estimate_, &covariance_)
-               ? UpdateStatus::kRangeOnly
-               : UpdateStatus::kRejectedNonFinite;
+    return fuse<1>(nu, c_range, r, UpdateStatus::kRangeOnly);
   }
   const Eigen::Vector2d nu(z.range - predicted.range, wrapAngle(z.bearing - predicted.bearing));
   const Eigen::Matrix2d r =
       Eigen::Vector2d(var_r, options_.bearing_std * options_.bearing_std).asDiagonal();
-  return josephUpdate<2>(nu, c, r, &estimate_, &covariance_) ? UpdateStatus::kFused
-                                                             : UpdateStatus::kRejectedNonFinite;
+  return fuse<2>(nu, c, r, UpdateStatus::kFused);
 }
 
 UpdateStatus Ekf::fusePositionFix(const RangeBearing& z, double predicted_range) {
@@ -128,8 +167,7 @@ UpdateStatus Ekf::fusePositionFix(const RangeBearing& z, double predicted_range)
   c(0, 0) = 1.0;
   c(1, 1) = 1.0;
   const Eigen::Vector2d nu(fix.x() - estimate_.x, fix.y() - estimate_.y);
-  return josephUpdate<2>(nu, c, r, &estimate_, &covariance_) ? UpdateStatus::kPositionFix
-                                                             : UpdateStatus::kRejectedNonFinite;
+  return fuse<2>(nu, c, r, UpdateStatus::kPositionFix);
 }
 
 }  // namespace ugv

@@ -32,6 +32,16 @@
 // state, are rejected and leave the filter unchanged, so the filter never
 // holds NaN.
 //
+// Innovation gate (off in the paper's EKF): an update whose normalised
+// innovation squared nu^T S^-1 nu exceeds the chi-square quantile of
+// outlier_gate_probability for its 1 or 2 degrees of freedom is rejected
+// (kRejectedOutlier). Range noise of 0.1 m against a range of 0.3 m makes the
+// compensator's roll-forward turn a 3-sigma range reading near the beacon
+// into a bearing 6-7 sigma off, which moved the estimate 20-30 cm at once
+// (point stabilisation, 2 seeds of 20). After max_consecutive_outliers
+// rejections in a row the next update is fused whatever its innovation:
+// readings that keep disagreeing mean the filter, not they, is wrong.
+//
 // theta of the estimate is kept wrapped to (-pi, pi], like the plant's.
 //
 // Value semantics: a small copyable value (pose, 3x3 covariance, options); the
@@ -39,6 +49,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 
 #include <Eigen/Core>
 
@@ -74,7 +85,16 @@ struct EkfOptions {
   /// Below this predicted range the reading is fused as a position fix,
   /// metres; must be > 0 and <= min_bearing_range_m.
   double min_range_m = 0.02;
+  /// Probability mass of a consistent innovation kept by the gate, in [0, 1);
+  /// 0 = no gate. 0.999 rejects one consistent reading in a thousand.
+  double outlier_gate_probability = 0.0;
+  /// Gated rejections in a row after which the next update is fused; >= 0.
+  int max_consecutive_outliers = 5;
 };
+
+/// The chi-square quantile of probability p (0 <= p < 1) for 1 or 2 degrees
+/// of freedom: 2 dof -2 ln(1 - p); 1 dof z^2 with erfc(z / sqrt 2) = 1 - p.
+double chiSquareQuantile(double p, int degrees_of_freedom);
 
 enum class PredictStatus {
   kPredicted,         ///< state and covariance advanced one slot
@@ -85,7 +105,8 @@ enum class UpdateStatus {
   kFused,              ///< range and bearing fused
   kRangeOnly,          ///< too close to the beacon for the bearing; range fused
   kPositionFix,        ///< at the beacon: fused as a position fix
-  kRejectedNonFinite   ///< measurement or result not finite; filter unchanged
+  kRejectedNonFinite,  ///< measurement or result not finite; filter unchanged
+  kRejectedOutlier     ///< innovation outside the gate; filter unchanged
 };
 
 class Ekf {
@@ -108,6 +129,12 @@ class Ekf {
   Pose estimate_;
   Eigen::Matrix3d covariance_;
   UpdateStatus fusePositionFix(const RangeBearing& z, double predicted_range);
+  template <int M>
+  UpdateStatus fuse(const Eigen::Matrix<double, M, 1>& nu, const Eigen::Matrix<double, M, 3>& c,
+                    const Eigen::Matrix<double, M, M>& r, UpdateStatus fused);
+
+  double gate_[2] = {HUGE_VAL, HUGE_VAL};  // NIS thresholds for 1 and 2 dof
+  int consecutive_outliers_ = 0;
 
   Eigen::Matrix2d process_noise_;  // Q
 };

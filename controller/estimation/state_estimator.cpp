@@ -3,6 +3,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include <spdlog/spdlog.h>
+
 #include "common/validity.hpp"
 #include "common/angles.hpp"
 #include "common/unicycle.hpp"
@@ -172,6 +174,10 @@ void StateEstimator::countUpdate(UpdateStatus status) {
       break;
     case UpdateStatus::kRejectedNonFinite:
       ++counters_.rejected_non_finite;
+      break;
+    case UpdateStatus::kRejectedOutlier:
+      ++counters_.rejected_outlier;
+      spdlog::debug("slot {}: measurement outside the EKF's innovation gate, not fused", slot_);
       break;
   }
 }

@@ -115,6 +115,7 @@ struct StateEstimatorCounters {
   long range_only = 0;           ///< kApplied with UpdateStatus::kRangeOnly
   long position_fix = 0;         ///< kApplied with UpdateStatus::kPositionFix
   long rejected_non_finite = 0;  ///< kApplied with UpdateStatus::kRejectedNonFinite
+  long rejected_outlier = 0;     ///< kApplied with UpdateStatus::kRejectedOutlier
   long too_old = 0;
   long not_fresher = 0;
   long from_future = 0;

@@ -6,8 +6,9 @@
 namespace ugv {
 
 MpcController::MpcController(const StateEstimatorOptions& estimator, const MpcOptions& mpc,
+                             const UncertaintyMarginOptions& uncertainty_margin,
                              const ReferenceTrajectory& reference)
-    : estimator_(estimator), planner_(mpc, reference) {}
+    : estimator_(estimator), planner_(mpc, reference), uncertainty_margin_(uncertainty_margin) {}
 
 ControlDecision MpcController::step(Slot k, const SensorReading* fresh) {
   if (fresh) {
@@ -21,7 +22,10 @@ ControlDecision MpcController::step(Slot k, const SensorReading* fresh) {
   for (const Obstacle& o : observed_obstacles_) obstacles_now.push_back(predictObstacle(o, age_s));
 
   const Pose estimate = estimator_.estimate();
-  ControlDecision decision = decisionFromPlan(k, estimate, planner_.plan(k, estimate, obstacles_now));
+  const std::vector<Obstacle> kept_clear = inflateByUncertainty(
+      obstacles_now, estimate, estimator_.covariance().topLeftCorner<2, 2>(), planner_.options().safety_radius,
+      uncertainty_margin_);
+  ControlDecision decision = decisionFromPlan(k, estimate, planner_.plan(k, estimate, kept_clear));
   estimator_.commitPlan(k, decision.sequence);
   return decision;
 }

@@ -3,7 +3,9 @@
 //
 // Obstacles come from the freshest sensor reading; they are extrapolated at
 // constant velocity from the slot they were observed in to the current slot,
-// and further over the horizon by the planner.
+// and further over the horizon by the planner. Each is inflated by the
+// estimate's uncertainty along its direction (uncertainty_margin.hpp) before
+// the planner sees it.
 //
 // Owns its estimator and planner; not copyable (held by pointer as a Controller).
 #pragma once
@@ -12,6 +14,7 @@
 
 #include "controller/controller.hpp"
 #include "controller/mpc/mpc_planner.hpp"
+#include "controller/mpc/uncertainty_margin.hpp"
 #include "controller/estimation/state_estimator.hpp"
 
 namespace ugv {
@@ -19,7 +22,7 @@ namespace ugv {
 class MpcController final : public Controller {
  public:
   MpcController(const StateEstimatorOptions& estimator, const MpcOptions& mpc,
-                const ReferenceTrajectory& reference);
+                const UncertaintyMarginOptions& uncertainty_margin, const ReferenceTrajectory& reference);
 
   ControlDecision step(Slot k, const SensorReading* fresh) override;
 
@@ -29,6 +32,7 @@ class MpcController final : public Controller {
  private:
   StateEstimator estimator_;
   MpcPlanner planner_;
+  UncertaintyMarginOptions uncertainty_margin_;
   std::vector<Obstacle> observed_obstacles_;
   Slot obstacles_observed_at_ = 0;
 };

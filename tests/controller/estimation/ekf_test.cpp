@@ -225,5 +225,67 @@ TEST(Ekf, NoNaNWhenTruthAndEstimatePassThroughBeacon) {
       0.2);
 }
 
+TEST(EkfGate, ChiSquareQuantiles) {
+  EXPECT_NEAR(chiSquareQuantile(0.999, 2), -2.0 * std::log(0.001), 1e-12);  // 13.8155
+  EXPECT_NEAR(chiSquareQuantile(0.95, 1), 1.959963984540054 * 1.959963984540054, 1e-9);
+  EXPECT_NEAR(chiSquareQuantile(0.999, 1), 3.290526731491926 * 3.290526731491926, 1e-9);  // 10.828
+}
+
+// handOptions at (1, 0): S = 0.02 I (see OneUpdateByHand). A range innovation
+// of 0.5 m has NIS 0.25 / 0.02 = 12.5, inside the 99.9 % gate of 13.82;
+// 0.6 m has 18, outside it.
+TEST(EkfGate, RejectsAnInnovationOutsideTheGateAndKeepsTheFilter) {
+  EkfOptions o = handOptions();
+  o.outlier_gate_probability = 0.999;
+  Ekf outlier(o);
+  EXPECT_EQ(outlier.update(RangeBearing{1.6, 0.0}), UpdateStatus::kRejectedOutlier);
+  EXPECT_EQ(outlier.estimate().x, 1.0);
+  EXPECT_TRUE(outlier.covariance().isApprox(0.01 * Eigen::Matrix3d::Identity(), 1e-15));
+  Ekf inside(o);
+  EXPECT_EQ(inside.update(RangeBearing{1.5, 0.0}), UpdateStatus::kFused);
+  EXPECT_NEAR(inside.estimate().x, 1.25, 1e-15);
+  o.outlier_gate_probability = 0.0;  // no gate: the paper's filter fuses it
+  Ekf ungated(o);
+  EXPECT_EQ(ungated.update(RangeBearing{1.6, 0.0}), UpdateStatus::kFused);
+  EXPECT_NEAR(ungated.estimate().x, 1.3, 1e-15);
+}
+
+// Range only at r_hat = 0.1 (S = 0.02, 1 dof, gate 10.83): 0.45 m is inside
+// (NIS 10.1), 0.5 m outside (12.5).
+TEST(EkfGate, RangeOnlyUsesTheOneDegreeOfFreedomGate) {
+  EkfOptions o = handOptions();
+  o.initial_pose = Pose{0.1, 0.0, 0.0};
+  o.outlier_gate_probability = 0.999;
+  EXPECT_EQ(Ekf(o).update(RangeBearing{0.55, 0.0}), UpdateStatus::kRangeOnly);
+  EXPECT_EQ(Ekf(o).update(RangeBearing{0.6, 0.0}), UpdateStatus::kRejectedOutlier);
+}
+
+// Readings that keep disagreeing mean the filter is wrong: after
+// max_consecutive_outliers rejections in a row the next one is fused.
+TEST(EkfGate, FusesAfterTooManyRejectionsInARow) {
+  EkfOptions o = handOptions();
+  o.outlier_gate_probability = 0.999;
+  o.max_consecutive_outliers = 2;
+  Ekf ekf(o);
+  EXPECT_EQ(ekf.update(RangeBearing{1.6, 0.0}), UpdateStatus::kRejectedOutlier);
+  EXPECT_EQ(ekf.update(RangeBearing{1.6, 0.0}), UpdateStatus::kRejectedOutlier);
+  EXPECT_EQ(ekf.update(RangeBearing{1.6, 0.0}), UpdateStatus::kFused);
+  EXPECT_NEAR(ekf.estimate().x, 1.3, 1e-15);
+  // A fused reading resets the run: the next outlier is gated again (S is
+  // now 0.015 along the range: 0.5 m has NIS 16.7).
+  EXPECT_EQ(ekf.update(RangeBearing{1.8, 0.0}), UpdateStatus::kRejectedOutlier);
+}
+
+TEST(EkfGate, RejectsInvalidGateOptions) {
+  EkfOptions o = handOptions();
+  o.outlier_gate_probability = 1.0;
+  EXPECT_THROW(Ekf{o}, std::invalid_argument);
+  o.outlier_gate_probability = -0.1;
+  EXPECT_THROW(Ekf{o}, std::invalid_argument);
+  o.outlier_gate_probability = 0.999;
+  o.max_consecutive_outliers = -1;
+  EXPECT_THROW(Ekf{o}, std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace ugv
