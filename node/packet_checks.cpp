@@ -24,7 +24,8 @@ std::size_t controlSequenceLength(const ScenarioConfig& config) {
   const ControllerConfig& c = config.controller;
   switch (c.algorithm) {
     case ControllerAlgorithm::kMpc:
-    case ControllerAlgorithm::kMpcBasic: return static_cast<std::size_t>(c.mpc.problem.horizon_slots);
+    case ControllerAlgorithm::kMpcBasic:
+    case ControllerAlgorithm::kMpcBasicGuided: return static_cast<std::size_t>(c.mpc.problem.horizon_slots);
     case ControllerAlgorithm::kPid: return static_cast<std::size_t>(c.pid.sequence_length);
     case ControllerAlgorithm::kLqr: return static_cast<std::size_t>(c.lqr.horizon_slots);
   }

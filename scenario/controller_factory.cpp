@@ -1,26 +1,45 @@
 #include "scenario/controller_factory.hpp"
 
+#include <optional>
+
 #include "controller/baselines/lqr_controller.hpp"
 #include "controller/baselines/mpc_basic_controller.hpp"
 #include "controller/mpc/mpc_controller.hpp"
 #include "controller/baselines/pid_controller.hpp"
 
 namespace ugv {
+namespace {
+
+// The cited baseline plans with the MPC alone: no route, no detour
+// waypoints, no motion primitives among its warm starts or fallbacks.
+MpcOptions withoutGuidance(MpcOptions mpc) {
+  mpc.guidance.route.enabled = false;
+  mpc.guidance.detour.enabled = false;
+  mpc.warm_start.motion_primitives = false;
+  mpc.fallback.motion_primitives = false;
+  return mpc;
+}
+
+}  // namespace
 
 std::unique_ptr<Controller> makeController(const ScenarioConfig& config) {
   const ReferenceTrajectory reference(config.reference);
   const ControllerConfig& c = config.controller;
   // Every method starts from the same prior: the scenario's initial pose.
   const Pose& initial = c.estimator.ekf.initial_pose;
+  const std::optional<StateEstimatorOptions> baseline_ekf =
+      c.baseline_estimator == BaselineEstimator::kEkf ? std::optional(c.estimator) : std::nullopt;
   switch (c.algorithm) {
     case ControllerAlgorithm::kMpc:
       return std::make_unique<MpcController>(c.estimator, c.mpc, c.uncertainty_margin, reference);
     case ControllerAlgorithm::kMpcBasic:
+      return std::make_unique<MpcBasicController>(initial, withoutGuidance(c.mpc), reference);
+    case ControllerAlgorithm::kMpcBasicGuided:
       return std::make_unique<MpcBasicController>(initial, c.mpc, reference);
     case ControllerAlgorithm::kPid:
-      return std::make_unique<PidController>(c.pid, initial, reference);
+      return std::make_unique<PidController>(c.pid, initial, reference, baseline_ekf);
     case ControllerAlgorithm::kLqr:
-      return std::make_unique<LqrController>(c.lqr, initial, reference);
+      return std::make_unique<LqrController>(c.lqr, initial, reference, baseline_ekf);
   }
   return nullptr;
 }

@@ -29,11 +29,23 @@ namespace ugv {
 /// controller.algorithm: the paper's scheme or one of its baselines.
 enum class ControllerAlgorithm {
   kMpc,       ///< "mpc": EKF + compensator + MPC (MpcController)
-  kMpcBasic,  ///< "mpc_basic": same MPC, raw measurements, no compensation [mao2020robust]
+  /// "mpc_basic": the MPC of [mao2020robust] as the paper compares against
+  /// it: raw measurements, no compensation, and none of the guidance the
+  /// cited method lacks (no route planner, detour guide or motion primitives).
+  kMpcBasic,
+  /// "mpc_basic_guided": mpc_basic with this project's guidance (route
+  /// planner, detour guide, motion primitives), i.e. mpc without its EKF
+  /// and compensation.
+  kMpcBasicGuided,
   kPid,       ///< "pid": PID with hold-last [8104807]
   kLqr        ///< "lqr": time-varying LQR with predictive compensator [nguyen2015packet]
 };
 enum class RunMode { kLockstep, kRealtime };
+/// controller.baseline_estimator: where pid and lqr take their pose from.
+enum class BaselineEstimator {
+  kRaw,  ///< "raw": the raw reading, heading dead-reckoned (the paper's baselines)
+  kEkf   ///< "ekf": the paper's compensator + EKF (an ablation)
+};
 
 struct RobotConfig {
   /// Body radius, metres; collisions and clearance are measured with it. Paper: 0.34.
@@ -54,6 +66,7 @@ struct ControllerConfig {
   UncertaintyMarginOptions uncertainty_margin;  ///< mpc only: it needs the EKF's covariance
   PidOptions pid;
   LqrOptions lqr;
+  BaselineEstimator baseline_estimator = BaselineEstimator::kRaw;  ///< pid and lqr
 };
 
 struct RunConfig {

@@ -213,6 +213,7 @@ void readUncertaintyMargin(const YamlSection& s, UncertaintyMarginOptions& margi
 }
 
 constexpr ControllerAlgorithm kAlgorithms[] = {ControllerAlgorithm::kMpc, ControllerAlgorithm::kMpcBasic,
+                                               ControllerAlgorithm::kMpcBasicGuided,
                                                ControllerAlgorithm::kPid, ControllerAlgorithm::kLqr};
 
 ControllerAlgorithm readAlgorithm(const YamlSection& s) {
@@ -251,6 +252,7 @@ const char* toString(ControllerAlgorithm algorithm) {
   switch (algorithm) {
     case ControllerAlgorithm::kMpc: return "mpc";
     case ControllerAlgorithm::kMpcBasic: return "mpc_basic";
+    case ControllerAlgorithm::kMpcBasicGuided: return "mpc_basic_guided";
     case ControllerAlgorithm::kPid: return "pid";
     case ControllerAlgorithm::kLqr: return "lqr";
   }
@@ -317,6 +319,9 @@ ScenarioConfig readScenario(const std::string& file, const std::vector<std::stri
 
   const YamlSection controller = top.section("controller");
   c.controller.algorithm = readAlgorithm(controller);
+  c.controller.baseline_estimator =
+      controller.choice("baseline_estimator", "raw", {"raw", "ekf"}) == "ekf" ? BaselineEstimator::kEkf
+                                                                             : BaselineEstimator::kRaw;
   StateEstimatorOptions& est = c.controller.estimator;
   est.compensation = *parseCompensationMode(controller.choice("compensation", "paper", {"paper", "none", "replay"}));
   est.ekf.ts_s = c.ts_s;

@@ -48,17 +48,18 @@ Eigen::Matrix<double, static_cast<int>(N), static_cast<int>(N)> diagonal(const s
 }  // namespace
 
 LqrController::LqrController(const LqrOptions& options, const Pose& initial_pose,
-                             const ReferenceTrajectory& reference)
+                             const ReferenceTrajectory& reference,
+                             const std::optional<StateEstimatorOptions>& ekf)
     : options_(checked(options)),
       reference_(reference),
-      localizer_(localizerOptions(options, initial_pose)),
+      localizer_(localizerOptions(options, initial_pose), ekf),
       q_(diagonal(options.state_weights)),
       r_(diagonal(options.input_weights)),
       q_terminal_(diagonal(options.terminal_weights)) {}
 
 ControlDecision LqrController::step(Slot k, const SensorReading* fresh) {
   LqrStatus status = LqrStatus::kPredicted;
-  if (fresh && localizer_.fuse(fresh->measurement, fresh->generation_slot, k) == LocalizeStatus::kApplied) {
+  if (fresh && localizer_.fuse(fresh->measurement, fresh->generation_slot, k)) {
     status = LqrStatus::kMeasured;
   }
   const int n = options_.horizon_slots;
@@ -94,7 +95,7 @@ ControlDecision LqrController::step(Slot k, const SensorReading* fresh) {
     s = stepUnicycle(s, u, ts);
     decision.predicted_path.push_back(s);
   }
-  localizer_.commit(k, decision.sequence.inputs.front());
+  localizer_.commit(k, decision.sequence);
   return decision;
 }
 

@@ -43,7 +43,7 @@
 #include "common/types.hpp"
 #include "controller/controller.hpp"
 #include "controller/baselines/lqr_gains.hpp"
-#include "controller/estimation/raw_localizer.hpp"
+#include "controller/estimation/baseline_localizer.hpp"
 
 namespace ugv {
 
@@ -78,7 +78,10 @@ const char* toString(LqrStatus status);
 class LqrController final : public Controller {
  public:
   /// Throws std::invalid_argument for options out of their documented range.
-  LqrController(const LqrOptions& options, const Pose& initial_pose, const ReferenceTrajectory& reference);
+  /// With `ekf`, the pose comes from the paper's compensator + EKF instead
+  /// of the raw localiser (an ablation; see baseline_localizer.hpp).
+  LqrController(const LqrOptions& options, const Pose& initial_pose, const ReferenceTrajectory& reference,
+                const std::optional<StateEstimatorOptions>& ekf = std::nullopt);
 
   ControlDecision step(Slot k, const SensorReading* fresh) override;
 
@@ -88,7 +91,7 @@ class LqrController final : public Controller {
  private:
   LqrOptions options_;
   ReferenceTrajectory reference_;
-  RawLocalizer localizer_;
+  BaselineLocalizer localizer_;
   Eigen::Matrix3d q_;
   Eigen::Matrix2d r_;
   Eigen::Matrix3d q_terminal_;

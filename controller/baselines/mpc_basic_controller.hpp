@@ -31,6 +31,7 @@ class MpcBasicController final : public Controller {
   ControlDecision step(Slot k, const SensorReading* fresh) override;
 
   const RawLocalizer& localizer() const { return localizer_; }
+  const MpcPlanner& planner() const { return planner_; }
 
  private:
   RawLocalizer localizer_;

@@ -38,10 +38,11 @@ const PidOptions& checked(const PidOptions& o) {
 }  // namespace
 
 PidController::PidController(const PidOptions& options, const Pose& initial_pose,
-                             const ReferenceTrajectory& reference)
+                             const ReferenceTrajectory& reference,
+                             const std::optional<StateEstimatorOptions>& ekf)
     : options_(checked(options)),
       reference_(reference),
-      localizer_(localizerOptions(options, initial_pose)),
+      localizer_(localizerOptions(options, initial_pose), ekf),
       distance_(axisOptions(options.distance, options.limits.max_speed, options, false)),
       heading_(axisOptions(options.heading, options.limits.max_yaw_rate, options, true)) {}
 
@@ -62,7 +63,7 @@ ControlDecision PidController::step(Slot k, const SensorReading* fresh) {
   decision.status = toString(static_cast<PidStatus>(decision.status_code));
   decision.estimate = localizer_.pose();
   decision.sequence = ControlSequence{k, std::vector<Input>(options_.sequence_length, command_)};
-  localizer_.commit(k, command_);
+  localizer_.commit(k, decision.sequence);
   return decision;
 }
 

@@ -30,7 +30,7 @@
 #include "common/types.hpp"
 #include "controller/controller.hpp"
 #include "controller/baselines/pid_axis.hpp"
-#include "controller/estimation/raw_localizer.hpp"
+#include "controller/estimation/baseline_localizer.hpp"
 
 namespace ugv {
 
@@ -66,14 +66,17 @@ const char* toString(PidStatus status);
 class PidController final : public Controller {
  public:
   /// Throws std::invalid_argument for options out of their documented range.
-  PidController(const PidOptions& options, const Pose& initial_pose, const ReferenceTrajectory& reference);
+  /// With `ekf`, the pose comes from the paper's compensator + EKF instead
+  /// of the raw localiser (an ablation; see baseline_localizer.hpp).
+  PidController(const PidOptions& options, const Pose& initial_pose, const ReferenceTrajectory& reference,
+                const std::optional<StateEstimatorOptions>& ekf = std::nullopt);
 
   ControlDecision step(Slot k, const SensorReading* fresh) override;
 
  private:
   PidOptions options_;
   ReferenceTrajectory reference_;
-  RawLocalizer localizer_;
+  BaselineLocalizer localizer_;
   PidAxis distance_;
   PidAxis heading_;
   Input command_;

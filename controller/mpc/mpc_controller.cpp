@@ -23,7 +23,7 @@ ControlDecision MpcController::step(Slot k, const SensorReading* fresh) {
 
   const Pose estimate = estimator_.estimate();
   const std::vector<Obstacle> kept_clear = inflateByUncertainty(
-      obstacles_now, estimate, estimator_.covariance().topLeftCorner<2, 2>(), planner_.options().safety_radius,
+      obstacles_now, estimate, estimator_.covariance().topLeftCorner<2, 2>(), planner_.options().problem.safety_radius,
       uncertainty_margin_);
   ControlDecision decision = decisionFromPlan(k, estimate, planner_.plan(k, estimate, kept_clear));
   estimator_.commitPlan(k, decision.sequence);

@@ -38,13 +38,39 @@ TEST(ControllerConfig, AlgorithmSelectsTheController) {
   };
   EXPECT_NE(dynamic_cast<MpcController*>(controller("mpc").get()), nullptr);
   EXPECT_NE(dynamic_cast<MpcBasicController*>(controller("mpc_basic").get()), nullptr);
+  EXPECT_NE(dynamic_cast<MpcBasicController*>(controller("mpc_basic_guided").get()), nullptr);
   EXPECT_NE(dynamic_cast<PidController*>(controller("pid").get()), nullptr);
   EXPECT_NE(dynamic_cast<LqrController*>(controller("lqr").get()), nullptr);
-  for (ControllerAlgorithm a : {ControllerAlgorithm::kMpc, ControllerAlgorithm::kMpcBasic, ControllerAlgorithm::kPid,
+  for (ControllerAlgorithm a : {ControllerAlgorithm::kMpc, ControllerAlgorithm::kMpcBasic,
+                                ControllerAlgorithm::kMpcBasicGuided, ControllerAlgorithm::kPid,
                                 ControllerAlgorithm::kLqr}) {
     EXPECT_EQ(load({std::string("controller.algorithm=") + toString(a)}).controller.algorithm, a);
   }
   EXPECT_EQ(rejectedKey({"controller.algorithm=pd"}), "controller.algorithm");
+}
+
+// The cited baseline has none of the project's guidance; the guided variant
+// keeps the scenario's.
+TEST(ControllerConfig, MpcBasicPlansWithoutGuidance) {
+  const auto planner = [](const std::string& name) {
+    const auto c = makeController(load({"controller.algorithm=" + name}));
+    return dynamic_cast<MpcBasicController&>(*c).planner().options();
+  };
+  const MpcOptions basic = planner("mpc_basic"), guided = planner("mpc_basic_guided");
+  EXPECT_FALSE(basic.guidance.route.enabled);
+  EXPECT_FALSE(basic.guidance.detour.enabled);
+  EXPECT_FALSE(basic.warm_start.motion_primitives);
+  EXPECT_FALSE(basic.fallback.motion_primitives);
+  EXPECT_TRUE(guided.guidance.route.enabled);
+  EXPECT_TRUE(guided.guidance.detour.enabled);
+  EXPECT_TRUE(guided.warm_start.motion_primitives);
+  EXPECT_TRUE(guided.fallback.motion_primitives);
+}
+
+TEST(ControllerConfig, BaselineEstimatorChoice) {
+  EXPECT_EQ(load({}).controller.baseline_estimator, BaselineEstimator::kRaw);
+  EXPECT_EQ(load({"controller.baseline_estimator=ekf"}).controller.baseline_estimator, BaselineEstimator::kEkf);
+  EXPECT_EQ(rejectedKey({"controller.baseline_estimator=kalman"}), "controller.baseline_estimator");
 }
 
 TEST(ControllerConfig, EveryComponentSharesTheRobotsLimitsAndTheHorizon) {
