@@ -7,9 +7,10 @@ include(GoogleTest)
 # their own (EXCLUDE).
 # Tests whose names match SERIAL (a gtest filter, e.g. "Realtime*") run with
 # nothing else beside them (RUN_SERIAL): they measure wall-clock deadlines.
-#   ugv_test_area(area dir [EXCLUDE subdir...] [SERIAL filter] DEPS lib...)
+# Tests whose names match SLOW get the label slow (ctest -LE slow skips them).
+#   ugv_test_area(area dir [EXCLUDE subdir...] [SERIAL filter] [SLOW filter] DEPS lib...)
 function(ugv_test_area area dir)
-  cmake_parse_arguments(arg "" "SERIAL" "EXCLUDE;DEPS" ${ARGN})
+  cmake_parse_arguments(arg "" "SERIAL;SLOW" "EXCLUDE;DEPS" ${ARGN})
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   foreach(sub ${arg_EXCLUDE})
     list(FILTER sources EXCLUDE REGEX "^${CMAKE_CURRENT_SOURCE_DIR}/${dir}/${sub}/")
@@ -25,6 +26,9 @@ function(ugv_test_area area dir)
     gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${arg_SERIAL}")
     gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60 TEST_FILTER "${arg_SERIAL}"
                          PROPERTIES RUN_SERIAL TRUE LABELS serial)
+  elseif(arg_SLOW)
+    gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${arg_SLOW}")
+    gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60 TEST_FILTER "${arg_SLOW}" PROPERTIES LABELS slow)
   else()
     gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60)
   endif()
@@ -37,7 +41,8 @@ ugv_test_area(controller controller DEPS ugv_controller)
 ugv_test_area(actuator actuator DEPS ugv_actuator)
 ugv_test_area(scenario scenario DEPS ugv_scenario)
 ugv_test_area(sim sim DEPS ugv_simcore)
-ugv_test_area(acceptance acceptance DEPS ugv_simcore)
+# Seeds 6-20 of the nominal scenarios: about 50 runs of 5-15 s each.
+ugv_test_area(acceptance acceptance SLOW "UntunedSeeds/*" DEPS ugv_simcore)
 if(TARGET ugv_dds)
   ugv_test_area(dds common/dds DEPS ugv_dds)
   add_subdirectory(netns)

@@ -56,12 +56,16 @@ struct LqrOptions {
   /// N: Riccati horizon and length of the sequence sent, slots; >= 1. The
   /// config defaults it to the MPC horizon.
   int horizon_slots = 100;
-  /// diag(Q) on (x, y, theta) errors, per slot; >= 0.
-  std::array<double, 3> state_weights{2.0, 2.0, 0.5};
+  /// diag(Q) on (x, y, theta) errors, per slot; >= 0. The three weights are
+  /// the best of deploy/experiments/tune_methods.py lqr (12 candidates on an
+  /// obstacle-free 3 m circle and 4 m eight, seeds 101-102: 1.49 cm against
+  /// 1.87 cm for the former 2, 2, 0.5 / 2, 1 / 50, 50, 5), which never runs
+  /// the evaluated scenarios or seeds.
+  std::array<double, 3> state_weights{0.7655, 0.7655, 0.1971};
   /// diag(R) on (v, omega) deviations from the feed-forward, per slot; > 0.
-  std::array<double, 2> input_weights{2.0, 1.0};
+  std::array<double, 2> input_weights{3.2581, 0.6687};
   /// diag(Q_N) on the error at the end of the horizon; >= 0.
-  std::array<double, 3> terminal_weights{50.0, 50.0, 5.0};
+  std::array<double, 3> terminal_weights{1.1048, 1.1048, 0.6722};
   /// The robot's |v| and |omega| bounds; every command is clamped into them.
   InputLimits limits;
   /// Commands kept for rolling delayed readings forward (RawLocalizerOptions).

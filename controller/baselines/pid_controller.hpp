@@ -40,12 +40,14 @@ struct PidOptions {
   /// Copies of the command per sequence sent; >= 1. The config sets the MPC
   /// horizon, so every method's actuator buffer reaches as far.
   int sequence_length = 100;
-  /// On e_d (m) -> v (m/s). The defaults of both loops were tuned by grid
-  /// search on circle and eight, seeds 2-5 (seed 1 is kept for reporting),
-  /// minimising the mean position error. The tuning set both derivative gains
-  /// to 0: on raw readings (0.1 m range, 2 deg bearing noise) even a filtered
-  /// D term adds more noise than damping. The strong integral is what
-  /// supplies the reference's speed in place of a feed-forward.
+  /// On e_d (m) -> v (m/s). The defaults of both loops were first tuned by
+  /// grid search on circle and eight, seeds 2-5; deploy/experiments/
+  /// tune_methods.py pid (12 candidates on an obstacle-free 3 m circle and
+  /// 4 m eight, seeds 101-102, never the evaluated scenarios or seeds) keeps
+  /// them: 10.48 cm, the next best 10.81 cm. Both derivative gains are 0: on
+  /// raw readings (0.1 m range, 2 deg bearing noise) even a filtered D term
+  /// adds more noise than damping. The strong integral is what supplies the
+  /// reference's speed in place of a feed-forward.
   PidGains distance{3.0, 3.0, 0.0};
   /// On alpha (rad) -> omega (rad/s).
   PidGains heading{3.0, 0.5, 0.0};

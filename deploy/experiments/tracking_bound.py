@@ -3,7 +3,7 @@
 scenario, next to the error the run's controller reached.
 
   deploy/experiments/tracking_bound.py RUN_DIR [--out DIR] [--safety-radius 0.54]
-      [--max-speed 1.0] [--grid-m 0.0125] [--step-s 0.2] [--quiet]
+      [--max-speed 1.0] [--grid-m 0.0125] [--step-s 0.2] [--lower] [--quiet]
 
 Reads RUN_DIR/trajectory.csv (t_s, x, y, ref_x, ref_y), obstacles.csv (initial
 states, constant-velocity motion) and metrics.yaml (tracking.mean_position_
@@ -55,6 +55,18 @@ obstacles, bound in m (wall time and peak memory, one core):
 Each halving of --grid-m shrinks the change by ~0.4, so both columns approach
 about 0.130 m, and the default lies 0.003 to 0.004 m above the converged
 figure.
+
+--lower computes the provable lower side instead: every lattice node stands
+for the cell of points within s = h / sqrt 2 of it, so a node is forbidden
+only when it lies closer than safety radius + obstacle radius - s to an
+obstacle, a move may span max_speed x dt + 2 s (the first, from the exact
+start, + s), and a node costs max(0, h |(i, j)| - s). Any path of the
+holonomic point robot that keeps the safety radius at the step times, moves
+at most max_speed x dt per step and stays on the lattice's extent rounds to
+a lattice path that meets these looser rules at no higher cost, so this
+least cost is at most the least mean error sampled at the step times of
+such a path (the quantity the default estimates): the optimum lies between
+the two figures. Eight, all obstacles, step 0.2 s: see docs/design.md.
 
 Exit status: 0 done, 1 no collision-free path on the lattice, 2 bad input.
 """
@@ -148,8 +160,10 @@ class Lattice:
     """Nodes centre_k + h (i, j), |i|, |j| <= N, the centre the reference at
     t_k, and which nodes are free at a step."""
 
-    def __init__(self, trajectory, obstacles, safety_radius, grid_m, ref_x, ref_y):
+    def __init__(self, trajectory, obstacles, safety_radius, grid_m, ref_x, ref_y, lower=False):
         self.h = grid_m
+        # --lower: a node stands for every point within `slack` of it.
+        self.slack = grid_m / math.sqrt(2) if lower else 0.0
         self.margin = 2 * (safety_radius + (obstacles[:, 4].max() if len(obstacles) else 0.0))
         self.start = (float(trajectory["x"][0]), float(trajectory["y"][0]))
         self.ref_x, self.ref_y = ref_x, ref_y
@@ -157,9 +171,9 @@ class Lattice:
         lead = max(abs(self.start[0] - ref_x[0]), abs(self.start[1] - ref_y[0]))
         self.N = int(math.ceil((self.margin + lead) / grid_m))
         self.offsets = grid_m * np.arange(-self.N, self.N + 1)
-        self.error = np.hypot(self.offsets[:, None], self.offsets[None, :])
-        self.obstacles = [(o[0], o[1], o[3] * math.cos(o[2]), o[3] * math.sin(o[2]), safety_radius + o[4])
-                          for o in obstacles]
+        self.error = np.maximum(np.hypot(self.offsets[:, None], self.offsets[None, :]) - self.slack, 0.0)
+        self.obstacles = [(o[0], o[1], o[3] * math.cos(o[2]), o[3] * math.sin(o[2]),
+                           safety_radius + o[4] - self.slack) for o in obstacles]
 
     def free(self, k, t):
         """Nodes at step k (time t) no closer than the reach to an obstacle's centre."""
@@ -189,11 +203,12 @@ def move_rows(shift_x, shift_y, radius):
 def solve(lattice, times, max_speed, dt, progress):
     """Least-cost path: (lattice indices (i, j) for steps 1 .. K-1, least cost)."""
     n, h = len(lattice.offsets), lattice.h
-    step = max_speed * dt
+    step = max_speed * dt + 2 * lattice.slack
     sx, sy = lattice.start
     # The start is the only node at t_0, so step 1 is the disc around it.
+    first = max_speed * dt + lattice.slack
     reach = ((lattice.ref_x[1] + lattice.offsets[:, None] - sx) ** 2 +
-             (lattice.ref_y[1] + lattice.offsets[None, :] - sy) ** 2 <= step ** 2 * (1 + DISC_TOLERANCE))
+             (lattice.ref_y[1] + lattice.offsets[None, :] - sy) ** 2 <= first ** 2 * (1 + DISC_TOLERANCE))
     start_cost = math.hypot(sx - lattice.ref_x[0], sy - lattice.ref_y[0]) * dt
     cost = np.where(reach & lattice.free(1, times[1]), start_cost + lattice.error * dt, np.inf)
     moves = [move_rows((lattice.ref_x[k] - lattice.ref_x[k - 1]) / h, (lattice.ref_y[k] - lattice.ref_y[k - 1]) / h,
@@ -299,6 +314,8 @@ def parse_args():
     parser.add_argument("--max-speed", type=float, default=1.0, help="m/s (default %(default)s)")
     parser.add_argument("--grid-m", type=float, default=0.0125, help="lattice spacing, m (default %(default)s)")
     parser.add_argument("--step-s", type=float, default=0.2, help="time step, s (default %(default)s)")
+    parser.add_argument("--lower", action="store_true",
+                        help="the provable lower side of the bound instead of the lattice estimate")
     parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
     args = parser.parse_args()
     for option in ("safety_radius", "max_speed", "grid_m", "step_s"):
@@ -307,9 +324,10 @@ def parse_args():
             parser.error("--%s must be a positive number (got %s)" % (option.replace("_", "-"), value))
     # Back-pointers index the disc's rows and cells in a byte each (up to 2R + 1 of
     # them); below one cell a robot on a fixed reference could not move at all.
-    if not 1 <= args.max_speed * args.step_s / args.grid_m * (1 + DISC_TOLERANCE) < 128:
-        parser.error("--max-speed x --step-s must be 1 to 127 grid cells (--grid-m); it is %g" % (
-            args.max_speed * args.step_s / args.grid_m))
+    # --lower widens the disc by sqrt 2 cells (the slack of both ends).
+    cells = args.max_speed * args.step_s / args.grid_m + (math.sqrt(2) if args.lower else 0.0)
+    if not 1 <= cells * (1 + DISC_TOLERANCE) < 128:
+        parser.error("--max-speed x --step-s must be 1 to 127 grid cells (--grid-m); it is %g" % cells)
     return args
 
 
@@ -327,7 +345,7 @@ def main():
         if len(times) < 2:
             raise InputError("--step-s %g: the run (%.2f s) is shorter than one step" % (args.step_s, t[-1]))
         ref_x, ref_y = np.interp(times, t, trajectory["ref_x"]), np.interp(times, t, trajectory["ref_y"])
-        lattice = Lattice(trajectory, obstacles, args.safety_radius, args.grid_m, ref_x, ref_y)
+        lattice = Lattice(trajectory, obstacles, args.safety_radius, args.grid_m, ref_x, ref_y, args.lower)
         nodes, cost = solve(lattice, times, args.max_speed, args.step_s, not args.quiet)
     except InputError as error:
         print("tracking_bound.py: error: %s" % error, file=sys.stderr)
@@ -354,8 +372,12 @@ def main():
             "bound": {"mean_position_error_m": bound["mean"], "max_position_error_m": float(errors.max()),
                       "duration_s": float(len(times) * args.step_s), "steps": len(times),
                       "grid_nodes": [len(lattice.offsets)] * 2, "compute_s": round(elapsed, 2),
-                      "note": "estimate from a holonomic relaxation on a lattice moving with the reference, not "
-                              "a proof; the lattice biases it upward, less as grid_m shrinks"},
+                      "kind": "lower" if args.lower else "estimate",
+                      "note": ("provable lower side: the least error sampled at the step times of any holonomic "
+                               "path at max_speed that keeps the safety radius then is at least this")
+                      if args.lower else
+                      ("estimate from a holonomic relaxation on a lattice moving with the reference, not "
+                       "a proof; the lattice biases it upward, less as grid_m shrinks")},
             "run": {"mean_position_error_m": run_error, "excess_m": run_error - bound["mean"]},
             "parameters": {"safety_radius_m": args.safety_radius, "max_speed_mps": args.max_speed,
                            "grid_m": args.grid_m, "step_s": args.step_s, "margin_m": float(lattice.margin)},

@@ -65,6 +65,7 @@ RunMetrics computeMetrics(const std::vector<TrajectoryRow>& rows, const Scenario
   double position_sum = 0, heading_sum = 0, increment_sum = 0, steady_position = 0, steady_heading = 0;
   double est_position_sq = 0, est_heading_sq = 0;
   long steady_count = 0;
+  std::size_t settled_from = 0;  // first row of the final run of rows within the settling band
   std::vector<double> iterations, compute_ms;
   LinkTally s2c, c2a;
   m.min_clearance_m = std::numeric_limits<double>::infinity();
@@ -75,6 +76,7 @@ RunMetrics computeMetrics(const std::vector<TrajectoryRow>& rows, const Scenario
     const double heading_error = std::abs(radToDeg(wrapAngle(r.sensor.truth.theta - r.sensor.reference.theta)));
     position_sum += position_error;
     heading_sum += heading_error;
+    if (position_error > options.settling_band_m) settled_from = i + 1;
     if (i > 0) {
       const TrajectoryRow& p = rows[i - 1];
       const double dtheta = wrapAngle(r.sensor.truth.theta - p.sensor.truth.theta);
@@ -116,6 +118,7 @@ RunMetrics computeMetrics(const std::vector<TrajectoryRow>& rows, const Scenario
   m.mean_heading_increment_error_deg = rows.size() > 1 ? increment_sum / (n - 1) : 0.0;
   m.steady_state_position_error_m = steady_count ? steady_position / steady_count : 0.0;
   m.steady_state_heading_error_deg = steady_count ? steady_heading / steady_count : 0.0;
+  m.settling_time_s = static_cast<double>(settled_from) * config.ts_s;
   m.position_rmse_m = std::sqrt(est_position_sq / n);
   m.heading_rmse_deg = std::sqrt(est_heading_sq / n);
   if (config.obstacles.empty()) m.min_clearance_m = 0.0;
@@ -157,6 +160,7 @@ std::string metricsYaml(const RunMetrics& m, const ScenarioConfig& config) {
   out << YAML::Key << "mean_heading_increment_error_deg" << YAML::Value << m.mean_heading_increment_error_deg;
   out << YAML::Key << "steady_state_position_error_m" << YAML::Value << m.steady_state_position_error_m;
   out << YAML::Key << "steady_state_heading_error_deg" << YAML::Value << m.steady_state_heading_error_deg;
+  out << YAML::Key << "settling_time_s" << YAML::Value << m.settling_time_s;
   out << YAML::EndMap;
   out << YAML::Key << "safety" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "min_clearance_m" << YAML::Value << m.min_clearance_m;

@@ -7,6 +7,8 @@
 //   heading error    |wrap(theta_true - theta_ref)| per slot (deg)
 //   heading increment error  |wrap(dtheta_true - dtheta_ref)| per step (deg)
 //   steady state     mean over the last `steady_state_window_s` seconds
+//   settling time    the time from which the position error stays within
+//                    `settling_band_m` to the end of the run
 //   clearance        min over obstacles of |p_true - p_obs| - r_robot - r_obs
 //   collision        a slot with negative clearance
 #pragma once
@@ -40,6 +42,9 @@ struct RunMetrics {
   double mean_heading_increment_error_deg = 0.0;
   double steady_state_position_error_m = 0.0;
   double steady_state_heading_error_deg = 0.0;
+  /// From this time on the position error stays within settling_band_m
+  /// (0 when it always did; the run's duration when it ends outside).
+  double settling_time_s = 0.0;
   double min_clearance_m = 0.0;
   long collisions = 0;
   double position_rmse_m = 0.0;
@@ -57,6 +62,8 @@ struct RunMetrics {
 
 struct MetricsOptions {
   double steady_state_window_s = 2.0;
+  /// Band of settling_time_s, metres: the point run's "within 5 cm of the goal".
+  double settling_band_m = 0.05;
 };
 
 /// The figures of a run from its rows alone (solve times: the rows'

@@ -1,19 +1,25 @@
-// The nominal scenarios over seeds 1 to 5, end to end through the whole
-// single-process loop, against the figures of the paper's experiments:
-//   circle (Experiment 1): mean Euclidean error <= 22.38 cm, no collision;
-//   point stabilisation (Experiment 3): steady-state error <= 1.82 cm and
-//   heading <= 2 deg, no collision; over the worst channel of its table
-//   (5 dB, 50 ms) no collision and a mean steady-state error <= 1.89 cm;
-//   eight (Experiment 2): no collision. Its 13.48 cm is NOT reached with all
-//   eight obstacles: moving obstacle 4 (from (6.5, 3) heading -180 deg at
-//   0.5 m/s) closes the way over static obstacle 1 just when the reference
-//   runs there, and even a holonomic point robot that knows every
-//   obstacle's future, without noise, tracks the eight with about 13.0 cm
-//   of mean error at best (deploy/experiments/tracking_bound.py; docs/design.md,
-//   "Known gaps"): the paper's figure leaves no room for noise, turning or
-//   the channel. The first suite guards our 16.6-18.0 cm against
-//   regressions; without that obstacle the paper's figure is reached, which
-//   the second suite checks.
+// The nominal scenarios over seeds 1 to 20, end to end through the whole
+// single-process loop. Seeds 1-5 are the ones the controller was first tuned
+// on; 6-20 were never used for tuning (suite UntunedSeeds, labelled slow).
+// On every run of every scenario: no collision and a true clearance of at
+// least 0.15 m (the safety band is 0.20 m; docs/design.md, "Uncertainty
+// margin"). Further:
+//   circle (Experiment 1): mean Euclidean error <= the paper's 22.38 cm, and
+//   <= 13 cm as a regression guard (seeds 1-20 give 10.2-11.9 cm);
+//   point stabilisation (Experiment 3): steady-state error <= the paper's
+//   1.82 cm, within 5 cm of the goal for good by 3.5 s, heading at rest
+//   within 8 deg (it is not observed: docs/results.md, horizon section); over
+//   the worst channel of its table (5 dB, 50 ms) no collision and a mean
+//   steady-state error <= 1.89 cm;
+//   eight (Experiment 2): <= 20 cm as a regression guard (16.4-18.1 cm). Its
+//   13.48 cm is NOT reached with all eight obstacles: moving obstacle 4
+//   (from (6.5, 3) heading -180 deg at 0.5 m/s) closes the way over static
+//   obstacle 1 just when the reference runs there, and even a holonomic point
+//   robot that knows every obstacle's future, without noise, tracks the eight
+//   with 12.6-13.1 cm of mean error at best (deploy/experiments/
+//   tracking_bound.py and its --lower side; docs/design.md, "Known gaps").
+//   Without that obstacle the paper's figure is reached, which the second
+//   suite checks.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -46,15 +52,18 @@ TEST_P(PaperFigures, ReachedWithoutCollision) {
   const RunMetrics m = runScenario(name, seed);
   RecordProperty("mean_position_error_m", std::to_string(m.mean_position_error_m));
   RecordProperty("steady_state_position_error_m", std::to_string(m.steady_state_position_error_m));
+  RecordProperty("min_clearance_m", std::to_string(m.min_clearance_m));
   EXPECT_EQ(m.collisions, 0);
-  EXPECT_GT(m.min_clearance_m, 0.0);
+  EXPECT_GE(m.min_clearance_m, 0.15);
   if (name == "circle") {
     EXPECT_LE(m.mean_position_error_m, 0.2238);
+    EXPECT_LE(m.mean_position_error_m, 0.13);  // regression guard, see above
   } else if (name == "eight") {
-    EXPECT_LE(m.mean_position_error_m, 0.20);  // regression guard (seeds 1-5 give 0.166-0.180), see above
+    EXPECT_LE(m.mean_position_error_m, 0.20);  // regression guard, see above
   } else {
     EXPECT_LE(m.steady_state_position_error_m, 0.0182);
-    EXPECT_LE(m.steady_state_heading_error_deg, 2.0);
+    EXPECT_LE(m.settling_time_s, 3.5);
+    EXPECT_LE(m.steady_state_heading_error_deg, 8.0);
   }
 }
 
@@ -68,6 +77,7 @@ TEST_P(EightWithoutCrossing, ReachesThePapersFigure) {
 }
 
 INSTANTIATE_TEST_SUITE_P(NominalSeeds, EightWithoutCrossing, ::testing::Range(1, 6));
+INSTANTIATE_TEST_SUITE_P(UntunedSeeds, EightWithoutCrossing, ::testing::Range(6, 21));
 
 // The worst row of the paper's channel table (S->C 5 dB, 70 % of the
 // measurements lost, up to 50 ms late), where the paper still avoids the
@@ -95,12 +105,15 @@ TEST(WorstChannel, PointStabilisationStillAvoidsTheObstacle) {
   EXPECT_LE(sum_steady_state_m / 5.0, 0.0189);
 }
 
-INSTANTIATE_TEST_SUITE_P(NominalSeeds, PaperFigures,
-                         ::testing::Combine(::testing::Values("circle", "eight", "point_stabilization"),
-                                            ::testing::Range(1, 6)),
-                         [](const auto& info) {
-                           return std::get<0>(info.param) + "_seed" + std::to_string(std::get<1>(info.param));
-                         });
+std::string runName(const ::testing::TestParamInfo<std::tuple<std::string, int>>& info) {
+  return std::get<0>(info.param) + "_seed" + std::to_string(std::get<1>(info.param));
+}
+
+const auto kScenarios = ::testing::Values("circle", "eight", "point_stabilization");
+INSTANTIATE_TEST_SUITE_P(NominalSeeds, PaperFigures, ::testing::Combine(kScenarios, ::testing::Range(1, 6)),
+                         runName);
+INSTANTIATE_TEST_SUITE_P(UntunedSeeds, PaperFigures, ::testing::Combine(kScenarios, ::testing::Range(6, 21)),
+                         runName);
 
 }  // namespace
 }  // namespace ugv

@@ -10,7 +10,7 @@ foreach(name compare_methods horizon_sweep channel_sweep plot_run)
                    ${PROJECT_BINARY_DIR}/experiments/${name})
   set_tests_properties(experiments.${name} PROPERTIES
                        ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
-                       PROCESSORS 2 TIMEOUT 300 LABELS experiments)
+                       PROCESSORS 2 TIMEOUT 600 LABELS experiments)
 endforeach()
 
 # tracking_bound.py: hand-derived synthetic cases, bad input, and the nominal

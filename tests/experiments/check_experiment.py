@@ -21,7 +21,7 @@ EXPERIMENTS = REPO / "deploy" / "experiments"
 BUILD = Path(os.environ.get("UGV_BUILD_DIR", REPO / "build"))
 RUN_PLOTS = ["trajectory.png", "snapshots.png", "states.png", "inputs.png", "channel.png"]
 EXPECTED = {  # rows of table.csv, plots
-    "compare_methods": (8, ["boxplots.png", "trajectories_circle.png", "trajectories_eight.png"] +
+    "compare_methods": (28, ["boxplots.png", "trajectories_circle.png", "trajectories_eight.png"] +
                         ["%s_mpc/%s" % (s, p) for s in ("circle", "eight") for p in RUN_PLOTS]),
     "horizon_sweep": (5, ["horizon.png", "trajectories.png"] + ["N100/" + p for p in RUN_PLOTS]),
     "channel_sweep": (15, ["per.png", "errors.png"] + ["snr5_50ms/" + p for p in RUN_PLOTS]),
@@ -66,15 +66,17 @@ def check_tables(out, rows_expected):
     return rows
 
 
-def behaviour(experiment, rows):
+def behaviour(experiment, rows, out):
     if experiment == "channel_sweep":
         for r in rows:
             gap = abs(float(r["per_mean"]) - float(r["analytical_per"]))
             expect(gap <= 0.02, "SNR %s dB, %s ms: empirical S->C PER %.3f within 0.02 of analytical %.3f" % (
                 r["snr_db"], r["max_latency_ms"], float(r["per_mean"]), float(r["analytical_per"])))
     elif experiment == "compare_methods":
+        expect((out / "table_no_obstacles.md").read_text().count("\n| ") == 16,
+               "table_no_obstacles.md: header, separator and 14 rows")
         for scenario in ("circle", "eight"):
-            group = {r["method"]: r for r in rows if r["scenario"] == scenario}
+            group = {r["method"]: r for r in rows if r["scenario"] == scenario and r["obstacles"] == "all"}
             errors = {m: float(r["position_error_cm_mean"]) for m, r in group.items()}
             expect(int(group["mpc"]["collision_slots"]) == 0, "%s: mpc has no collision (%s slots)" % (
                 scenario, group["mpc"]["collision_slots"]))
@@ -126,7 +128,7 @@ def main():
         expect(status == 0, "%s.py --quick exits 0" % experiment)
         if status == 0:
             rows_expected, plots = EXPECTED[experiment]
-            behaviour(experiment, check_tables(out, rows_expected))
+            behaviour(experiment, check_tables(out, rows_expected), out)
             check_images(out, plots)
     if failures:
         print("%d check(s) failed:\n  %s" % (len(failures), "\n  ".join(failures)))

@@ -125,6 +125,12 @@ TEST(Metrics, HandComputedFigures) {
   EXPECT_NEAR(m.mean_position_error_m, (0.5 + 0.0 + d2 + 0.3) / 4, 1e-12);
   EXPECT_NEAR(m.mean_heading_error_deg, (0.1 + 0.1 + 3.1 + 3.1) / 4 * 180 / 3.14159265358979323846, 1e-9);
   EXPECT_NEAR(m.steady_state_position_error_m, (d2 + 0.3) / 2, 1e-12);
+  // Errors 0.5, 0, 1.17, 0.3 m: the last row is outside 5 cm, so the run never
+  // settles (its duration, 4 s); within 0.35 m it stays from row 3 on (3 s).
+  EXPECT_DOUBLE_EQ(m.settling_time_s, 4.0);
+  MetricsOptions wide;
+  wide.settling_band_m = 0.35;
+  EXPECT_DOUBLE_EQ(computeMetrics(rows, config, wide).settling_time_s, 3.0);
   EXPECT_NEAR(m.min_clearance_m, 0.4 - 0.34 - 0.15, 1e-12);
   EXPECT_EQ(m.collisions, 1);
   EXPECT_NEAR(m.position_rmse_m, std::sqrt(0.09 / 4), 1e-12);

@@ -48,9 +48,13 @@ struct RoutePlannerOptions {
   double step_s = 0.3;
   /// Grid spacing, metres.
   double grid_m = 0.1;
-  /// Clearance kept beyond safety radius + obstacle radius, metres: room for
-  /// the MPC's unicycle to follow a route drawn for a point.
-  double margin_m = 0.02;
+  /// Clearance kept beyond safety radius + obstacle radius, metres. It was
+  /// 2 cm, room for the MPC's unicycle to follow a route drawn for a point;
+  /// the obstacles the planner gets now carry the estimate's uncertainty
+  /// margin (uncertainty_margin.hpp), and without the extra 2 cm the
+  /// route hugs them closer: circle 11.15 -> 10.99 cm, eight 17.56 -> 17.19 cm
+  /// (medians of seeds 21-24), true clearance unchanged.
+  double margin_m = 0.0;
   /// Weight of the distance to the reference left at the end, seconds (as
   /// if it persisted that long).
   double terminal_weight_s = 2.0;

@@ -126,11 +126,13 @@ double finalError(int slots, int period, int delay) {
   return std::hypot(truth.back().x - r.x, truth.back().y - r.y) + std::abs(wrapAngle(truth.back().theta - r.theta));
 }
 
-TEST(LqrController, ConvergesOnStraightLine) { EXPECT_LT(finalError(2000, 1, 0), 1e-3); }
+// The tuned weights (R large against Q) close a 0.3 m offset slowly: about
+// 1 cm is left after 20 s, under 1 mm after 40 s.
+TEST(LqrController, ConvergesOnStraightLine) { EXPECT_LT(finalError(4000, 1, 0), 1e-3); }
 
 TEST(LqrController, PredictorBridgesDelayAndLoss) {
   // One reading in ten, each 3 slots old: noise-free, the predictor is exact.
-  EXPECT_LT(finalError(2000, 10, 3), 1e-3);
+  EXPECT_LT(finalError(4000, 10, 3), 1e-3);
 }
 
 TEST(LqrController, OnTheReferenceSendsTheFeedForward) {

@@ -91,12 +91,14 @@ TEST(RoutePlanner, KeepsEveryPointClearOfThePredictedDiscs) {
 
 // On the circle (radius 5, counter-clockwise from (5, 0) at 0.63 m/s) a
 // static disc of radius 0.2 sits at angle 0.3 rad, 0.3 m outside the circle,
-// reached after 2.4 s. Inflated to 0.76 m it leaves the way inside (radius
-// <= 4.54, 0.46 m off the reference) shorter than the way outside (>= 6.06,
-// 1.06 m off). A slow obstacle in that inner gap (centre radius 4.4, inflated
+// reached after 2.4 s. Inflated to 0.74 m (safety radius + its radius +
+// the route's margin, 0 by default) it leaves the way inside (radius
+// <= 4.56, 0.44 m off the reference) shorter than the way outside (>= 6.04,
+// 1.04 m off). A slow obstacle in that inner gap (centre radius 4.4, inflated
 // 0.66 m: it covers radii 3.74..5.06) closes it, and the route must go round
 // the outside.
 const double kPassAngle = 0.3;
+const double kInflated = kSafetyRadius + 0.2 + RoutePlannerOptions{}.margin_m;
 
 double routeRadiusPassingTheDisc(const std::vector<Obstacle>& obstacles) {
   RoutePlanner planner({}, kCircle, kSafetyRadius, InputLimits{});
@@ -119,11 +121,11 @@ const Obstacle kSlowBlockerInside{1, 4.4 * std::cos(kPassAngle), 4.4 * std::sin(
                                   0.02, 0.12};
 
 TEST(RoutePlanner, TakesTheShorterWayRoundAFreeDisc) {
-  EXPECT_LT(routeRadiusPassingTheDisc({kDiscOutside}), 5.3 - 0.76);
+  EXPECT_LT(routeRadiusPassingTheDisc({kDiscOutside}), 5.3 - kInflated);
 }
 
 TEST(RoutePlanner, GoesTheLongWayWhenAMovingObstacleClosesTheShortOne) {
-  EXPECT_GT(routeRadiusPassingTheDisc({kDiscOutside, kSlowBlockerInside}), 5.3 + 0.76);
+  EXPECT_GT(routeRadiusPassingTheDisc({kDiscOutside, kSlowBlockerInside}), 5.3 + kInflated);
 }
 
 TEST(RoutePlanner, TargetsBlendInBetweenOneAndTwoDeviations) {
