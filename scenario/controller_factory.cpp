@@ -1,5 +1,7 @@
 #include "scenario/controller_factory.hpp"
 
+#include <optional>
+
 #include "controller/baselines/lqr_controller.hpp"
 #include "controller/baselines/mpc_basic_controller.hpp"
 #include "common/angles.hpp"
@@ -7,6 +9,19 @@
 #include "controller/baselines/pid_controller.hpp"
 
 namespace ugv {
+namespace {
+
+// The cited baseline plans with the MPC alone: no route, no detour
+// waypoints, no motion primitives among its warm starts or fallbacks.
+MpcOptions withoutGuidance(MpcOptions mpc) {
+  mpc.guidance.route.enabled = false;
+  mpc.guidance.detour.enabled = false;
+  mpc.warm_start.motion_primitives = false;
+  mpc.fallback.motion_primitives = false;
+  return mpc;
+}
+
+}  // namespace
 
 namespace {
 
@@ -18,7 +33,7 @@ std::unique_ptr<Controller> rejoiningMpc(const ControllerConfig& c, const Refere
   estimator.ekf.initial_pose = Pose{0.0, 0.0, c.rejoin.last_heading_rad.value_or(c.estimator.ekf.initial_pose.theta)};
   estimator.ekf.initial_std = {c.rejoin.position_std_m, c.rejoin.position_std_m,
                                c.rejoin.last_heading_rad ? c.rejoin.heading_std_rad : kPi};
-  return std::make_unique<MpcController>(estimator, c.mpc, reference, c.rejoin.trust);
+  return std::make_unique<MpcController>(estimator, c.mpc, c.uncertainty_margin, reference, c.rejoin.trust);
 }
 
 }  // namespace
@@ -28,16 +43,20 @@ std::unique_ptr<Controller> makeController(const ScenarioConfig& config) {
   const ControllerConfig& c = config.controller;
   // Every method starts from the same prior: the scenario's initial pose.
   const Pose& initial = c.estimator.ekf.initial_pose;
+  const std::optional<StateEstimatorOptions> baseline_ekf =
+      c.baseline_estimator == BaselineEstimator::kEkf ? std::optional(c.estimator) : std::nullopt;
   switch (c.algorithm) {
     case ControllerAlgorithm::kMpc:
       if (c.estimator.first_slot > 0) return rejoiningMpc(c, reference);
-      return std::make_unique<MpcController>(c.estimator, c.mpc, reference);
+      return std::make_unique<MpcController>(c.estimator, c.mpc, c.uncertainty_margin, reference);
     case ControllerAlgorithm::kMpcBasic:
+      return std::make_unique<MpcBasicController>(initial, withoutGuidance(c.mpc), reference);
+    case ControllerAlgorithm::kMpcBasicGuided:
       return std::make_unique<MpcBasicController>(initial, c.mpc, reference);
     case ControllerAlgorithm::kPid:
-      return std::make_unique<PidController>(c.pid, initial, reference);
+      return std::make_unique<PidController>(c.pid, initial, reference, baseline_ekf);
     case ControllerAlgorithm::kLqr:
-      return std::make_unique<LqrController>(c.lqr, initial, reference);
+      return std::make_unique<LqrController>(c.lqr, initial, reference, baseline_ekf);
   }
   return nullptr;
 }

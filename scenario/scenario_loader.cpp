@@ -79,6 +79,10 @@ void readEkf(const YamlSection& s, EkfOptions& ekf) {
   ekf.input_proportional_std = {proportional[0], proportional[1]};
   ekf.min_bearing_range_m = s.number("min_bearing_range_m", ekf.min_bearing_range_m, Range::nonNegative());
   ekf.min_range_m = s.number("min_range_m", ekf.min_range_m, Range::nonNegative());
+  ekf.outlier_gate_probability =
+      s.number("outlier_gate_probability", ekf.outlier_gate_probability, Range::between(0.0, 0.999999));
+  ekf.max_consecutive_outliers = static_cast<int>(
+      s.integer("max_consecutive_outliers", ekf.max_consecutive_outliers, 0, 1000000));
   s.finish();
 }
 
@@ -196,7 +200,15 @@ void readMpc(const YamlSection& s, MpcOptions& mpc) {
   s.finish();
 }
 
+void readUncertaintyMargin(const YamlSection& s, UncertaintyMarginOptions& margin) {
+  margin.enabled = s.boolean("enabled", margin.enabled);
+  margin.sigmas = s.number("sigmas", margin.sigmas, Range::between(0.0, 10.0));
+  margin.max_margin_m = s.number("max_margin_m", margin.max_margin_m, Range::between(0.0, 1.0));
+  s.finish();
+}
+
 constexpr ControllerAlgorithm kAlgorithms[] = {ControllerAlgorithm::kMpc, ControllerAlgorithm::kMpcBasic,
+                                               ControllerAlgorithm::kMpcBasicGuided,
                                                ControllerAlgorithm::kPid, ControllerAlgorithm::kLqr};
 
 ControllerAlgorithm readAlgorithm(const YamlSection& s) {
@@ -235,6 +247,7 @@ const char* toString(ControllerAlgorithm algorithm) {
   switch (algorithm) {
     case ControllerAlgorithm::kMpc: return "mpc";
     case ControllerAlgorithm::kMpcBasic: return "mpc_basic";
+    case ControllerAlgorithm::kMpcBasicGuided: return "mpc_basic_guided";
     case ControllerAlgorithm::kPid: return "pid";
     case ControllerAlgorithm::kLqr: return "lqr";
   }
@@ -305,6 +318,9 @@ ScenarioConfig readScenario(const std::vector<std::string>& files, const std::ve
 
   const YamlSection controller = top.section("controller");
   c.controller.algorithm = readAlgorithm(controller);
+  c.controller.baseline_estimator =
+      controller.choice("baseline_estimator", "raw", {"raw", "ekf"}) == "ekf" ? BaselineEstimator::kEkf
+                                                                             : BaselineEstimator::kRaw;
   StateEstimatorOptions& est = c.controller.estimator;
   est.compensation = *parseCompensationMode(controller.choice("compensation", "paper", {"paper", "none", "replay"}));
   est.ekf.ts_s = c.ts_s;
@@ -319,6 +335,7 @@ ScenarioConfig readScenario(const std::vector<std::string>& files, const std::ve
   mpc.problem.ts_s = c.ts_s;
   mpc.problem.safety_radius = c.robot.safety_radius_m;
   readMpc(controller.section("mpc"), mpc);
+  readUncertaintyMargin(controller.section("uncertainty_margin"), c.controller.uncertainty_margin);
   // The baselines share the robot's limits and the MPC's horizon, so every
   // method sends sequences of the same length within the same bounds.
   PidOptions& pid = c.controller.pid;

@@ -43,7 +43,7 @@
 #include "common/types.hpp"
 #include "controller/controller.hpp"
 #include "controller/baselines/lqr_gains.hpp"
-#include "controller/estimation/raw_localizer.hpp"
+#include "controller/estimation/baseline_localizer.hpp"
 
 namespace ugv {
 
@@ -56,12 +56,16 @@ struct LqrOptions {
   /// N: Riccati horizon and length of the sequence sent, slots; >= 1. The
   /// config defaults it to the MPC horizon.
   int horizon_slots = 100;
-  /// diag(Q) on (x, y, theta) errors, per slot; >= 0.
-  std::array<double, 3> state_weights{2.0, 2.0, 0.5};
+  /// diag(Q) on (x, y, theta) errors, per slot; >= 0. The three weights are
+  /// the best of deploy/experiments/tune_methods.py lqr (12 candidates on an
+  /// obstacle-free 3 m circle and 4 m eight, seeds 101-102: 1.49 cm against
+  /// 1.87 cm for the former 2, 2, 0.5 / 2, 1 / 50, 50, 5), which never runs
+  /// the evaluated scenarios or seeds.
+  std::array<double, 3> state_weights{0.7655, 0.7655, 0.1971};
   /// diag(R) on (v, omega) deviations from the feed-forward, per slot; > 0.
-  std::array<double, 2> input_weights{2.0, 1.0};
+  std::array<double, 2> input_weights{3.2581, 0.6687};
   /// diag(Q_N) on the error at the end of the horizon; >= 0.
-  std::array<double, 3> terminal_weights{50.0, 50.0, 5.0};
+  std::array<double, 3> terminal_weights{1.1048, 1.1048, 0.6722};
   /// The robot's |v| and |omega| bounds; every command is clamped into them.
   InputLimits limits;
   /// Commands kept for rolling delayed readings forward (RawLocalizerOptions).
@@ -78,7 +82,10 @@ const char* toString(LqrStatus status);
 class LqrController final : public Controller {
  public:
   /// Throws std::invalid_argument for options out of their documented range.
-  LqrController(const LqrOptions& options, const Pose& initial_pose, const ReferenceTrajectory& reference);
+  /// With `ekf`, the pose comes from the paper's compensator + EKF instead
+  /// of the raw localiser (an ablation; see baseline_localizer.hpp).
+  LqrController(const LqrOptions& options, const Pose& initial_pose, const ReferenceTrajectory& reference,
+                const std::optional<StateEstimatorOptions>& ekf = std::nullopt);
 
   ControlDecision step(Slot k, const SensorReading* fresh) override;
 
@@ -88,7 +95,7 @@ class LqrController final : public Controller {
  private:
   LqrOptions options_;
   ReferenceTrajectory reference_;
-  RawLocalizer localizer_;
+  BaselineLocalizer localizer_;
   Eigen::Matrix3d q_;
   Eigen::Matrix2d r_;
   Eigen::Matrix3d q_terminal_;

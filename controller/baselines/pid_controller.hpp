@@ -30,7 +30,7 @@
 #include "common/types.hpp"
 #include "controller/controller.hpp"
 #include "controller/baselines/pid_axis.hpp"
-#include "controller/estimation/raw_localizer.hpp"
+#include "controller/estimation/baseline_localizer.hpp"
 
 namespace ugv {
 
@@ -40,12 +40,14 @@ struct PidOptions {
   /// Copies of the command per sequence sent; >= 1. The config sets the MPC
   /// horizon, so every method's actuator buffer reaches as far.
   int sequence_length = 100;
-  /// On e_d (m) -> v (m/s). The defaults of both loops were tuned by grid
-  /// search on circle and eight, seeds 2-5 (seed 1 is kept for reporting),
-  /// minimising the mean position error. The tuning set both derivative gains
-  /// to 0: on raw readings (0.1 m range, 2 deg bearing noise) even a filtered
-  /// D term adds more noise than damping. The strong integral is what
-  /// supplies the reference's speed in place of a feed-forward.
+  /// On e_d (m) -> v (m/s). The defaults of both loops were first tuned by
+  /// grid search on circle and eight, seeds 2-5; deploy/experiments/
+  /// tune_methods.py pid (12 candidates on an obstacle-free 3 m circle and
+  /// 4 m eight, seeds 101-102, never the evaluated scenarios or seeds) keeps
+  /// them: 10.48 cm, the next best 10.81 cm. Both derivative gains are 0: on
+  /// raw readings (0.1 m range, 2 deg bearing noise) even a filtered D term
+  /// adds more noise than damping. The strong integral is what supplies the
+  /// reference's speed in place of a feed-forward.
   PidGains distance{3.0, 3.0, 0.0};
   /// On alpha (rad) -> omega (rad/s).
   PidGains heading{3.0, 0.5, 0.0};
@@ -66,14 +68,17 @@ const char* toString(PidStatus status);
 class PidController final : public Controller {
  public:
   /// Throws std::invalid_argument for options out of their documented range.
-  PidController(const PidOptions& options, const Pose& initial_pose, const ReferenceTrajectory& reference);
+  /// With `ekf`, the pose comes from the paper's compensator + EKF instead
+  /// of the raw localiser (an ablation; see baseline_localizer.hpp).
+  PidController(const PidOptions& options, const Pose& initial_pose, const ReferenceTrajectory& reference,
+                const std::optional<StateEstimatorOptions>& ekf = std::nullopt);
 
   ControlDecision step(Slot k, const SensorReading* fresh) override;
 
  private:
   PidOptions options_;
   ReferenceTrajectory reference_;
-  RawLocalizer localizer_;
+  BaselineLocalizer localizer_;
   PidAxis distance_;
   PidAxis heading_;
   Input command_;

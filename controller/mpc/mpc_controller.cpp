@@ -6,9 +6,10 @@
 namespace ugv {
 
 MpcController::MpcController(const StateEstimatorOptions& estimator, const MpcOptions& mpc,
+                             const UncertaintyMarginOptions& uncertainty_margin,
                              const ReferenceTrajectory& reference,
                              const std::optional<EstimateTrustOptions>& hold_until_trusted)
-    : estimator_(estimator), planner_(mpc, reference) {
+    : estimator_(estimator), planner_(mpc, reference), uncertainty_margin_(uncertainty_margin) {
   if (hold_until_trusted) trust_.emplace(*hold_until_trusted);
 }
 
@@ -27,7 +28,10 @@ ControlDecision MpcController::step(Slot k, const SensorReading* fresh) {
   for (const Obstacle& o : observed_obstacles_) obstacles_now.push_back(predictObstacle(o, age_s));
 
   const Pose estimate = estimator_.estimate();
-  ControlDecision decision = decisionFromPlan(k, estimate, planner_.plan(k, estimate, obstacles_now));
+  const std::vector<Obstacle> kept_clear = inflateByUncertainty(
+      obstacles_now, estimate, estimator_.covariance().topLeftCorner<2, 2>(), planner_.options().problem.safety_radius,
+      uncertainty_margin_);
+  ControlDecision decision = decisionFromPlan(k, estimate, planner_.plan(k, estimate, kept_clear));
   estimator_.commitPlan(k, decision.sequence);
   return decision;
 }

@@ -3,7 +3,9 @@
 //
 // Obstacles come from the freshest sensor reading; they are extrapolated at
 // constant velocity from the slot they were observed in to the current slot,
-// and further over the horizon by the planner.
+// and further over the horizon by the planner. Each is inflated by the
+// estimate's uncertainty along its direction (uncertainty_margin.hpp) before
+// the planner sees it.
 //
 // A controller joining a run under way (a restart) is built with
 // `hold_until_trusted`: until EstimateTrust says its estimate is trustworthy
@@ -19,6 +21,7 @@
 #include "controller/controller.hpp"
 #include "controller/mpc/mpc_planner.hpp"
 #include "controller/estimation/estimate_trust.hpp"
+#include "controller/mpc/uncertainty_margin.hpp"
 #include "controller/estimation/state_estimator.hpp"
 
 namespace ugv {
@@ -26,7 +29,7 @@ namespace ugv {
 class MpcController final : public Controller {
  public:
   MpcController(const StateEstimatorOptions& estimator, const MpcOptions& mpc,
-                const ReferenceTrajectory& reference,
+                const UncertaintyMarginOptions& uncertainty_margin, const ReferenceTrajectory& reference,
                 const std::optional<EstimateTrustOptions>& hold_until_trusted = std::nullopt);
 
   ControlDecision step(Slot k, const SensorReading* fresh) override;
@@ -41,6 +44,7 @@ class MpcController final : public Controller {
   StateEstimator estimator_;
   MpcPlanner planner_;
   std::optional<EstimateTrust> trust_;
+  UncertaintyMarginOptions uncertainty_margin_;
   std::vector<Obstacle> observed_obstacles_;
   Slot obstacles_observed_at_ = 0;
 };
