@@ -55,9 +55,7 @@ def summary(runs, folders):
             out[(snr, latency)] = {
                 "per": [common.metric(x, LINK + "packet_error_rate") for x in m],
                 "analytical": common.metric(m[0], LINK + "analytical_packet_error_rate"),
-                "position": [100 * common.metric(x, "tracking.steady_state_position_error_m") for x in m],
-                "heading": [common.metric(x, "tracking.steady_state_heading_error_deg") for x in m],
-                "collisions": [common.metric(x, "safety.collisions") for x in m]}
+                **common.steady_state_figures(m)}
     return out
 
 

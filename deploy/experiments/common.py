@@ -249,3 +249,10 @@ def slot_count(scenario, duration_s=None):
         config = yaml.safe_load(f)
     duration = float(config.get("duration_s", 50)) if duration_s is None else duration_s
     return int(round(duration / (float(config.get("ts_ms", 10)) / 1000.0)))
+
+
+def steady_state_figures(metrics):
+    """Per run of `metrics`: steady-state position error (cm), heading error (deg), collision slots."""
+    return {"position": [100 * metric(x, "tracking.steady_state_position_error_m") for x in metrics],
+            "heading": [metric(x, "tracking.steady_state_heading_error_deg") for x in metrics],
+            "collisions": [metric(x, "safety.collisions") for x in metrics]}

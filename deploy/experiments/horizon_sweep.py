@@ -48,9 +48,7 @@ def summary(runs, folders):
         m = [common.read_metrics(folders[r]) for r in runs if r.label == "N%d" % n]
         out[n] = {"median": [common.metric(x, "controller.solve_ms.median") for x in m],
                   "mean": [common.metric(x, "controller.solve_ms.mean") for x in m],
-                  "position": [100 * common.metric(x, "tracking.steady_state_position_error_m") for x in m],
-                  "heading": [common.metric(x, "tracking.steady_state_heading_error_deg") for x in m],
-                  "collisions": [common.metric(x, "safety.collisions") for x in m]}
+                  **common.steady_state_figures(m)}
     return out
 
 

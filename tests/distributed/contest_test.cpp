@@ -26,7 +26,7 @@ using namespace std::chrono_literals;
 class Claimant {
  public:
   Claimant(int domain, std::uint64_t run_id, const std::string& role)
-      : participant_(options(domain)),
+      : participant_(test::loopbackParticipant(domain)),
         watch_(participant_),
         out_(participant_, statusTopic(knownRole(role)->identity)),
         run_id_(run_id),
@@ -46,13 +46,6 @@ class Claimant {
   }
 
  private:
-  static ParticipantOptions options(int domain) {
-    ParticipantOptions o;
-    o.profile_file = std::string(UGV_SOURCE_DIR) + "/deploy/profiles/loopback.xml";
-    o.domain_id = domain;
-    return o;
-  }
-
   DdsParticipant participant_;
   test::StatusWatch watch_;
   Writer<ugv_msgs::PeerStatus> out_;

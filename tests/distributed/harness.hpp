@@ -27,6 +27,8 @@
 #include <thread>
 #include <vector>
 
+#include "common/dds/participant.hpp"
+
 extern char** environ;
 
 namespace ugv::test {
@@ -53,6 +55,15 @@ inline long rowsIn(const std::string& path) {
 }
 
 /// A fresh, empty folder under /tmp for one test.
+/// A participant of the default (loopback) profile in `domain`: a stranger
+/// on the run's topics (rogue and contest tests).
+inline ParticipantOptions loopbackParticipant(int domain) {
+  ParticipantOptions o;
+  o.profile_file = std::string(UGV_SOURCE_DIR) + "/deploy/profiles/loopback.xml";
+  o.domain_id = domain;
+  return o;
+}
+
 inline std::string freshDir(const std::string& name) {
   const std::string dir = "/tmp/ugv_distributed_test_" + std::to_string(::getpid()) + "_" + name;
   std::filesystem::remove_all(dir);

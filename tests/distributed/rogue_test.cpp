@@ -27,7 +27,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 class Rogue {
  public:
-  Rogue(int domain, std::uint64_t run_id) : participant_(options(domain)), run_id_(run_id) {}
+  Rogue(int domain, std::uint64_t run_id) : participant_(test::loopbackParticipant(domain)), run_id_(run_id) {}
 
   /// Waits until every role of the run announced RUNNING.
   bool waitUntilRunning(std::chrono::seconds timeout) { return status_in_.waitUntilRunning(timeout); }
@@ -83,13 +83,6 @@ class Rogue {
   }
 
  private:
-  static ParticipantOptions options(int domain) {
-    ParticipantOptions o;
-    o.profile_file = std::string(UGV_SOURCE_DIR) + "/deploy/profiles/loopback.xml";
-    o.domain_id = domain;
-    return o;
-  }
-
   ugv_msgs::PacketHeader header(Slot slot, std::uint64_t run) {
     ugv_msgs::PacketHeader h;
     h.generation_slot(slot);

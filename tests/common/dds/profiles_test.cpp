@@ -59,18 +59,24 @@ bool exchangeOne(const DdsParticipant& a, const DdsParticipant& b) {
   return received.size() == 1 && received[0] == status;
 }
 
-TEST(DdsProfiles, MultihostTemplateWorksWithAllAddressesOnLoopback) {
-  const std::string file =
-      patchedProfile("multihost.xml", std::regex("@[A-Z0-9_]+_IP@"), "127.0.0.1");
+/// Two participants of profile `profile_name` in `file` exchange a packet
+/// over the transport; the patched file is removed afterwards.
+void expectExchangeThrough(const std::string& file, const std::string& profile_name) {
   ParticipantOptions options;
   options.profile_file = file;
-  options.profile_name = "ugv_multihost";
+  options.profile_name = profile_name;
   options.domain_id = testDomain();
   forceTransportDelivery();
   DdsParticipant a(options);
   DdsParticipant b(options);
   EXPECT_TRUE(exchangeOne(a, b));
   ::unlink(file.c_str());
+}
+
+TEST(DdsProfiles, MultihostTemplateWorksWithAllAddressesOnLoopback) {
+  const std::string file =
+      patchedProfile("multihost.xml", std::regex("@[A-Z0-9_]+_IP@"), "127.0.0.1");
+  expectExchangeThrough(file, "ugv_multihost");
 }
 
 // `fast-discovery-server` is the binary `fastdds discovery` runs. The child
@@ -108,15 +114,7 @@ TEST(DdsProfiles, DiscoveryServerClientsFindEachOtherThroughTheServer) {
       "<port>" + std::to_string(port) + "</port>");
   DiscoveryServer server(port);
   ASSERT_TRUE(server.started());
-  ParticipantOptions options;
-  options.profile_file = file;
-  options.profile_name = "ugv_ds_client";
-  options.domain_id = testDomain();
-  forceTransportDelivery();
-  DdsParticipant a(options);
-  DdsParticipant b(options);
-  EXPECT_TRUE(exchangeOne(a, b));
-  ::unlink(file.c_str());
+  expectExchangeThrough(file, "ugv_ds_client");
 }
 
 }  // namespace
