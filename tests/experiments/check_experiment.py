@@ -20,11 +20,13 @@ REPO = Path(__file__).resolve().parents[2]
 EXPERIMENTS = REPO / "deploy" / "experiments"
 BUILD = Path(os.environ.get("UGV_BUILD_DIR", REPO / "build"))
 RUN_PLOTS = ["trajectory.png", "snapshots.png", "states.png", "inputs.png", "channel.png"]
-EXPECTED = {  # rows of table.csv, plots
-    "compare_methods": (28, ["boxplots.png", "trajectories_circle.png", "trajectories_eight.png"] +
+# Rows of table.csv, rows of table.md, plots. compare_methods' table.md has
+# the runs with obstacles; the obstacle-free half is table_no_obstacles.md.
+EXPECTED = {
+    "compare_methods": (28, 14, ["boxplots.png", "trajectories_circle.png", "trajectories_eight.png"] +
                         ["%s_mpc/%s" % (s, p) for s in ("circle", "eight") for p in RUN_PLOTS]),
-    "horizon_sweep": (5, ["horizon.png", "trajectories.png"] + ["N100/" + p for p in RUN_PLOTS]),
-    "channel_sweep": (15, ["per.png", "errors.png"] + ["snr5_50ms/" + p for p in RUN_PLOTS]),
+    "horizon_sweep": (5, 5, ["horizon.png", "trajectories.png"] + ["N100/" + p for p in RUN_PLOTS]),
+    "channel_sweep": (15, 15, ["per.png", "errors.png"] + ["snr5_50ms/" + p for p in RUN_PLOTS]),
 }
 failures = []
 
@@ -46,7 +48,7 @@ def check_images(out, names):
             expect(False, "%s is an image (%s)" % (name, error))
 
 
-def check_tables(out, rows_expected):
+def check_tables(out, rows_expected, md_rows_expected):
     with open(out / "table.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     expect(len(rows) == rows_expected, "table.csv has %d rows (%d)" % (rows_expected, len(rows)))
@@ -61,8 +63,8 @@ def check_tables(out, rows_expected):
     lines = (out / "table.md").read_text().splitlines()
     table = [line for line in lines if line.startswith("|")]
     widths = {line.count("|") for line in table}
-    expect(lines[0].startswith("# ") and len(table) == rows_expected + 2 and len(widths) == 1,
-           "table.md: title, header, separator and %d rows of one width" % rows_expected)
+    expect(lines[0].startswith("# ") and len(table) == md_rows_expected + 2 and len(widths) == 1,
+           "table.md: title, header, separator and %d rows of one width" % md_rows_expected)
     return rows
 
 
@@ -127,8 +129,8 @@ def main():
         status = run([sys.executable, EXPERIMENTS / (experiment + ".py"), "--quick", "--out", out])
         expect(status == 0, "%s.py --quick exits 0" % experiment)
         if status == 0:
-            rows_expected, plots = EXPECTED[experiment]
-            behaviour(experiment, check_tables(out, rows_expected), out)
+            rows_expected, md_rows_expected, plots = EXPECTED[experiment]
+            behaviour(experiment, check_tables(out, rows_expected, md_rows_expected), out)
             check_images(out, plots)
     if failures:
         print("%d check(s) failed:\n  %s" % (len(failures), "\n  ".join(failures)))
