@@ -6,6 +6,8 @@
 // primitives and the inside-margin retreat in mpc_planner_test.cpp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "tests/acceptance/run_scenario.hpp"
 
 namespace ugv {
@@ -28,6 +30,23 @@ TEST(MpcAblation, WithoutTheDetourGuideAShortHorizonNeverLeavesTheStart) {
   EXPECT_GT(without_guide.steady_state_position_error_m, 1.5);
 }
 
+// At a resting goal a full heading weight makes a short-horizon robot turn
+// to the goal's heading while still centimetres off, and a unicycle cannot
+// move sideways: it parks beside the goal. The relief lets it close the
+// distance first. Seeds 1-5 at N = 10: 12.1-13.1 cm off without it, 0.5-2.2
+// cm with it; at N = 15: 4.7-6.7 against 0.3-1.9 cm (docs/results.md).
+TEST(MpcAblation, WithoutTheHeadingReliefAShortHorizonParksBesideTheGoal) {
+  const std::vector<std::string> short_horizon{"controller.mpc.horizon_slots=10",
+                                               "controller.mpc.interval_slots=[5,5]"};
+  std::vector<std::string> without = short_horizon;
+  without.push_back("controller.mpc.heading_relief_distance_m=0");
+  const RunMetrics relieved = runScenario("point_stabilization", 2, short_horizon);
+  const RunMetrics fixed = runScenario("point_stabilization", 2, without);
+  EXPECT_EQ(relieved.collisions, 0);
+  EXPECT_LT(relieved.steady_state_position_error_m, 0.03);
+  EXPECT_GT(fixed.steady_state_position_error_m, 0.08);
+}
+
 // The eight's moving obstacle 4 closes the short way over static obstacle 1
 // just when the reference runs there; a 1 s MPC takes it and falls behind.
 TEST(MpcAblation, WithoutTheRoutePlannerTheEightFallsFarBehind) {
@@ -36,6 +55,24 @@ TEST(MpcAblation, WithoutTheRoutePlannerTheEightFallsFarBehind) {
   EXPECT_EQ(with_route.collisions, 0);
   EXPECT_LE(with_route.mean_position_error_m, 0.20);
   EXPECT_GT(without_route.mean_position_error_m, 2.0 * with_route.mean_position_error_m);
+}
+
+// The warm start's motion primitives break the symmetry of a goal straight
+// behind an obstacle: without them SQP starts from the shifted plan and the
+// feed-forward (zero at a resting goal) only, and on some seeds the robot is
+// slow to commit to a way round. Seeds 1-3: mean error 22.5-23.0 cm with
+// them; without, 22.7-23.6 cm on seeds 1 and 2 but 46.1 cm on seed 3.
+TEST(MpcAblation, WithoutTheWarmStartPrimitivesThePointRunCanHesitateAtTheObstacle) {
+  double worst_with = 0.0, worst_without = 0.0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const RunMetrics with_primitives = runScenario("point_stabilization", seed);
+    const RunMetrics without =
+        runScenario("point_stabilization", seed, {"controller.mpc.warm_start.motion_primitives=false"});
+    EXPECT_EQ(with_primitives.collisions, 0) << "seed " << seed;
+    worst_with = std::max(worst_with, with_primitives.mean_position_error_m);
+    worst_without = std::max(worst_without, without.mean_position_error_m);
+  }
+  EXPECT_GT(worst_without, 1.5 * worst_with);
 }
 
 // SLSQP's cost-change test stops some solves a few millimetres short of the

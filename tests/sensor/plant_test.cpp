@@ -6,20 +6,15 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/sensor/noiseless_plant.hpp"
+
 #include "common/angles.hpp"
 
 namespace ugv {
 namespace {
 
-PlantOptions noiselessOptions() {
-  PlantOptions o;
-  o.input_speed_noise_std = 0.0;
-  o.input_yaw_rate_noise_std = 0.0;
-  return o;
-}
-
 TEST(Plant, OneNoiselessStepByHand) {
-  PlantOptions o = noiselessOptions();
+  PlantOptions o = noiselessPlantOptions();
   o.ts_s = 0.1;
   o.initial_pose = Pose{1.0, 2.0, 0.5};
   Plant plant(o, 1);
@@ -36,7 +31,7 @@ TEST(Plant, OneNoiselessStepByHand) {
 }
 
 TEST(Plant, HeadingIsWrapped) {
-  PlantOptions o = noiselessOptions();
+  PlantOptions o = noiselessPlantOptions();
   o.initial_pose.theta = 3.1;
   Plant plant(o, 1);
   plant.step(Input{0.0, 10.0});  // 3.1 + 0.01 * 10 = 3.2 > pi

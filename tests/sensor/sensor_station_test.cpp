@@ -2,20 +2,15 @@
 // or a stop (v = omega = 0) flagged as missing when none reached it.
 #include <gtest/gtest.h>
 
+#include "tests/sensor/noiseless_plant.hpp"
+
 #include "sensor/sensor_station.hpp"
 
 namespace ugv {
 namespace {
 
-PlantOptions noiselessPlant() {
-  PlantOptions plant;
-  plant.input_speed_noise_std = 0.0;
-  plant.input_yaw_rate_noise_std = 0.0;
-  return plant;
-}
-
 TEST(SensorStation, RecordsTheInputThePlantApplied) {
-  SensorStation station(noiselessPlant(), {}, {}, 1);
+  SensorStation station(noiselessPlantOptions(), {}, {}, 1);
   const ReferenceTrajectory reference(ReferenceOptions{});
   SensorRecord record = station.record(reference);
   station.step(Input{0.5, 0.1}, record);
@@ -26,7 +21,7 @@ TEST(SensorStation, RecordsTheInputThePlantApplied) {
 }
 
 TEST(SensorStation, WithoutAnInputThePlantStopsAndSaysSo) {
-  SensorStation station(noiselessPlant(), {}, {}, 1);
+  SensorStation station(noiselessPlantOptions(), {}, {}, 1);
   const ReferenceTrajectory reference(ReferenceOptions{});
   SensorRecord record = station.record(reference);
   const Pose before = station.plant().pose();
