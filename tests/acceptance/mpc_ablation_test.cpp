@@ -33,8 +33,8 @@ TEST(MpcAblation, WithoutTheDetourGuideAShortHorizonNeverLeavesTheStart) {
 // At a resting goal a full heading weight makes a short-horizon robot turn
 // to the goal's heading while still centimetres off, and a unicycle cannot
 // move sideways: it parks beside the goal. The relief lets it close the
-// distance first. Seeds 1-5 at N = 10: 12.1-13.1 cm off without it, 0.5-2.2
-// cm with it; at N = 15: 4.7-6.7 against 0.3-1.9 cm (docs/results.md).
+// distance first. Seeds 1-5 at N = 10: 9.4-13.8 cm off without it, 0.1-4.3
+// cm with it (docs/results.md).
 TEST(MpcAblation, WithoutTheHeadingReliefAShortHorizonParksBesideTheGoal) {
   const std::vector<std::string> short_horizon{"controller.mpc.horizon_slots=10",
                                                "controller.mpc.interval_slots=[5,5]"};
@@ -60,9 +60,9 @@ TEST(MpcAblation, WithoutTheRoutePlannerTheEightFallsFarBehind) {
 // The warm start's motion primitives break the symmetry of a goal straight
 // behind an obstacle: without them SQP starts from the shifted plan and the
 // feed-forward (zero at a resting goal) only, and on some seeds the robot is
-// slow to commit to a way round. Seeds 1-3: mean error 22.5-23.0 cm with
-// them; without, 22.7-23.6 cm on seeds 1 and 2 but 46.1 cm on seed 3.
-TEST(MpcAblation, WithoutTheWarmStartPrimitivesThePointRunCanHesitateAtTheObstacle) {
+// slow to commit to a way round, or never does. Seeds 1-3, mean error:
+// without them 23.7 cm, 2.12 m (seed 2 never leaves the start) and 32.6 cm.
+TEST(MpcAblation, WithoutTheWarmStartPrimitivesThePointRunCanStallAtTheObstacle) {
   double worst_with = 0.0, worst_without = 0.0;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     const RunMetrics with_primitives = runScenario("point_stabilization", seed);
