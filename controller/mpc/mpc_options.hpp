@@ -33,13 +33,11 @@ struct MpcProblemOptions {
   /// Extra distance before an unreachable obstacle constraint is dropped (m).
   double obstacle_prune_margin_m = 0.25;
   /// Position error (m) at which a node's heading weight is halved: the
-  /// weight is divided by 1 + (e / this)^2, e predicted by the shifted
-  /// previous plan (problem_builder.hpp).
+  /// weight is divided by 1 + (e / this)^2, e taken from the warm start.
   /// Far from its reference the robot should close the distance first; a
   /// full heading weight there makes it align early and park beside the
   /// goal (a unicycle cannot move sideways). Applies only where the
-  /// reference is at rest (zero feed-forward) and the guidance did not set
-  /// the node's heading; 0 keeps the weights fixed.
+  /// reference is at rest (zero feed-forward); 0 keeps the weights fixed.
   double heading_relief_distance_m = 0.005;
 };
 

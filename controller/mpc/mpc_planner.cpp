@@ -51,23 +51,38 @@ MpcProblemData MpcPlanner::buildProblem(Slot k, const Pose& estimate, const std:
   // Stage 1: route first (when to be where), then the detour guide (the way
   // round what still blocks the route's targets).
   const ShapingContext shaping{k, problem.ts_s, data.initial, obstacles_now, node_offsets_};
-  const std::vector<Pose> unshaped = data.reference_states;
   route_.shape(shaping, data.reference_states);
   detour_.shape(shaping, data.reference_states);
-  // Stage 2: the constraints and the heading relief.
   data.obstacles = obstacleConstraints(estimate, obstacles_now, node_offsets_, problem, options_.limits);
-  std::vector<bool> heading_set(unshaped.size());
-  for (size_t i = 0; i < unshaped.size(); ++i) heading_set[i] = unshaped[i].theta != data.reference_states[i].theta;
-  relieveHeadingWeights(data, predictedNodeStates(data, shiftedIntervalInputs(last_slot_inputs_, grid_)),
-                        heading_set, problem.heading_relief_distance_m);
   return data;
 }
 
+namespace {
+
+void relieveHeadingWeights(MpcProblemData& data, const std::vector<double>& z, double relief_distance) {
+  if (relief_distance <= 0.0) return;
+  data.heading_weight_scale.assign(data.intervals() + 1, 1.0);
+  for (int i = 1; i <= data.intervals(); ++i) {
+    // Only a resting goal decouples heading from position; along a moving
+    // reference the heading is what keeps the robot driving forwards.
+    const Input& feed_forward = data.reference_inputs[std::min(i, data.intervals() - 1)];
+    if (std::abs(feed_forward.v) > 1e-9 || std::abs(feed_forward.omega) > 1e-9) continue;
+    const double* s = z.data() + MpcProblem::stateOffset(i);
+    const Pose& r = data.reference_states[i];
+    const double e = std::hypot(s[0] - r.x, s[1] - r.y) / relief_distance;
+    data.heading_weight_scale[i] = 1.0 / (1.0 + e * e);
+  }
+}
+
+}  // namespace
+
 MpcPlan MpcPlanner::plan(Slot k, const Pose& estimate, const std::vector<Obstacle>& obstacles_now) {
   const long replans_before = route_.replans();
-  const MpcProblem problem(buildProblem(k, estimate, obstacles_now));  // stages 1 and 2
-  const BestCandidate warm_start =                                     // stage 3
-      bestWarmStart(problem, shiftedIntervalInputs(last_slot_inputs_, grid_), options_.warm_start);
+  MpcProblemData data = buildProblem(k, estimate, obstacles_now);  // stages 1 and 2
+  const BestCandidate warm_start =                                  // stage 3
+      bestWarmStart(MpcProblem(data), shiftedIntervalInputs(last_slot_inputs_, grid_), options_.warm_start);
+  relieveHeadingWeights(data, warm_start.z, options_.problem.heading_relief_distance_m);
+  const MpcProblem problem(std::move(data));
   const SlsqpResult solved = solveSlsqp(problem, warm_start.z, options_.solver);              // stage 4
   SelectedPlan selected = selectPlan(problem, solved, last_slot_inputs_, options_.fallback);  // stage 5
 

@@ -5,7 +5,6 @@
 
 #include "common/angles.hpp"
 #include "common/obstacle_motion.hpp"
-#include "controller/mpc/shooting_interval.hpp"
 
 namespace ugv {
 
@@ -63,28 +62,6 @@ std::vector<NodeObstacleConstraint> obstacleConstraints(const Pose& estimate,
     }
   }
   return kept;
-}
-
-std::vector<Pose> predictedNodeStates(const MpcProblemData& data, const std::vector<Input>& plan) {
-  std::vector<Pose> states{data.initial};
-  for (int i = 0; i < data.intervals(); ++i) {
-    states.push_back(plan.empty() ? data.initial
-                                  : integrateInterval(states.back(), plan[i], data.ts_s, data.interval_slots[i]).end);
-  }
-  return states;
-}
-
-void relieveHeadingWeights(MpcProblemData& data, const std::vector<Pose>& predicted,
-                           const std::vector<bool>& heading_set, double relief_distance_m) {
-  if (relief_distance_m <= 0.0) return;
-  data.heading_weight_scale.assign(data.intervals() + 1, 1.0);
-  for (int i = 1; i <= data.intervals(); ++i) {
-    const Input& feed_forward = data.reference_inputs[std::min(i, data.intervals() - 1)];
-    if (std::abs(feed_forward.v) > 1e-9 || std::abs(feed_forward.omega) > 1e-9 || heading_set[i]) continue;
-    const Pose& target = data.reference_states[i];
-    const double e = std::hypot(predicted[i].x - target.x, predicted[i].y - target.y) / relief_distance_m;
-    data.heading_weight_scale[i] = 1.0 / (1.0 + e * e);
-  }
 }
 
 }  // namespace ugv

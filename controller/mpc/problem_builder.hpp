@@ -11,15 +11,6 @@
 //     report) the retreat asked for is a quarter of what the unicycle can
 //     reach from its heading, which stays feasible, instead of an instant
 //     jump out, which would make every solve fail: obstacleConstraints.
-//   - heading relief at a resting goal: a node's heading weight shrinks with
-//     the distance the robot is predicted to be from its target there, so
-//     that far from the goal it closes the distance first (a unicycle cannot
-//     move sideways, and a full heading weight makes it align early and park
-//     beside the goal): relieveHeadingWeights. The prediction is the shifted
-//     previous plan rolled out from the estimate, known before any candidate
-//     is scored. A node whose heading the guidance set (the way round the
-//     detour guide gives from close to a disc) keeps its weight: there the
-//     heading says which way to drive, not how to rest.
 // All of it happens before the warm starts are scored, so they are scored on
 // the problem the solver gets.
 #pragma once
@@ -59,18 +50,5 @@ std::vector<NodeObstacleConstraint> obstacleConstraints(const Pose& estimate,
                                                         const std::vector<int>& node_offsets,
                                                         const MpcProblemOptions& options,
                                                         const InputLimits& limits);
-
-/// The states at nodes 0..K reached from data.initial under the interval
-/// inputs `plan` (K of them: the shifted previous plan), or data.initial at
-/// every node when `plan` is empty (no plan yet: the robot at rest).
-std::vector<Pose> predictedNodeStates(const MpcProblemData& data, const std::vector<Input>& plan);
-
-/// Sets data.heading_weight_scale: 1 at every node except nodes i >= 1 whose
-/// feed-forward input is zero (a resting reference) and whose heading was
-/// not set by the guidance (`heading_set`); there 1 / (1 + (e_i / relief_distance_m)^2), e_i the distance
-/// from `predicted[i]` to data.reference_states[i]. Nothing when
-/// relief_distance_m <= 0 (the weights stay fixed).
-void relieveHeadingWeights(MpcProblemData& data, const std::vector<Pose>& predicted,
-                           const std::vector<bool>& heading_set, double relief_distance_m);
 
 }  // namespace ugv

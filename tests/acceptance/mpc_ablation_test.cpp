@@ -31,20 +31,21 @@ TEST(MpcAblation, WithoutTheDetourGuideAShortHorizonNeverLeavesTheStart) {
 }
 
 // At a resting goal a full heading weight makes a short-horizon robot turn
-// to the goal's heading while still centimetres off, and a unicycle cannot
-// move sideways: it parks beside the goal. The relief lets it close the
-// distance first. Seeds 1-5 at N = 10: 9.4-13.8 cm off without it, 0.1-4.3
-// cm with it (docs/results.md).
-TEST(MpcAblation, WithoutTheHeadingReliefAShortHorizonParksBesideTheGoal) {
-  const std::vector<std::string> short_horizon{"controller.mpc.horizon_slots=10",
-                                               "controller.mpc.interval_slots=[5,5]"};
+// to the goal's heading while still away from it, and a unicycle cannot
+// move sideways: it parks beside the goal, or never commits to a way round
+// the obstacle. The relief lets it close the distance first. Seeds 1-5 at
+// N = 20: 0.8-2.8 cm off with it; without, 4.1-7.0 cm on seeds 1, 2 and 4,
+// and seeds 3 and 5 never leave the start (2.1 m; docs/results.md).
+TEST(MpcAblation, WithoutTheHeadingReliefAShortHorizonStaysAwayFromTheGoal) {
+  const std::vector<std::string> short_horizon{"controller.mpc.horizon_slots=20",
+                                               "controller.mpc.interval_slots=[5,5,10]"};
   std::vector<std::string> without = short_horizon;
   without.push_back("controller.mpc.heading_relief_distance_m=0");
-  const RunMetrics relieved = runScenario("point_stabilization", 2, short_horizon);
-  const RunMetrics fixed = runScenario("point_stabilization", 2, without);
+  const RunMetrics relieved = runScenario("point_stabilization", 3, short_horizon);
+  const RunMetrics fixed = runScenario("point_stabilization", 3, without);
   EXPECT_EQ(relieved.collisions, 0);
   EXPECT_LT(relieved.steady_state_position_error_m, 0.03);
-  EXPECT_GT(fixed.steady_state_position_error_m, 0.08);
+  EXPECT_GT(fixed.steady_state_position_error_m, 0.5);
 }
 
 // The eight's moving obstacle 4 closes the short way over static obstacle 1
@@ -60,8 +61,9 @@ TEST(MpcAblation, WithoutTheRoutePlannerTheEightFallsFarBehind) {
 // The warm start's motion primitives break the symmetry of a goal straight
 // behind an obstacle: without them SQP starts from the shifted plan and the
 // feed-forward (zero at a resting goal) only, and on some seeds the robot is
-// slow to commit to a way round, or never does. Seeds 1-3, mean error:
-// without them 23.7 cm, 2.12 m (seed 2 never leaves the start) and 32.6 cm.
+// slow to commit to a way round, or never does. Seeds 1-3, mean error: with
+// them 24.4, 22.2 and 23.1 cm; without, 26.2 cm, 2.12 m (seed 2 never leaves
+// the start) and 34.7 cm.
 TEST(MpcAblation, WithoutTheWarmStartPrimitivesThePointRunCanStallAtTheObstacle) {
   double worst_with = 0.0, worst_without = 0.0;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {

@@ -59,14 +59,7 @@ Pose DetourGuide::guide(const Pose& robot, const Pose& target, const std::vector
   const double arc[2] = {2.0 * kPi - ccw_arc, ccw_arc};  // index 0: cw (-1), 1: ccw (+1)
   auto waypoint = [&](int side) {
     const double a = robot_angle + side * lead;
-    const Pose at{d.x + orbit * std::cos(a), d.y + orbit * std::sin(a), 0.0};
-    // From within the waypoint circle the chord to the waypoint dips into
-    // the disc, and a robot facing the disc there sees, over a short
-    // horizon, no gain in turning: the waypoint's heading is then the way
-    // round (the tangent at the robot), which keeps the distance. From
-    // outside, the target's heading is kept.
-    const double heading = distance >= orbit - 1e-9 ? target.theta : wrapAngle(robot_angle + side * kPi / 2.0);
-    return Pose{at.x, at.y, heading};
+    return Pose{d.x + orbit * std::cos(a), d.y + orbit * std::sin(a), target.theta};
   };
   int side;
   const auto remembered = side_.find(d.id);
@@ -99,7 +92,8 @@ void DetourGuide::shape(const ShapingContext& context, std::vector<Pose>& node_t
     }
     Pose& target = node_targets[i];
     const Pose aim = guide(context.robot, target, discs);
-    target = aim;
+    target.x = aim.x;
+    target.y = aim.y;
   }
   endSlot();
 }

@@ -8,12 +8,7 @@
 // the robot to a node's reference crosses an inflated obstacle disc and, for
 // that node only, replaces the reference position by a waypoint on a circle
 // just outside the disc, a fixed angle ahead of the robot around the disc on
-// the chosen side. From closer to the disc than the waypoint circle, where
-// the chord to the waypoint dips into the disc, the waypoint's heading is
-// the way round (the tangent at the robot): a robot facing the disc there
-// sees, over a short horizon, no gain in turning, and without that heading
-// it rested against the constraint (the point run at N = 10 stalled so, 2 m
-// from the goal). Otherwise the target's heading is kept. Tracking the waypoint makes the robot orbit the disc until
+// the chosen side. Tracking the waypoint makes the robot orbit the disc until
 // the true reference is in sight again, when the waypoint gives way to it.
 //
 // The side (clockwise or counter-clockwise) is the one with the shorter way

@@ -1,7 +1,6 @@
 // Problem building on hand-worked cases: the reachable retreat, pruning of
 // obstacle constraints that cannot become active, the retreat asked for
-// from inside the margin, the reference's unwrapped headings, the predicted
-// node states and the heading relief.
+// from inside the margin, and the reference's unwrapped headings.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -61,52 +60,6 @@ TEST(ProblemBuilder, ReferenceHeadingsUnwrapNearTheRobotsHeading) {
   ASSERT_EQ(inputs.size(), kOffsets.size() - 1);
   for (const Pose& r : states) EXPECT_NEAR(r.theta, degToRad(-181.0), 1e-12);
   for (const Input& u : inputs) EXPECT_EQ(u.v, 0.0);
-}
-
-// Two intervals of 5 slots at Ts = 10 ms from (0, 0, 0): the shifted plan
-// (1 m/s, 0) reaches x = 0.05 and 0.10 m; without a plan the robot rests.
-MpcProblemData twoIntervalsTowards(const Pose& goal) {
-  MpcProblemData data;
-  data.ts_s = 0.01;
-  data.interval_slots = {5, 5};
-  data.reference_states = {goal, goal, goal};
-  data.reference_inputs = {Input{}, Input{}};  // a resting goal
-  return data;
-}
-
-TEST(ProblemBuilder, PredictedNodeStatesFollowTheShiftedPlanOrRest) {
-  const MpcProblemData data = twoIntervalsTowards(Pose{1.0, 0.0, 0.0});
-  const std::vector<Pose> moving = predictedNodeStates(data, {Input{1.0, 0.0}, Input{1.0, 0.0}});
-  ASSERT_EQ(moving.size(), 3u);
-  EXPECT_NEAR(moving[1].x, 0.05, 1e-15);
-  EXPECT_NEAR(moving[2].x, 0.10, 1e-15);
-  const std::vector<Pose> resting = predictedNodeStates(data, {});
-  ASSERT_EQ(resting.size(), 3u);
-  EXPECT_EQ(resting[2].x, 0.0);
-}
-
-TEST(ProblemBuilder, HeadingReliefShrinksWithThePredictedDistanceExceptWhereTheGuidanceSetTheHeading) {
-  // Goal at (0.1, 0): node 1 is predicted 0.05 m short, node 2 on it. With
-  // a relief distance of 0.05 m node 1's weight is 1 / (1 + 1^2) = 0.5,
-  // node 2's 1 / (1 + 0) = 1; node 0 (the estimate) is never relieved.
-  MpcProblemData data = twoIntervalsTowards(Pose{0.1, 0.0, 0.0});
-  const std::vector<Pose> predicted = predictedNodeStates(data, {Input{1.0, 0.0}, Input{1.0, 0.0}});
-  relieveHeadingWeights(data, predicted, {false, false, false}, 0.05);
-  ASSERT_EQ(data.heading_weight_scale.size(), 3u);
-  EXPECT_EQ(data.heading_weight_scale[0], 1.0);
-  EXPECT_NEAR(data.heading_weight_scale[1], 0.5, 1e-12);
-  EXPECT_NEAR(data.heading_weight_scale[2], 1.0, 1e-12);
-  // A node whose heading the guidance set (the way round) keeps its weight.
-  relieveHeadingWeights(data, predicted, {false, true, false}, 0.05);
-  EXPECT_EQ(data.heading_weight_scale[1], 1.0);
-  // A moving reference (non-zero feed-forward) keeps its weights too.
-  data.reference_inputs = {Input{0.5, 0.0}, Input{0.5, 0.0}};
-  relieveHeadingWeights(data, predicted, {false, false, false}, 0.05);
-  EXPECT_EQ(data.heading_weight_scale[1], 1.0);
-  // Distance 0: the relief is off and the weights stay as they were.
-  MpcProblemData fixed = twoIntervalsTowards(Pose{0.1, 0.0, 0.0});
-  relieveHeadingWeights(fixed, predicted, {false, false, false}, 0.0);
-  EXPECT_TRUE(fixed.heading_weight_scale.empty());
 }
 
 }  // namespace

@@ -8,7 +8,6 @@
 
 #include <cmath>
 
-#include "common/angles.hpp"
 #include "controller/mpc/guidance/detour_guide.hpp"
 
 namespace ugv {
@@ -22,22 +21,9 @@ TEST(DetourGuide, TargetStraightBehindADiscGoesTheWayTheRobotFaces) {
   const Pose aim = up.guide(Pose{0.0, 0.0, 0.1}, kTarget, {kDisc});  // faces slightly up: (0.5, 0.866)
   EXPECT_NEAR(aim.x, 0.5, 1e-12);
   EXPECT_NEAR(aim.y, std::sqrt(3.0) / 2, 1e-12);
-  EXPECT_DOUBLE_EQ(aim.theta, 0.3);  // from outside the waypoint circle the heading is the target's
+  EXPECT_DOUBLE_EQ(aim.theta, 0.3);  // the heading is the target's
   DetourGuide down;
   EXPECT_NEAR(down.guide(Pose{0.0, 0.0, -0.1}, kTarget, {kDisc}).y, -std::sqrt(3.0) / 2, 1e-12);
-}
-
-// Close to the disc, at (0.45, 0), 0.55 from its centre, facing slightly
-// up: the waypoint circle is 0.5 + 0.08 = 0.58, and 60 deg round from the
-// robot's 180 deg on the side it faces it is (1 + 0.58 cos 120 deg,
-// 0.58 sin 120 deg) = (0.71, 0.502). The chord to it dips into the disc, so
-// the heading is the way round, the tangent at the robot: 90 deg.
-TEST(DetourGuide, CloserThanTheWaypointCircleTheHeadingIsTheWayRound) {
-  DetourGuide guide;
-  const Pose aim = guide.guide(Pose{0.45, 0.0, 0.1}, kTarget, {kDisc});
-  EXPECT_NEAR(aim.x, 0.71, 1e-12);
-  EXPECT_NEAR(aim.y, 0.58 * std::sqrt(3.0) / 2, 1e-12);
-  EXPECT_NEAR(aim.theta, kPi / 2, 1e-12);
 }
 
 TEST(DetourGuide, KeepsItsSideWhileTheDiscBlocksAndForgetsItAfter) {
