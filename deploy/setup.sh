@@ -16,6 +16,7 @@ build="${UGV_BUILD_DIR:-$repo/build}"
 packages=(
   build-essential cmake
   libfastrtps-dev fastddsgen fastdds-tools
+  cyclonedds-dev cyclonedds-tools
   libssl-dev openssl
   libeigen3-dev libnlopt-cxx-dev libspdlog-dev libyaml-cpp-dev libcli11-dev
   googletest libgtest-dev libgmock-dev

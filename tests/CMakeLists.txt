@@ -8,9 +8,10 @@ include(GoogleTest)
 # Tests whose names match SERIAL (a gtest filter, e.g. "Realtime*") run with
 # nothing else beside them (RUN_SERIAL): they measure wall-clock deadlines.
 # Tests whose names match SLOW get the label slow (ctest -LE slow skips them).
-#   ugv_test_area(area dir [EXCLUDE subdir...] [SERIAL filter] [SLOW filter] DEPS lib...)
+# PREFIX goes before every test's ctest name (e.g. "foreign.": ctest -R foreign).
+#   ugv_test_area(area dir [EXCLUDE subdir...] [SERIAL filter] [SLOW filter] [PREFIX p] DEPS lib...)
 function(ugv_test_area area dir)
-  cmake_parse_arguments(arg "" "SERIAL;SLOW" "EXCLUDE;DEPS" ${ARGN})
+  cmake_parse_arguments(arg "" "SERIAL;SLOW;PREFIX" "EXCLUDE;DEPS" ${ARGN})
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   foreach(sub ${arg_EXCLUDE})
     list(FILTER sources EXCLUDE REGEX "^${CMAKE_CURRENT_SOURCE_DIR}/${dir}/${sub}/")
@@ -22,15 +23,16 @@ function(ugv_test_area area dir)
   target_link_libraries(test_${area} PRIVATE ${arg_DEPS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(test_${area} PRIVATE
     UGV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" UGV_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  set(discover DISCOVERY_TIMEOUT 60 TEST_PREFIX "${arg_PREFIX}")
   if(arg_SERIAL)
-    gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${arg_SERIAL}")
-    gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60 TEST_FILTER "${arg_SERIAL}"
+    gtest_discover_tests(test_${area} ${discover} TEST_FILTER "-${arg_SERIAL}")
+    gtest_discover_tests(test_${area} ${discover} TEST_FILTER "${arg_SERIAL}"
                          PROPERTIES RUN_SERIAL TRUE LABELS serial)
   elseif(arg_SLOW)
-    gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${arg_SLOW}")
-    gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60 TEST_FILTER "${arg_SLOW}" PROPERTIES LABELS slow)
+    gtest_discover_tests(test_${area} ${discover} TEST_FILTER "-${arg_SLOW}")
+    gtest_discover_tests(test_${area} ${discover} TEST_FILTER "${arg_SLOW}" PROPERTIES LABELS slow)
   else()
-    gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(test_${area} ${discover})
   endif()
 endfunction()
 
@@ -56,6 +58,12 @@ if(TARGET ugv_node)
   ugv_test_area(distributed distributed SERIAL "Realtime*" DEPS ugv_node ugv_simcore)
   add_dependencies(test_distributed ugv_sim ugv_merge ugv_sensor_app ugv_channel_app ugv_controller_app
                    ugv_actuator_app ugv_monitor_app)
+  # A foreign-vendor attacker (Eclipse Cyclone DDS) against default and
+  # secure lock-step runs: ctest -R foreign.
+  add_subdirectory(foreign/cyclone)
+  ugv_test_area(foreign foreign PREFIX "foreign." DEPS ugv_node ugv_simcore)
+  add_dependencies(test_foreign ugv_cyclone_attacker ugv_sim ugv_merge ugv_sensor_app ugv_channel_app
+                   ugv_controller_app ugv_actuator_app)
   # The 50 s circle in real time on loopback, against ugv_sim.
   add_test(NAME distributed.realtime_circle_50s
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/distributed/realtime_circle_test.sh

@@ -1,5 +1,5 @@
 // Whole-run checks shared by the distributed tests: ugv_sim's trajectory for
-// a scenario, and waiting for every role of a run then merging it.
+// a scenario, waiting for every role of a run then merging it, and a PKI.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -35,6 +35,13 @@ inline ::testing::AssertionResult finishAndMerge(Children& children, const std::
     return ::testing::AssertionFailure() << "ugv_merge failed:\n" << readText(dir + "/merge.log");
   }
   return ::testing::AssertionSuccess();
+}
+
+/// A fresh PKI in `dir` (deploy/security/make_pki.sh); its log in dir.log.
+inline void makePki(const std::string& dir, const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> args{std::string(UGV_SOURCE_DIR) + "/deploy/security/make_pki.sh", dir};
+  args.insert(args.end(), extra.begin(), extra.end());
+  ASSERT_EQ(runToEnd("/bin/bash", args, dir + ".log"), 0) << readText(dir + ".log");
 }
 
 }  // namespace ugv::test

@@ -26,13 +26,6 @@ namespace fs = std::filesystem;
 
 const std::vector<std::string> kShort = {"duration_s=3"};
 
-/// A fresh PKI in `dir` (make_pki.sh); its log in dir.log.
-void makePki(const std::string& dir, const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> args{std::string(UGV_SOURCE_DIR) + "/deploy/security/make_pki.sh", dir};
-  args.insert(args.end(), extra.begin(), extra.end());
-  ASSERT_EQ(test::runToEnd("/bin/bash", args, dir + ".log"), 0) << test::readText(dir + ".log");
-}
-
 ParticipantOptions loopback(int domain) {
   ParticipantOptions o;
   o.profile_file = std::string(UGV_SOURCE_DIR) + "/deploy/profiles/loopback.xml";
@@ -49,7 +42,7 @@ class SecureRun : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     pki_ = new std::string(test::freshDir("pki") + "/pki");
-    makePki(*pki_);
+    test::makePki(*pki_);
   }
   static void TearDownTestSuite() { delete pki_; }
   static const std::string& pki() { return *pki_; }
@@ -209,7 +202,7 @@ INSTANTIATE_TEST_SUITE_P(
 TEST_F(SecureRun, APeerOfAnotherCaFailsAuthenticationAtStartUp) {
   const std::string dir = test::freshDir("secure_other_ca");
   const std::string other = dir + "/other";
-  makePki(other);
+  test::makePki(other);
   const std::vector<std::string> sets = {"duration_s=3", "run.startup_timeout_s=4"};
   const int domain = test::claimDomain();
   Children children;
@@ -234,13 +227,13 @@ TEST_F(SecureRun, TheDiscoveryServerProfileIsRefused) {
 
 TEST(MakePki, RefusesToOverwriteKeysUnlessForced) {
   const std::string dir = test::freshDir("make_pki") + "/pki";
-  makePki(dir);
+  test::makePki(dir);
   const std::string key = test::readText(dir + "/controller/key.pem");
   const std::string script = std::string(UGV_SOURCE_DIR) + "/deploy/security/make_pki.sh";
   EXPECT_EQ(test::runToEnd("/bin/bash", {script, dir}, dir + ".again.log"), 2);
   EXPECT_NE(test::readText(dir + ".again.log").find("refusing to overwrite"), std::string::npos);
   EXPECT_EQ(test::readText(dir + "/controller/key.pem"), key);
-  makePki(dir, {"--force"});
+  test::makePki(dir, {"--force"});
   EXPECT_NE(test::readText(dir + "/controller/key.pem"), key);
 }
 
