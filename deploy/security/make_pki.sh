@@ -12,12 +12,18 @@
 #                                   exactly the topics the role writes and reads
 #
 # Governance: unauthenticated participants refused, join access control on,
-# read and write access control on every topic; discovery, liveliness, each
-# submessage (metadata) and each payload (data) encrypted with AES-GCM, on
-# every domain 0..232. Whole-message RTPS protection stays off: on top of
-# the submessage protection it hides only the RTPS header, it costs about a
-# third of the secure lock-step rate (docs/distributed.md, "Secure runs"),
-# and Fast DDS 2.9 aborts with it when a discovery server is involved.
+# read and write access control on every topic; discovery, liveliness and
+# each payload (data) encrypted with AES-GCM, on every domain 0..232.
+# Submessage (metadata) protection stays off: Fast DDS 2.9 derives fresh
+# session keys (HMAC-SHA256) for every protected submessage it receives,
+# which made it the largest part of a secure process's CPU and held the
+# secure lock-step rate below half the plain one; without it an outsider
+# holding no key can forge or replay RTPS heartbeats, acknowledgements and
+# sequence numbers (a denial of service: a replayed payload is refused by the
+# packet checks), but can neither read nor alter a payload
+# (docs/distributed.md, "Secure runs"). Whole-message RTPS protection stays
+# off too: it costs more still, and Fast DDS 2.9 aborts with it when a
+# discovery server is involved.
 # Keys are ECDSA P-256; certificates are valid for --days (default 365).
 # An existing DIR with keys is never overwritten (exit 2) unless --force.
 # Exit: 0 done, 1 openssl failed, 2 usage error or keys already there.
@@ -108,7 +114,7 @@ cat >"$dir/governance.xml" <<'EOF'
           <enable_liveliness_protection>true</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
+          <metadata_protection_kind>NONE</metadata_protection_kind>
           <data_protection_kind>ENCRYPT</data_protection_kind>
         </topic_rule>
       </topic_access_rules>

@@ -173,7 +173,9 @@ TEST(CycloneAttacker, SeesNothingOfASecureRun) {
   EXPECT_NE(metrics.find("secure: true"), std::string::npos) << metrics;
   EXPECT_NE(metrics.find("role_contested: false"), std::string::npos) << metrics;
   for (const std::string& role : test::kRoles) {
-    EXPECT_EQ(totalRejected(readNodeStats(dir + "/" + role + ".stats.yaml")), 0) << role << ": nothing got through";
+    const NodeStats stats = readNodeStats(dir + "/" + role + ".stats.yaml");
+    EXPECT_EQ(totalRejected(stats), 0) << role << ": nothing got through";
+    EXPECT_GE(stats.counters.at("failed_authentications"), 1) << role << " did not count the attacker it refused";
   }
 }
 
