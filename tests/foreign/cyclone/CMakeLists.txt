@@ -11,4 +11,4 @@ idlc_generate(TARGET ugv_cyclone_types FILES ${PROJECT_SOURCE_DIR}/idl/ugv_packe
 add_executable(ugv_cyclone_attacker attacker.c hostile.c)
 set_target_properties(ugv_cyclone_attacker PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_link_libraries(ugv_cyclone_attacker PRIVATE ugv_cyclone_types CycloneDDS::ddsc m)
+target_link_libraries(ugv_cyclone_attacker PRIVATE ugv_cyclone_types CycloneDDS::ddsc)
