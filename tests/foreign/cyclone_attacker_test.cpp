@@ -78,7 +78,10 @@ void expectEqualsSim(Children& roles, const std::vector<std::string>& sets, cons
 
 TEST(CycloneAttacker, HostileSamplesChangeNothingAndAreCounted) {
   const std::string dir = test::freshDir("cyclone_hostile");
-  const std::vector<std::string> sets = {"duration_s=5"};
+  // 1000 slots: Fast DDS may take the attacker's readers in a few hundred
+  // slots late (its discovery repairs lost announcements by heartbeat), and
+  // every topic must still have reached it.
+  const std::vector<std::string> sets = {"duration_s=10"};
   const int domain = test::claimDomain();
   Attacker attacker(domain, sets, {"--hostile"}, dir);
   Children roles;
