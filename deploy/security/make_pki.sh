@@ -16,8 +16,9 @@
 # each payload (data) encrypted with AES-GCM, on every domain 0..232.
 # Submessage (metadata) protection stays off: Fast DDS 2.9 derives fresh
 # session keys (HMAC-SHA256) for every protected submessage it receives,
-# which made it the largest part of a secure process's CPU and held the
-# secure lock-step rate below half the plain one; without it an outsider
+# the largest part of a secure process's CPU: with it a lock-step slot cost
+# 2.2 x the plain CPU (1.5 x without), and the secure rate fell below half
+# the plain one on a lightly loaded host; without it an outsider
 # holding no key can forge or replay RTPS heartbeats, acknowledgements and
 # sequence numbers (a denial of service: a replayed payload is refused by the
 # packet checks), but can neither read nor alter a payload
