@@ -16,7 +16,7 @@
 # each payload (data) encrypted with AES-GCM, on every domain 0..232.
 # Submessage (metadata) protection stays off: Fast DDS 2.9 derives fresh
 # session keys (HMAC-SHA256) for every protected submessage it receives,
-# the largest part of a secure process's CPU: with it a lock-step slot cost
+# most of what security costs a process in CPU: with it a lock-step slot cost
 # 2.2 x the plain CPU (1.5 x without), and the secure rate fell below half
 # the plain one on a lightly loaded host; without it an outsider
 # holding no key can forge or replay RTPS heartbeats, acknowledgements and
