@@ -18,7 +18,7 @@
 # session keys (HMAC-SHA256) for every protected submessage it receives,
 # most of what security costs a process in CPU: with it a lock-step slot cost
 # 2.2 x the plain CPU (1.5 x without), and the secure rate fell below half
-# the plain one on a lightly loaded host; without it an outsider
+# the plain one when the plain runs were fastest; without it an outsider
 # holding no key can forge or replay RTPS heartbeats, acknowledgements and
 # sequence numbers (a denial of service: a replayed payload is refused by the
 # packet checks), but can neither read nor alter a payload
