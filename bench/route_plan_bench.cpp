@@ -23,15 +23,21 @@ int main(int argc, char** argv) {
   const ugv::MpcOptions& mpc = config.controller.mpc;
   std::vector<double> plan_ms;
   int instants = 0;
+  // One planner for the whole run, as the controller has: its grids are
+  // allocated once. The instants are replan_every_slots or more apart, so
+  // it plans at each one that needs a route.
+  ugv::RoutePlanner planner(mpc.guidance.route, reference, mpc.problem.safety_radius, mpc.limits);
   for (double t = 0.0; t < config.duration_s; t += 0.1, ++instants) {
     std::vector<ugv::Obstacle> now;
     for (const ugv::Obstacle& o : config.obstacles) now.push_back(ugv::predictObstacle(o, t));
-    ugv::RoutePlanner planner(mpc.guidance.route, reference, mpc.problem.safety_radius,
-                              mpc.limits);  // fresh: plans if needed
+    const long replans_before = planner.replans();
     const auto start = std::chrono::steady_clock::now();
-    planner.update(0, t, reference.poseAt(t), now);
+    planner.update(static_cast<ugv::Slot>(instants) * (mpc.guidance.route.replan_every_slots + 1), t,
+                   reference.poseAt(t), now);
     const auto stop = std::chrono::steady_clock::now();
-    if (planner.replans() > 0) plan_ms.push_back(std::chrono::duration<double, std::milli>(stop - start).count());
+    if (planner.replans() > replans_before) {
+      plan_ms.push_back(std::chrono::duration<double, std::milli>(stop - start).count());
+    }
   }
   if (plan_ms.empty()) {
     std::printf("no route needed at any of %d instants\n", instants);

@@ -3,8 +3,8 @@
 // (smart receiver + the scenario's controller, as ugv_sim) and publishes the
 // ControlPacket of slot k. In real time it starts slot k on the clock, takes
 // every frame in by 0.3 Ts (returning as soon as the one of slot k is in),
-// solves with a wall-clock cap (controller.mpc.max_solve_time_ms, default
-// 0.6 Ts) and publishes; a packet published after the actuation point (0.8 Ts)
+// plans within a wall-clock cap on the whole plan (controller.mpc.max_solve_time_ms,
+// default 0.4 Ts) and publishes; a packet published after the actuation point (0.8 Ts)
 // is a deadline miss (a controller behind the clock catches up: its frames
 // are already in). A restarted controller joining a run under way starts its
 // MPC at the next slot from an uninformative prior and holds the vehicle

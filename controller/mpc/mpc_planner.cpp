@@ -76,14 +76,15 @@ void relieveHeadingWeights(MpcProblemData& data, const std::vector<double>& z, d
 
 }  // namespace
 
-MpcPlan MpcPlanner::plan(Slot k, const Pose& estimate, const std::vector<Obstacle>& obstacles_now) {
+MpcPlan MpcPlanner::plan(Slot k, const Pose& estimate, const std::vector<Obstacle>& obstacles_now,
+                         const Deadline& deadline) {
   const long replans_before = route_.replans();
   MpcProblemData data = buildProblem(k, estimate, obstacles_now);  // stages 1 and 2
   const BestCandidate warm_start =                                  // stage 3
       bestWarmStart(MpcProblem(data), shiftedIntervalInputs(last_slot_inputs_, grid_), options_.warm_start);
   relieveHeadingWeights(data, warm_start.z, options_.problem.heading_relief_distance_m);
   const MpcProblem problem(std::move(data));
-  const SlsqpResult solved = solveSlsqp(problem, warm_start.z, options_.solver);              // stage 4
+  const SlsqpResult solved = solveSlsqp(problem, warm_start.z, options_.solver, deadline);    // stage 4
   SelectedPlan selected = selectPlan(problem, solved, last_slot_inputs_, options_.fallback);  // stage 5
 
   MpcPlan result;

@@ -28,6 +28,7 @@
 
 #include "common/reference.hpp"
 #include "common/types.hpp"
+#include "controller/mpc/deadline.hpp"
 #include "controller/mpc/guidance/detour_guide.hpp"
 #include "controller/mpc/guidance/route_planner.hpp"
 #include "controller/mpc/mpc_options.hpp"
@@ -52,8 +53,17 @@ class MpcPlanner {
 
   /// Plans from `estimate` at slot k. `obstacles_now` are the obstacles'
   /// states extrapolated to slot k; they are predicted at constant velocity
-  /// over the horizon.
-  MpcPlan plan(Slot k, const Pose& estimate, const std::vector<Obstacle>& obstacles_now);
+  /// over the horizon. With options.solver.max_time_ms set (real time), the
+  /// whole call is to end within it: see the overload.
+  MpcPlan plan(Slot k, const Pose& estimate, const std::vector<Obstacle>& obstacles_now) {
+    return plan(k, estimate, obstacles_now, Deadline::in(options_.solver.max_time_ms));
+  }
+
+  /// As above, by `deadline`. Guidance and the warm start always run (they
+  /// are cheap, and the fallback needs their problem); the solver gets what
+  /// they left, its polish pass what its first pass left, and with nothing
+  /// left the warm start is sent if it is feasible, else the fallback plan.
+  MpcPlan plan(Slot k, const Pose& estimate, const std::vector<Obstacle>& obstacles_now, const Deadline& deadline);
 
   /// Stages 1 and 2: the problem plan() would solve (exposed for tests and
   /// benchmarks). Updates the route and the detour guide's remembered sides.

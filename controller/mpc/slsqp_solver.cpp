@@ -41,7 +41,8 @@ void obstacles(unsigned /*m*/, double* g, unsigned /*n*/, const double* z, doubl
 }
 
 // One SLSQP run, no polish, no acceptance.
-SlsqpResult runSlsqp(const MpcProblem& problem, std::vector<double> z0, const SlsqpOptions& options) {
+SlsqpResult runSlsqp(const MpcProblem& problem, std::vector<double> z0, const SlsqpOptions& options,
+                     const Deadline& deadline) {
   const int n = problem.numVariables();
   const int intervals = problem.data().intervals();
   std::vector<double> lower(n, -HUGE_VAL), upper(n, HUGE_VAL);
@@ -56,45 +57,53 @@ SlsqpResult runSlsqp(const MpcProblem& problem, std::vector<double> z0, const Sl
 
   CallbackContext ctx{&problem};
   SlsqpResult result;
-  try {
-    nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(n));
-    opt.set_lower_bounds(lower);
-    opt.set_upper_bounds(upper);
-    opt.set_min_objective(objective, &ctx);
-    opt.add_equality_mconstraint(
-        dynamics, &ctx,
-        std::vector<double>(problem.numDynamicsConstraints(), options.constraint_tolerance));
-    if (problem.numObstacleConstraints() > 0) {
-      opt.add_inequality_mconstraint(
-          obstacles, &ctx,
-          std::vector<double>(problem.numObstacleConstraints(), options.constraint_tolerance));
-    }
-    opt.set_ftol_rel(options.relative_tolerance);
-    opt.set_maxeval(options.max_evaluations);
-    if (options.max_time_ms > 0.0) opt.set_maxtime(options.max_time_ms * 1e-3);
-
-    double cost = 0.0;
-    const nlopt::result code = opt.optimize(z0, cost);
-    result.nlopt_code = static_cast<int>(code);
-    result.cost = cost;
-    result.z = std::move(z0);
-    switch (code) {
-      case nlopt::MAXEVAL_REACHED: result.status = SlsqpStatus::kEvaluationCap; break;
-      case nlopt::MAXTIME_REACHED: result.status = SlsqpStatus::kTimeCap; break;
-      default: result.status = code > 0 ? SlsqpStatus::kConverged : SlsqpStatus::kFailed;
-    }
-  } catch (const nlopt::roundoff_limited&) {
-    // optimize() has already written its last iterate into z0; it is often
-    // usable, so it goes through the same feasibility check as any result.
-    result.status = SlsqpStatus::kRoundoffLimited;
-    result.nlopt_code = static_cast<int>(nlopt::ROUNDOFF_LIMITED);
+  const double time_left_ms = deadline.remainingMs();
+  if (time_left_ms <= 0.0) {
+    // NLopt reads a maxtime <= 0 as no limit at all: out of time, z0 is the answer.
+    result.status = SlsqpStatus::kTimeCap;
     result.cost = problem.cost(z0.data(), nullptr);
     result.z = std::move(z0);
-  } catch (const std::exception&) {
-    // nlopt::roundoff_limited, forced_stop, std::invalid_argument, ...:
-    // the caller falls back to its previous plan.
-    result.status = SlsqpStatus::kFailed;
-    result.nlopt_code = static_cast<int>(nlopt::FAILURE);
+  } else {
+    try {
+      nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(n));
+      opt.set_lower_bounds(lower);
+      opt.set_upper_bounds(upper);
+      opt.set_min_objective(objective, &ctx);
+      opt.add_equality_mconstraint(
+          dynamics, &ctx,
+          std::vector<double>(problem.numDynamicsConstraints(), options.constraint_tolerance));
+      if (problem.numObstacleConstraints() > 0) {
+        opt.add_inequality_mconstraint(
+            obstacles, &ctx,
+            std::vector<double>(problem.numObstacleConstraints(), options.constraint_tolerance));
+      }
+      opt.set_ftol_rel(options.relative_tolerance);
+      opt.set_maxeval(options.max_evaluations);
+      if (deadline.isSet()) opt.set_maxtime(time_left_ms * 1e-3);
+
+      double cost = 0.0;
+      const nlopt::result code = opt.optimize(z0, cost);
+      result.nlopt_code = static_cast<int>(code);
+      result.cost = cost;
+      result.z = std::move(z0);
+      switch (code) {
+        case nlopt::MAXEVAL_REACHED: result.status = SlsqpStatus::kEvaluationCap; break;
+        case nlopt::MAXTIME_REACHED: result.status = SlsqpStatus::kTimeCap; break;
+        default: result.status = code > 0 ? SlsqpStatus::kConverged : SlsqpStatus::kFailed;
+      }
+    } catch (const nlopt::roundoff_limited&) {
+      // optimize() has already written its last iterate into z0; it is often
+      // usable, so it goes through the same feasibility check as any result.
+      result.status = SlsqpStatus::kRoundoffLimited;
+      result.nlopt_code = static_cast<int>(nlopt::ROUNDOFF_LIMITED);
+      result.cost = problem.cost(z0.data(), nullptr);
+      result.z = std::move(z0);
+    } catch (const std::exception&) {
+      // nlopt::roundoff_limited, forced_stop, std::invalid_argument, ...:
+      // the caller falls back to its previous plan.
+      result.status = SlsqpStatus::kFailed;
+      result.nlopt_code = static_cast<int>(nlopt::FAILURE);
+    }
   }
   result.evaluations = ctx.evaluations;
   const bool finite = result.z.size() == static_cast<size_t>(n) && std::isfinite(result.cost) &&
@@ -106,8 +115,9 @@ SlsqpResult runSlsqp(const MpcProblem& problem, std::vector<double> z0, const Sl
 
 }  // namespace
 
-SlsqpResult solveSlsqp(const MpcProblem& problem, std::vector<double> z0, const SlsqpOptions& options) {
-  SlsqpResult result = runSlsqp(problem, std::move(z0), options);
+SlsqpResult solveSlsqp(const MpcProblem& problem, std::vector<double> z0, const SlsqpOptions& options,
+                       const Deadline& deadline) {
+  SlsqpResult result = runSlsqp(problem, std::move(z0), options, deadline);
   const int remaining = options.max_evaluations - result.evaluations;
   if (options.polish && result.status == SlsqpStatus::kConverged && remaining > 0 &&
       problem.maxViolation(result.z.data()) > options.acceptance_tolerance) {
@@ -115,7 +125,7 @@ SlsqpResult solveSlsqp(const MpcProblem& problem, std::vector<double> z0, const 
     tight.relative_tolerance = options.polish_relative_tolerance;
     tight.max_evaluations = remaining;
     const int used = result.evaluations;
-    result = runSlsqp(problem, result.z, tight);
+    result = runSlsqp(problem, result.z, tight, deadline);
     result.evaluations += used;
     result.polished = true;
   }

@@ -7,13 +7,21 @@
 //
 // Only deterministic caps (function evaluations) are used unless a time cap is
 // set explicitly: a wall-clock cap would make results depend on machine load,
-// so ugv_sim and lockstep runs leave it at 0. NLopt has been reported to return
-// NaN iterates when MAXTIME_REACHED fires, so every result is checked for
+// so ugv_sim and lockstep runs leave it at 0. The time cap is a Deadline
+// (deadline.hpp) shared by both passes: the polish pass gets what the first
+// left, not a budget of its own. NLopt has been reported to return NaN
+// iterates when MAXTIME_REACHED fires, so every result is checked for
 // finiteness and feasibility here rather than trusted.
+//
+// Both caps return the best iterate NLopt has seen, not the last one: the
+// one of lowest cost among those within constraint_tolerance, or, if none
+// is, the least infeasible. That result is accepted when it is within
+// acceptance_tolerance, so a capped solve still sends a plan.
 #pragma once
 
 #include <vector>
 
+#include "controller/mpc/deadline.hpp"
 #include "controller/mpc/mpc_problem.hpp"
 
 namespace ugv {
@@ -21,7 +29,9 @@ namespace ugv {
 struct SlsqpOptions {
   /// Evaluation cap (objective evaluations, NLopt's maxeval). Deterministic.
   int max_evaluations = 100;
-  /// Wall-clock cap in ms; 0 disables it. For real-time mode only.
+  /// Wall-clock cap in ms on the whole plan (MpcPlanner::plan: guidance,
+  /// warm start and both solver passes); 0 disables it. For real-time mode
+  /// only (controller.mpc.max_solve_time_ms).
   double max_time_ms = 0.0;
   /// Relative cost change at which SLSQP stops (NLopt ftol_rel). 1e-4 is
   /// about 0.1 mm of tracking error on the MPC's cost scale, and a third of
@@ -41,7 +51,7 @@ struct SlsqpOptions {
 enum class SlsqpStatus {
   kConverged,     ///< NLopt reported success (a tolerance was met)
   kEvaluationCap, ///< stopped by max_evaluations
-  kTimeCap,       ///< stopped by max_time_ms
+  kTimeCap,       ///< stopped by the deadline (max_time_ms), possibly before any evaluation
   kRoundoffLimited, ///< NLopt stopped on round-off; the iterate may still be usable
   kFailed         ///< NLopt error, exception or non-finite iterate
 };
@@ -63,9 +73,16 @@ struct SlsqpResult {
 
 /// Runs SLSQP from z0 (size problem.numVariables()) within the input bounds
 /// of problem.data().limits (z0 is clamped into them), and the polish pass
-/// when asked for and needed. Thread-compatible: no shared state; each call
+/// when asked for and needed, both before `deadline`. A deadline already
+/// past runs neither: the result is z0 itself (kTimeCap, 0 evaluations),
+/// accepted if it is feasible. Thread-compatible: no shared state; each call
 /// builds its own NLopt object.
-SlsqpResult solveSlsqp(const MpcProblem& problem, std::vector<double> z0,
-                       const SlsqpOptions& options);
+SlsqpResult solveSlsqp(const MpcProblem& problem, std::vector<double> z0, const SlsqpOptions& options,
+                       const Deadline& deadline);
+
+/// As above, with options.max_time_ms from now as the deadline.
+inline SlsqpResult solveSlsqp(const MpcProblem& problem, std::vector<double> z0, const SlsqpOptions& options) {
+  return solveSlsqp(problem, std::move(z0), options, Deadline::in(options.max_time_ms));
+}
 
 }  // namespace ugv

@@ -116,7 +116,7 @@ bool RoutePlanner::needed(double t_s, const Pose& robot, const std::vector<Obsta
   return false;
 }
 
-Route RoutePlanner::plan(double t_s, const Pose& robot, const std::vector<Obstacle>& obstacles_now) const {
+Route RoutePlanner::plan(double t_s, const Pose& robot, const std::vector<Obstacle>& obstacles_now) {
   const double h = options_.grid_m;
   const double reach = options_.reachCells(max_speed_);
   const std::vector<Move> moves = movesWithin(reach);
@@ -135,10 +135,16 @@ Route RoutePlanner::plan(double t_s, const Pose& robot, const std::vector<Obstac
   // Every step's layer is kept, so the way back is found by looking for the
   // cheapest predecessor instead of storing it, which keeps the relaxation a
   // plain vectorisable minimum.
-  std::vector<std::vector<float>> layers(steps + 1, std::vector<float>(static_cast<size_t>(side) * side, inf));
+  std::vector<std::vector<float>>& layers = layers_;
+  layers.resize(steps + 1);
+  for (std::vector<float>& layer : layers) layer.assign(static_cast<size_t>(side) * side, inf);
   layers[0][index(centre, centre)] = 0.0f;
-  // within[w][i][j]: the least cost within w cells of (i, j) along row i.
-  std::vector<std::vector<float>> within(pad + 1, std::vector<float>(layers[0].size(), inf));
+  // within[w][i][j] (w >= 1): the least cost within w cells of (i, j) along
+  // row i; within 0 cells it is the previous layer itself. Every cell read is
+  // written first in the same step.
+  std::vector<std::vector<float>>& within = within_;
+  within.resize(pad + 1);
+  for (int w = 1; w <= pad; ++w) within[w].resize(layers[0].size());
   // Half-width of the move disc in the row a cells away, a = -pad .. pad.
   std::vector<int> row_half_width;
   for (int a = -pad; a <= pad; ++a) {
@@ -154,7 +160,7 @@ Route RoutePlanner::plan(double t_s, const Pose& robot, const std::vector<Obstac
       discs.push_back({p.x, p.y, keepOutRadius(o)});
     }
     std::vector<float>& next = layers[n];
-    within[0] = layers[n - 1];
+    const auto level = [&](int w) -> const std::vector<float>& { return w == 0 ? layers[n - 1] : within[w]; };
     const int lo = centre - pad * n, hi = centre + pad * n;  // cells reachable in n steps
     // The minimum over the move disc, split in two: first along each row,
     // within w cells for every half-width w the disc has (within[w], built
@@ -164,13 +170,13 @@ Route RoutePlanner::plan(double t_s, const Pose& robot, const std::vector<Obstac
     for (int w = 1; w <= pad; ++w) {
       const int first = lo - (pad - w), last = hi + (pad - w);
       for (int i = lo - pad; i <= hi + pad; ++i) {
-        const float* __restrict narrower = &within[w - 1][index(i, 0)];
+        const float* __restrict narrower = &level(w - 1)[index(i, 0)];
         float* __restrict wider = &within[w][index(i, 0)];
         for (int j = first; j <= last; ++j) wider[j] = std::min({narrower[j - 1], narrower[j], narrower[j + 1]});
       }
     }
     for (int a = -pad; a <= pad; ++a) {
-      const std::vector<float>& source = within[row_half_width[a + pad]];
+      const std::vector<float>& source = level(row_half_width[a + pad]);
       for (int i = lo; i <= hi; ++i) {
         const float* __restrict from = &source[index(i - a, lo)];
         float* __restrict to = &next[index(i, lo)];

@@ -114,7 +114,7 @@ class RoutePlanner final : public TargetShaper {
   /// The route keeps its points this far from the obstacle's centre.
   double keepOutRadius(const Obstacle& o) const;
   bool needed(double t_s, const Pose& robot, const std::vector<Obstacle>& obstacles_now) const;
-  Route plan(double t_s, const Pose& robot, const std::vector<Obstacle>& obstacles_now) const;
+  Route plan(double t_s, const Pose& robot, const std::vector<Obstacle>& obstacles_now);
 
   RoutePlannerOptions options_;
   ReferenceTrajectory reference_;
@@ -123,6 +123,10 @@ class RoutePlanner final : public TargetShaper {
   std::optional<Route> route_;
   Slot planned_at_ = 0;
   long replans_ = 0;
+  /// plan()'s cost grids, kept between plans: allocating them afresh (about
+  /// 1.4 MB) and faulting their pages in cost more than the search itself.
+  /// Scratch only; every plan overwrites what it reads.
+  std::vector<std::vector<float>> layers_, within_;
 };
 
 }  // namespace ugv

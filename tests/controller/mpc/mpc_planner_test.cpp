@@ -1,6 +1,7 @@
 // The MPC planner on situations whose answer is known: bounds, the
 // point-stabilisation deadlock, obstacle clearance along the whole predicted
-// path, and the fallback when SQP cannot deliver a feasible plan.
+// path, the fallback when SQP cannot deliver a feasible plan, and a plan
+// whose deadline has passed before the solve.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -182,6 +183,27 @@ TEST(MpcPlanner, FallsBackToTheShiftedPreviousPlanAndThenStops) {
     EXPECT_EQ(u.v, 0.0);
     EXPECT_EQ(u.omega, 0.0);
   }
+}
+
+TEST(MpcPlanner, APlanPastItsDeadlineSendsTheFeasibleWarmStartUnsolved) {
+  // The deadline covers the whole plan: one already past when the plan
+  // starts leaves the solver nothing, and the warm start (a rollout, so its
+  // dynamics hold exactly; no obstacles) goes out as it is.
+  const Deadline past = Deadline::at(Deadline::Clock::time_point{});
+  const ReferenceTrajectory circle({ReferenceKind::kCircle, 5.0, 50.0, {}});
+  MpcPlanner late(MpcOptions{}, circle), on_time(MpcOptions{}, circle);
+  const Pose start{5.0, 0.0, kPi / 2};
+  const MpcPlan capped = late.plan(0, start, {}, past);
+  EXPECT_EQ(capped.status, MpcStatus::kAcceptedAtCap);
+  EXPECT_EQ(capped.solver_status, SlsqpStatus::kTimeCap);
+  EXPECT_EQ(capped.evaluations, 0);
+  ASSERT_EQ(capped.slot_inputs.size(), 100u);
+  // The feed-forward is the only candidate before a first plan that follows
+  // the circle; it is held per interval, so the first slot's input is it.
+  EXPECT_DOUBLE_EQ(capped.slot_inputs.front().v, circle.inputAt(0.0).v);
+  const MpcPlan solved = on_time.plan(0, start, {});
+  EXPECT_EQ(solved.status, MpcStatus::kOptimal);
+  EXPECT_GT(solved.evaluations, 0);
 }
 
 }  // namespace

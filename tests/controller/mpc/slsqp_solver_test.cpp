@@ -1,6 +1,8 @@
-// The solver stage: bounds from the problem's limits, acceptance, and the
+// The solver stage: bounds from the problem's limits, acceptance, the
 // polish pass (its ablation: without it a loosely stopped solve stays
-// unaccepted).
+// unaccepted), and its caps: an evaluation cap that returns the best iterate
+// seen, and a deadline shared by both passes (tested with one already past,
+// so no test depends on how fast the machine is).
 #include <gtest/gtest.h>
 
 #include "controller/mpc/slsqp_solver.hpp"
@@ -52,6 +54,68 @@ TEST(SlsqpSolver, PolishClosesTheGapALooseStopLeaves) {
   EXPECT_TRUE(polished.accepted);
   EXPECT_GT(polished.evaluations, unpolished.evaluations);
   EXPECT_LE(polished.evaluations, loose.max_evaluations);  // one cap for both passes
+}
+
+// A start that satisfies every constraint: the rollout of standing still
+// keeps the robot at the origin, 0.15 m from the obstacle's centre (0.1 m
+// required).
+std::vector<double> feasibleStart(const MpcProblem& problem) {
+  return problem.rollout(std::vector<Input>(3, Input{}));
+}
+
+TEST(SlsqpSolver, AtTheEvaluationCapTheResultIsFeasibleAndNoDearerThanAFeasibleStart) {
+  const MpcProblem problem(farGoal());
+  const std::vector<double> z0 = feasibleStart(problem);
+  ASSERT_EQ(problem.maxViolation(z0.data()), 0.0);
+  const double start_cost = problem.cost(z0.data(), nullptr);
+  SlsqpOptions options;
+  options.polish = false;
+  for (int cap = 1; cap <= 8; ++cap) {
+    options.max_evaluations = cap;
+    const SlsqpResult r = solveSlsqp(problem, z0, options);
+    ASSERT_EQ(r.status, SlsqpStatus::kEvaluationCap) << cap;
+    EXPECT_EQ(r.evaluations, cap);
+    // SQP's iterates leave the feasible set on the way (the dynamics are
+    // linearised); whatever the last one was, the answer is feasible and no
+    // dearer than the feasible start.
+    EXPECT_TRUE(r.accepted) << cap;
+    EXPECT_LE(r.cost, start_cost) << cap;
+    EXPECT_EQ(r.cost, problem.cost(r.z.data(), nullptr)) << cap;
+    const SlsqpResult again = solveSlsqp(problem, z0, options);
+    EXPECT_EQ(again.z, r.z) << cap;  // the cap is deterministic: same work, same answer
+  }
+}
+
+TEST(SlsqpSolver, ADeadlineAlreadyPastRunsNeitherPass) {
+  const MpcProblem problem(farGoal());
+  const Deadline past = Deadline::at(Deadline::Clock::time_point{});
+  // A feasible start is the answer as it is, and accepted.
+  const std::vector<double> z0 = feasibleStart(problem);
+  const SlsqpResult r = solveSlsqp(problem, z0, SlsqpOptions{}, past);
+  EXPECT_EQ(r.status, SlsqpStatus::kTimeCap);
+  EXPECT_EQ(r.evaluations, 0);
+  EXPECT_FALSE(r.polished);
+  EXPECT_EQ(r.z, z0);
+  EXPECT_TRUE(r.accepted);
+  // An infeasible one (the polish test's start, which a second pass would
+  // otherwise fix) stays unaccepted: the polish pass gets no budget of its own.
+  std::vector<double> broken(problem.numVariables(), 0.0);
+  for (int i = 0; i < 3; ++i) broken[MpcProblem::inputOffset(i)] = 1.0;
+  const SlsqpResult unfixed = solveSlsqp(problem, broken, SlsqpOptions{}, past);
+  EXPECT_EQ(unfixed.evaluations, 0);
+  EXPECT_FALSE(unfixed.accepted);
+}
+
+TEST(SlsqpSolver, NoDeadlineIsTheDeterministicSolve) {
+  // max_time_ms = 0 (lock-step) makes no deadline, and an unset one changes
+  // nothing against the evaluation cap alone.
+  const MpcProblem problem(farGoal());
+  const std::vector<double> z0 = feasibleStart(problem);
+  EXPECT_FALSE(Deadline::in(0.0).isSet());
+  const SlsqpResult by_options = solveSlsqp(problem, z0, SlsqpOptions{});
+  const SlsqpResult unset = solveSlsqp(problem, z0, SlsqpOptions{}, Deadline());
+  EXPECT_EQ(by_options.z, unset.z);
+  EXPECT_EQ(by_options.evaluations, unset.evaluations);
 }
 
 }  // namespace

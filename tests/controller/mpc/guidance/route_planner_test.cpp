@@ -1,7 +1,8 @@
 // The route planner on situations whose answer is known: when a route is
 // needed at all, that it keeps clear of every predicted obstacle disc, that
 // it takes the way a moving obstacle leaves open, the blending of node
-// targets, and bit-for-bit reproducibility.
+// targets, and bit-for-bit reproducibility, also of a planner whose grids
+// held an earlier plan.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -159,6 +160,26 @@ TEST(RoutePlanner, ReplansOnlyEveryConfiguredSlotsAndReproducesBitForBit) {
     }
   }
   EXPECT_EQ(a.replans(), 3);  // slots 200, 210, 220
+}
+
+TEST(RoutePlanner, APlannerThatPlannedBeforePlansAsAFreshOne) {
+  // The cost grids are kept between plans; what an earlier plan (another
+  // place, other obstacles, a robot off its reference) left in them must not
+  // change the next route by a bit.
+  RoutePlanner used({}, kEight, kSafetyRadius, InputLimits{}), fresh({}, kEight, kSafetyRadius, InputLimits{});
+  const Pose off{kEight.poseAt(0.0).x, kEight.poseAt(0.0).y - 0.5, 0.0};
+  ASSERT_TRUE(used.update(0, 0.0, off, {kMovingObstacle4}).has_value());
+  const double t = 2.0;
+  const std::vector<Obstacle> obstacles{predictObstacle(kStaticObstacle1, t), predictObstacle(kMovingObstacle4, t)};
+  const auto& ru = used.update(200, t, kEight.poseAt(t), obstacles);
+  const auto& rf = fresh.update(200, t, kEight.poseAt(t), obstacles);
+  ASSERT_TRUE(ru && rf);
+  EXPECT_EQ(used.replans(), 2);
+  ASSERT_EQ(ru->points.size(), rf->points.size());
+  for (size_t n = 0; n < ru->points.size(); ++n) {
+    EXPECT_EQ(ru->points[n].x, rf->points[n].x);
+    EXPECT_EQ(ru->points[n].y, rf->points[n].y);
+  }
 }
 
 }  // namespace
