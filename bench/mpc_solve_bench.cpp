@@ -1,13 +1,32 @@
 // Benchmark of the MPC's per-slot solve on a whole scenario run: prints the
 // median, p95, p99 and max of the controller's compute time and the evaluation
 // counts. Wall-clock figures are for docs/results.md, never for a test.
+//
+// The compute time is wall clock (as timing.csv's compute_ms), so on a busy
+// host it includes the time the process waited for a core. The second line,
+// the CPU time the thread spent on each whole slot (plant and channel
+// included, a few microseconds), leaves that wait out: where the two differ,
+// the host was busy.
 //   mpc_solve_bench SCENARIO.yaml [MORE.yaml ...] [key=value ...]
+#include <time.h>
+
 #include <cstdio>
 #include <optional>
+#include <vector>
 
 #include "bench/bench_scenario.hpp"
 #include "sim/core/metrics.hpp"
 #include "sim/core/simulation.hpp"
+
+namespace {
+
+double threadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   int exit_code = 0;
@@ -15,12 +34,25 @@ int main(int argc, char** argv) {
   if (!scenario) return exit_code;
   const ugv::ScenarioConfig& config = *scenario;
   ugv::Simulation simulation(config);
-  const ugv::RunMetrics m = ugv::computeMetrics(ugv::runToEnd(simulation), config);
+  std::vector<ugv::TrajectoryRow> rows;
+  std::vector<double> slot_cpu_ms;
+  // Grown inside a timed slot, the rows would charge it with their copying.
+  rows.reserve(static_cast<std::size_t>(config.totalSlots()));
+  slot_cpu_ms.reserve(rows.capacity());
+  while (!simulation.done()) {
+    const double start = threadCpuMs();
+    rows.push_back(simulation.step());
+    slot_cpu_ms.push_back(threadCpuMs() - start);
+  }
+  const ugv::RunMetrics m = ugv::computeMetrics(rows, config);
+  const ugv::Percentiles cpu = ugv::percentiles(slot_cpu_ms);
   std::printf("scenario %s, %ld slots, horizon %d slots in %zu intervals\n", config.name.c_str(), m.slots,
               config.controller.mpc.problem.horizon_slots,
               config.controller.mpc.problem.interval_slots.size());
   std::printf("solve ms: median %.3f  mean %.3f  p95 %.3f  p99 %.3f  max %.3f\n", m.solve_ms.median,
               m.solve_ms.mean, m.solve_ms.p95, m.solve_ms.p99, m.solve_ms.max);
+  std::printf("slot cpu ms: median %.3f  mean %.3f  p95 %.3f  p99 %.3f  max %.3f\n", cpu.median, cpu.mean, cpu.p95,
+              cpu.p99, cpu.max);
   std::printf("evaluations: median %.0f  p99 %.0f  max %.0f;  fallbacks %ld\n", m.iterations.median,
               m.iterations.p99, m.iterations.max, m.solver_fallbacks);
   return 0;

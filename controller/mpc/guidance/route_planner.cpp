@@ -57,7 +57,20 @@ Pose Route::at(double t) const {
 
 RoutePlanner::RoutePlanner(const RoutePlannerOptions& options, const ReferenceTrajectory& reference,
                            double safety_radius, const InputLimits& limits)
-    : options_(options), reference_(reference), safety_radius_(safety_radius), max_speed_(limits.max_speed) {}
+    : options_(options), reference_(reference), safety_radius_(safety_radius), max_speed_(limits.max_speed) {
+  // Sized (and their pages touched) here, so that the first plan, in the
+  // middle of a run, does not pay for it.
+  if (options_.enabled) sizeGrids();
+}
+
+void RoutePlanner::sizeGrids() {
+  const size_t cells = static_cast<size_t>(options_.gridSide(max_speed_)) * options_.gridSide(max_speed_);
+  layers_.resize(options_.steps() + 1);
+  for (std::vector<float>& layer : layers_) layer.resize(cells);
+  // within_[0] stays empty: within 0 cells is the previous layer itself.
+  within_.resize(wholeCells(options_.reachCells(max_speed_)) + 1);
+  for (size_t w = 1; w < within_.size(); ++w) within_[w].resize(cells);
+}
 
 const std::optional<Route>& RoutePlanner::update(Slot k, double t_s, const Pose& robot,
                                                  const std::vector<Obstacle>& obstacles_now) {
@@ -135,16 +148,14 @@ Route RoutePlanner::plan(double t_s, const Pose& robot, const std::vector<Obstac
   // Every step's layer is kept, so the way back is found by looking for the
   // cheapest predecessor instead of storing it, which keeps the relaxation a
   // plain vectorisable minimum.
+  sizeGrids();
   std::vector<std::vector<float>>& layers = layers_;
-  layers.resize(steps + 1);
-  for (std::vector<float>& layer : layers) layer.assign(static_cast<size_t>(side) * side, inf);
+  for (std::vector<float>& layer : layers) std::fill(layer.begin(), layer.end(), inf);
   layers[0][index(centre, centre)] = 0.0f;
   // within[w][i][j] (w >= 1): the least cost within w cells of (i, j) along
   // row i; within 0 cells it is the previous layer itself. Every cell read is
   // written first in the same step.
   std::vector<std::vector<float>>& within = within_;
-  within.resize(pad + 1);
-  for (int w = 1; w <= pad; ++w) within[w].resize(layers[0].size());
   // Half-width of the move disc in the row a cells away, a = -pad .. pad.
   std::vector<int> row_half_width;
   for (int a = -pad; a <= pad; ++a) {

@@ -115,6 +115,8 @@ class RoutePlanner final : public TargetShaper {
   double keepOutRadius(const Obstacle& o) const;
   bool needed(double t_s, const Pose& robot, const std::vector<Obstacle>& obstacles_now) const;
   Route plan(double t_s, const Pose& robot, const std::vector<Obstacle>& obstacles_now);
+  /// Sizes layers_ and within_ for the options (a no-op once they are).
+  void sizeGrids();
 
   RoutePlannerOptions options_;
   ReferenceTrajectory reference_;
