@@ -106,6 +106,7 @@ void readRoute(const YamlSection& s, RoutePlannerOptions& route, const InputLimi
   route.replan_every_slots =
       static_cast<int>(s.integer("replan_every_slots", route.replan_every_slots, 1, 100000));
   route.deviation_m = s.number("deviation_m", route.deviation_m, Range::positive());
+  route.pull_clearance_m = s.number("pull_clearance_m", route.pull_clearance_m, Range::between(-1.0, 1.0));
   // Below one cell per step the route's point robot cannot move; beyond
   // seven, every cell weighs more than 150 moves per step.
   const double reach = route.reachCells(limits.max_speed);

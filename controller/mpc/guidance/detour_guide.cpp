@@ -5,29 +5,10 @@
 
 #include "common/angles.hpp"
 #include "common/obstacle_motion.hpp"
+#include "controller/mpc/guidance/segment_disc.hpp"
 
 namespace ugv {
 
-namespace {
-
-// Distance along the segment a->b at which it first enters the disc, or
-// infinity if it does not meet it.
-double entryDistance(const Pose& a, const Pose& b, const GuideDisc& d) {
-  const double dx = b.x - a.x, dy = b.y - a.y;
-  const double fx = a.x - d.x, fy = a.y - d.y;
-  const double len_sq = dx * dx + dy * dy;
-  if (len_sq < 1e-12) return std::hypot(fx, fy) < d.radius ? 0.0 : std::numeric_limits<double>::infinity();
-  const double bq = fx * dx + fy * dy;
-  const double cq = fx * fx + fy * fy - d.radius * d.radius;
-  const double disc = bq * bq - len_sq * cq;
-  if (disc < 0.0) return std::numeric_limits<double>::infinity();
-  const double t = (-bq - std::sqrt(disc)) / len_sq;
-  const double t_exit = (-bq + std::sqrt(disc)) / len_sq;
-  if (t_exit < 0.0 || t > 1.0) return std::numeric_limits<double>::infinity();
-  return std::max(t, 0.0) * std::sqrt(len_sq);
-}
-
-}  // namespace
 
 Pose DetourGuide::guide(const Pose& robot, const Pose& target, const std::vector<GuideDisc>& discs) {
   if (!options_.enabled) return target;
@@ -36,7 +17,7 @@ Pose DetourGuide::guide(const Pose& robot, const Pose& target, const std::vector
   for (const GuideDisc& d : discs) {
     const double robot_distance = std::hypot(robot.x - d.x, robot.y - d.y);
     if (robot_distance < d.radius) continue;  // inside already: the MPC's retreat rule applies
-    const double entry = entryDistance(robot, target, d);
+    const double entry = segmentEntryDistance(robot, target, d);
     if (entry < nearest) {
       nearest = entry;
       blocking = &d;

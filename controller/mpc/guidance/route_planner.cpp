@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "common/obstacle_motion.hpp"
+#include "controller/mpc/guidance/segment_disc.hpp"
 
 namespace ugv {
 
@@ -86,11 +87,32 @@ const std::optional<Route>& RoutePlanner::update(Slot k, double t_s, const Pose&
 
 void RoutePlanner::shape(const ShapingContext& context, std::vector<Pose>& node_targets) {
   update(context.k, static_cast<double>(context.k) * context.ts_s, context.robot, context.obstacles);
+  if (!route_) return;
+  std::vector<GuideDisc> discs;
   for (int i = 0; i < context.nodes(); ++i) {
-    const Pose target = routeTarget(context.nodeTime(i), node_targets[i]);
+    Pose target;
+    if (options_.pull_clearance_m < 0.0) {
+      target = routeTarget(context.nodeTime(i), node_targets[i]);
+    } else {
+      discs.clear();
+      for (const Obstacle& o : context.obstacles) {
+        const Obstacle p = predictObstacle(o, context.nodeLead(i));
+        discs.push_back(GuideDisc{o.id, p.x, p.y, safety_radius_ + o.radius + options_.pull_clearance_m});
+      }
+      target = pulledTarget(route_->at(context.nodeTime(i)), node_targets[i], discs);
+    }
     node_targets[i].x = target.x;
     node_targets[i].y = target.y;
   }
+}
+
+Pose pulledTarget(const Pose& route_point, const Pose& reference, const std::vector<GuideDisc>& discs) {
+  const double length = std::hypot(reference.x - route_point.x, reference.y - route_point.y);
+  double free = length;
+  for (const GuideDisc& d : discs) free = std::min(free, segmentEntryDistance(route_point, reference, d));
+  const double f = length > 0.0 ? free / length : 0.0;
+  return Pose{route_point.x + f * (reference.x - route_point.x), route_point.y + f * (reference.y - route_point.y),
+              reference.theta};
 }
 
 Pose RoutePlanner::routeTarget(double t, const Pose& reference) const {

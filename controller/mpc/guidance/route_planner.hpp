@@ -17,12 +17,14 @@
 // reference or an obstacle), and an obstacle disc covers the reference
 // within the look-ahead or the robot is off its reference; then every
 // replan_every_slots; otherwise there is none and the MPC tracks
-// the reference itself. The MPC's node targets follow the route only where it
-// leaves the reference by more than deviation_m (routeTarget), so the grid's
-// resolution does not blur ordinary tracking.
+// the reference itself.
 //
 // As a TargetShaper it brings the route up to the slot and moves each node's
-// target onto it (routeTarget).
+// target from the route's point straight towards the reference, as far as
+// the obstacles' discs at the node's time let it (pulledTarget): the route
+// picks the side and the timing, the pull removes the grid's coarseness,
+// so the robot passes an obstacle close to its disc, where the reference
+// is nearest, instead of on the grid's cells beyond it.
 //
 // Deterministic: no clock, no random draws. Owns the last route; copyable.
 #pragma once
@@ -32,6 +34,7 @@
 
 #include "common/reference.hpp"
 #include "common/types.hpp"
+#include "controller/mpc/guidance/detour_guide.hpp"
 #include "controller/mpc/guidance/target_shaper.hpp"
 
 namespace ugv {
@@ -62,11 +65,23 @@ struct RoutePlannerOptions {
   double margin_penalty_m = 1000.0;
   /// Slots between replans while a route is needed.
   int replan_every_slots = 10;
-  /// Node targets follow the route where it is more than this far from the
-  /// reference, metres, blending in up to twice this distance; the robot
-  /// counts as off its reference beyond twice this distance. About the grid
+  /// The robot counts as off its reference beyond twice this distance
+  /// (metres), which calls for a route; with pull_clearance_m < 0, node
+  /// targets follow the route where it is more than this far from the
+  /// reference, blending in up to twice this distance. About the grid
   /// spacing, so a route that runs along the reference does not move them.
   double deviation_m = 0.1;
+  /// Node targets start at the route's point and move straight towards the
+  /// reference until they come this close (metres) to an obstacle's disc
+  /// (safety radius + obstacle radius + uncertainty margin, at the node's
+  /// time). Negative: the route's point where it is more than deviation_m
+  /// off the reference (routeTarget), as before. Seeds 21-40, median
+  /// (worst) mean error and least true clearance: blend 17.00 (17.58) cm,
+  /// 0.185 m on the eight and 10.99 (11.35) cm, 0.185 m on the circle;
+  /// 0.04: 16.32 (16.72) cm, 0.201 m and 10.21 (10.97) cm, 0.194 m; 0.02:
+  /// 16.05 (16.53) cm, 0.186 m and 10.00 (10.59) cm, 0.153 m (a 5 cm
+  /// estimate error at a pass, which the nearer target no longer absorbs).
+  double pull_clearance_m = 0.04;
 
   /// How far the point robot moves in one step at `max_speed` (m/s), in cells.
   double reachCells(double max_speed) const { return max_speed * step_s / grid_m; }
@@ -86,6 +101,12 @@ struct Route {
   /// Position at absolute time t, linear between points, held at the ends.
   Pose at(double t) const;
 };
+
+/// The point of the segment from `route_point` to `reference` closest to the
+/// reference before the segment first enters one of `discs` (the reference
+/// itself when none is in the way, the route's point when it lies inside
+/// one); heading the reference's.
+Pose pulledTarget(const Pose& route_point, const Pose& reference, const std::vector<GuideDisc>& discs);
 
 class RoutePlanner final : public TargetShaper {
  public:

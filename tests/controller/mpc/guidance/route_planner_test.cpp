@@ -182,5 +182,21 @@ TEST(RoutePlanner, APlannerThatPlannedBeforePlansAsAFreshOne) {
   }
 }
 
+TEST(RoutePlanner, PulledTargetStopsWhereTheSegmentToTheReferenceEntersADisc) {
+  // Route point (0, 0), reference (2, 0): a disc of radius 0.5 at (1, 0) is
+  // entered at x = 0.5; with no disc in the way the target is the reference;
+  // a route point inside a disc stays where it is.
+  const Pose route_point{0.0, 0.0, 0.0};
+  const Pose reference{2.0, 0.0, 0.7};
+  const Pose blocked = pulledTarget(route_point, reference, {GuideDisc{0, 1.0, 0.0, 0.5}});
+  EXPECT_NEAR(blocked.x, 0.5, 1e-12);
+  EXPECT_NEAR(blocked.y, 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(blocked.theta, 0.7);
+  const Pose free = pulledTarget(route_point, reference, {GuideDisc{0, 1.0, 2.0, 0.5}});
+  EXPECT_DOUBLE_EQ(free.x, 2.0);
+  const Pose inside = pulledTarget(route_point, reference, {GuideDisc{0, 0.1, 0.0, 0.5}});
+  EXPECT_DOUBLE_EQ(inside.x, 0.0);
+}
+
 }  // namespace
 }  // namespace ugv

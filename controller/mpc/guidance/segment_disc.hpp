@@ -1,0 +1,31 @@
+// Where a straight segment first enters a disc: the geometry the detour guide
+// (is the way to a target blocked?) and the route planner (how far can a
+// target move towards its reference?) share.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "controller/mpc/guidance/detour_guide.hpp"
+
+namespace ugv {
+
+/// Distance along the segment a->b at which it first enters the open disc d:
+/// 0 when a lies inside it, infinity when the segment does not meet it.
+inline double segmentEntryDistance(const Pose& a, const Pose& b, const GuideDisc& d) {
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  const double fx = a.x - d.x, fy = a.y - d.y;
+  const double len_sq = dx * dx + dy * dy;
+  if (len_sq < 1e-12) return std::hypot(fx, fy) < d.radius ? 0.0 : std::numeric_limits<double>::infinity();
+  const double bq = fx * dx + fy * dy;
+  const double cq = fx * fx + fy * fy - d.radius * d.radius;
+  const double disc = bq * bq - len_sq * cq;
+  if (disc < 0.0) return std::numeric_limits<double>::infinity();
+  const double t = (-bq - std::sqrt(disc)) / len_sq;
+  const double t_exit = (-bq + std::sqrt(disc)) / len_sq;
+  if (t_exit < 0.0 || t > 1.0) return std::numeric_limits<double>::infinity();
+  return std::max(t, 0.0) * std::sqrt(len_sq);
+}
+
+}  // namespace ugv
