@@ -177,6 +177,8 @@ void readMpc(const YamlSection& s, MpcOptions& mpc) {
       s.number("obstacle_prune_margin_m", problem.obstacle_prune_margin_m, Range::nonNegative());
   problem.heading_relief_distance_m =
       s.number("heading_relief_distance_m", problem.heading_relief_distance_m, Range::nonNegative());
+  problem.park_align_on_m = s.number("park_align_on_m", problem.park_align_on_m, Range::nonNegative());
+  problem.park_align_off_m = s.number("park_align_off_m", problem.park_align_off_m, Range::nonNegative());
   SlsqpOptions& solver = mpc.solver;
   solver.max_evaluations = static_cast<int>(s.integer("max_evaluations", solver.max_evaluations, 1, 100000));
   solver.relative_tolerance = s.number("relative_tolerance", solver.relative_tolerance, Range::between(1e-12, 0.1));

@@ -39,6 +39,20 @@ struct MpcProblemOptions {
   /// goal (a unicycle cannot move sideways). Applies only where the
   /// reference is at rest (zero feed-forward); 0 keeps the weights fixed.
   double heading_relief_distance_m = 0.005;
+  /// Parking alignment at a resting goal. A unicycle stopped beside its goal
+  /// cannot remove the offset without turning towards it, and within the
+  /// horizon the turn costs more than the offset (standing still is a
+  /// stationary point of the cost). So when the estimate, nearly stopped
+  /// (last |v| below park_align_max_speed_mps), lies more than
+  /// park_align_on_m but less than park_align_range_m from a resting goal,
+  /// every node's heading target becomes the line to the goal (facing it or
+  /// backing onto it, whichever is nearer the present heading) until the
+  /// estimate comes within park_align_off_m; then the goal's heading again,
+  /// which the robot turns to on the spot. 0 turns it off.
+  double park_align_on_m = 0.004;
+  double park_align_off_m = 0.0015;
+  double park_align_range_m = 0.05;
+  double park_align_max_speed_mps = 0.05;
 };
 
 /// Where the node targets lead: the route and the detour guide, each with

@@ -53,8 +53,32 @@ MpcProblemData MpcPlanner::buildProblem(Slot k, const Pose& estimate, const std:
   const ShapingContext shaping{k, problem.ts_s, data.initial, obstacles_now, node_offsets_};
   route_.shape(shaping, data.reference_states);
   detour_.shape(shaping, data.reference_states);
+  alignForParking(data.initial, data);
   data.obstacles = obstacleConstraints(estimate, obstacles_now, node_offsets_, problem, options_.limits);
   return data;
+}
+
+void MpcPlanner::alignForParking(const Pose& estimate, MpcProblemData& data) {
+  const MpcProblemOptions& o = options_.problem;
+  const bool resting = std::all_of(data.reference_inputs.begin(), data.reference_inputs.end(),
+                                   [](const Input& u) { return u.v == 0.0 && u.omega == 0.0; });
+  const Pose& goal = data.reference_states.back();
+  const double distance = std::hypot(goal.x - estimate.x, goal.y - estimate.y);
+  if (o.park_align_on_m <= 0.0 || !resting || distance >= o.park_align_range_m) {
+    park_aligning_ = false;
+    return;
+  }
+  if (!park_aligning_) {
+    park_aligning_ = distance > o.park_align_on_m && std::abs(data.previous_input.v) < o.park_align_max_speed_mps;
+  } else if (distance < o.park_align_off_m) {
+    park_aligning_ = false;
+  }
+  if (!park_aligning_) return;
+  const double facing = std::atan2(goal.y - estimate.y, goal.x - estimate.x);
+  const double forwards = wrapAngle(facing - estimate.theta);
+  const double backwards = wrapAngle(facing + kPi - estimate.theta);
+  const double heading = estimate.theta + (std::abs(forwards) <= std::abs(backwards) ? forwards : backwards);
+  for (Pose& target : data.reference_states) target.theta = heading;
 }
 
 namespace {

@@ -70,6 +70,12 @@ class MpcPlanner {
   MpcProblemData buildProblem(Slot k, const Pose& estimate, const std::vector<Obstacle>& obstacles_now);
 
   long fallbacks() const { return fallbacks_; }
+
+ private:
+  /// Parking alignment (MpcProblemOptions::park_align_on_m) on the node targets.
+  void alignForParking(const Pose& estimate, MpcProblemData& data);
+
+ public:
   const MpcOptions& options() const { return options_; }
 
  private:
@@ -81,6 +87,7 @@ class MpcPlanner {
   DetourGuide detour_;
   std::vector<Input> last_slot_inputs_;  ///< U*_{k-1}, empty before the first plan
   long fallbacks_ = 0;
+  bool park_aligning_ = false;           ///< heading targets on the line to a resting goal
 };
 
 }  // namespace ugv

@@ -206,5 +206,35 @@ TEST(MpcPlanner, APlanPastItsDeadlineSendsTheFeasibleWarmStartUnsolved) {
   EXPECT_GT(solved.evaluations, 0);
 }
 
+// Parks a robot that stands still 12 mm beside the goal, facing the goal's
+// heading (the sideways offset a unicycle cannot remove by driving), with a
+// perfect model and the point scenario's weights; returns the distance left
+// after `seconds`, and the heading then in `heading`.
+double sidewaysOffsetLeft(double park_align_on_m, double seconds, double* heading) {
+  MpcOptions options;
+  options.problem.weights.state = {100.0, 100.0, 0.05};
+  options.problem.weights.terminal = {500.0, 500.0, 5.0};
+  options.problem.weights.input = {0.05, 0.005};
+  options.problem.weights.input_rate = {0.05, 0.005};
+  options.problem.park_align_on_m = park_align_on_m;
+  MpcPlanner planner(options, pointGoal());
+  Pose s{1.5, 1.488, 0.0};
+  const Slot slots = static_cast<Slot>(std::lround(seconds / options.problem.ts_s));
+  for (Slot k = 0; k < slots; ++k) s = stepUnicycle(s, planner.plan(k, s, {}).slot_inputs[0], options.problem.ts_s);
+  *heading = s.theta;
+  return std::hypot(s.x - 1.5, s.y - 1.5);
+}
+
+TEST(MpcPlanner, ParkingAlignmentRemovesASidewaysOffsetAndTurnsBack) {
+  double heading = 0.0;
+  // Without it the stopped robot is at a stationary point of the cost and stays put.
+  EXPECT_GT(sidewaysOffsetLeft(0.0, 4.0, &heading), 0.0119);
+  // With it the robot turns onto the line to the goal, drives the 12 mm and
+  // (within park_align_off_m = 1.5 mm) turns back to the goal's heading.
+  const double left = sidewaysOffsetLeft(MpcProblemOptions{}.park_align_on_m, 4.0, &heading);
+  EXPECT_LT(left, 0.002);
+  EXPECT_LT(std::abs(wrapAngle(heading)), 0.05);
+}
+
 }  // namespace
 }  // namespace ugv
