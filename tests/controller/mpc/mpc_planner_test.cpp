@@ -230,7 +230,7 @@ TEST(MpcPlanner, ParkingAlignmentRemovesASidewaysOffsetAndTurnsBack) {
   // Without it the stopped robot is at a stationary point of the cost and stays put.
   EXPECT_GT(sidewaysOffsetLeft(0.0, 4.0, &heading), 0.0119);
   // With it the robot turns onto the line to the goal, drives the 12 mm and
-  // (within park_align_off_m = 1.5 mm) turns back to the goal's heading.
+  // (within park_align_off_m = 2 mm) turns back to the goal's heading.
   const double left = sidewaysOffsetLeft(MpcProblemOptions{}.park_align_on_m, 4.0, &heading);
   EXPECT_LT(left, 0.002);
   EXPECT_LT(std::abs(wrapAngle(heading)), 0.05);
