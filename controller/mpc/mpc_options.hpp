@@ -49,7 +49,7 @@ struct MpcProblemOptions {
   /// backing onto it, whichever is nearer the present heading) until the
   /// estimate comes within park_align_off_m; then the goal's heading again,
   /// which the robot turns to on the spot. 0 turns it off.
-  double park_align_on_m = 0.006;
+  double park_align_on_m = 0.010;
   double park_align_off_m = 0.002;
   double park_align_range_m = 0.05;
   double park_align_max_speed_mps = 0.05;
