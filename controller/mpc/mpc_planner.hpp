@@ -70,15 +70,12 @@ class MpcPlanner {
   MpcProblemData buildProblem(Slot k, const Pose& estimate, const std::vector<Obstacle>& obstacles_now);
 
   long fallbacks() const { return fallbacks_; }
+  const MpcOptions& options() const { return options_; }
 
  private:
   /// Parking alignment (MpcProblemOptions::park_align_on_m) on the node targets.
   void alignForParking(const Pose& estimate, MpcProblemData& data);
 
- public:
-  const MpcOptions& options() const { return options_; }
-
- private:
   MpcOptions options_;
   ReferenceTrajectory reference_;
   std::vector<int> grid_;                ///< M_i in use
