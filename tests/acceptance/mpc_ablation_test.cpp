@@ -13,17 +13,21 @@
 namespace ugv {
 namespace {
 
+// Point stabilisation at N = 20 (0.2 s, intervals of 5, 5 and 10 slots),
+// with one more setting when `ablation` is not empty.
+RunMetrics shortHorizonPoint(std::uint64_t seed, const std::string& ablation = "") {
+  std::vector<std::string> overrides{"controller.mpc.horizon_slots=20", "controller.mpc.interval_slots=[5,5,10]"};
+  if (!ablation.empty()) overrides.push_back(ablation);
+  return runScenario("point_stabilization", seed, overrides);
+}
+
 // N = 20 (0.2 s) sees nothing of the way round the obstacle on the line to
 // the goal: the nearest reachable point to the goal is on the obstacle's
 // near side, and there the robot stays. The detour guide's waypoints lead it
 // round.
 TEST(MpcAblation, WithoutTheDetourGuideAShortHorizonNeverLeavesTheStart) {
-  const std::vector<std::string> short_horizon{"controller.mpc.horizon_slots=20",
-                                               "controller.mpc.interval_slots=[5,5,10]"};
-  std::vector<std::string> without = short_horizon;
-  without.push_back("controller.mpc.detour.enabled=false");
-  const RunMetrics with_guide = runScenario("point_stabilization", 1, short_horizon);
-  const RunMetrics without_guide = runScenario("point_stabilization", 1, without);
+  const RunMetrics with_guide = shortHorizonPoint(1);
+  const RunMetrics without_guide = shortHorizonPoint(1, "controller.mpc.detour.enabled=false");
   EXPECT_EQ(with_guide.collisions, 0);
   EXPECT_LT(with_guide.steady_state_position_error_m, 0.05);
   // The start is 2.12 m from the goal.
@@ -37,12 +41,8 @@ TEST(MpcAblation, WithoutTheDetourGuideAShortHorizonNeverLeavesTheStart) {
 // N = 20: 0.8-2.8 cm off with it; without, 4.1-7.0 cm on seeds 1, 2 and 4,
 // and seeds 3 and 5 never leave the start (2.1 m; docs/results.md).
 TEST(MpcAblation, WithoutTheHeadingReliefAShortHorizonStaysAwayFromTheGoal) {
-  const std::vector<std::string> short_horizon{"controller.mpc.horizon_slots=20",
-                                               "controller.mpc.interval_slots=[5,5,10]"};
-  std::vector<std::string> without = short_horizon;
-  without.push_back("controller.mpc.heading_relief_distance_m=0");
-  const RunMetrics relieved = runScenario("point_stabilization", 3, short_horizon);
-  const RunMetrics fixed = runScenario("point_stabilization", 3, without);
+  const RunMetrics relieved = shortHorizonPoint(3);
+  const RunMetrics fixed = shortHorizonPoint(3, "controller.mpc.heading_relief_distance_m=0");
   EXPECT_EQ(relieved.collisions, 0);
   EXPECT_LT(relieved.steady_state_position_error_m, 0.03);
   EXPECT_GT(fixed.steady_state_position_error_m, 0.5);
