@@ -38,8 +38,9 @@ TEST(MpcAblation, WithoutTheDetourGuideAShortHorizonNeverLeavesTheStart) {
 // to the goal's heading while still away from it, and a unicycle cannot
 // move sideways: it parks beside the goal, or never commits to a way round
 // the obstacle. The relief lets it close the distance first. Seeds 1-5 at
-// N = 20: 0.8-2.8 cm off with it; without, 4.1-7.0 cm on seeds 1, 2 and 4,
-// and seeds 3 and 5 never leave the start (2.1 m; docs/results.md).
+// N = 20: 0.2-0.7 cm off with it; without, 4.3 and 7.0 cm on seeds 1 and 4,
+// 0.1 cm on seed 2, and seeds 3 and 5 never leave the start (2.1 m;
+// docs/results.md).
 TEST(MpcAblation, WithoutTheHeadingReliefAShortHorizonStaysAwayFromTheGoal) {
   const RunMetrics relieved = shortHorizonPoint(3);
   const RunMetrics fixed = shortHorizonPoint(3, "controller.mpc.heading_relief_distance_m=0");
@@ -62,8 +63,8 @@ TEST(MpcAblation, WithoutTheRoutePlannerTheEightFallsFarBehind) {
 // behind an obstacle: without them SQP starts from the shifted plan and the
 // feed-forward (zero at a resting goal) only, and on some seeds the robot is
 // slow to commit to a way round, or never does. Seeds 1-3, mean error: with
-// them 24.4, 22.2 and 23.1 cm; without, 26.2 cm, 2.12 m (seed 2 never leaves
-// the start) and 34.7 cm.
+// them 24.0, 22.1 and 23.1 cm; without, 25.6 cm, 2.12 m (seed 2 never leaves
+// the start) and 34.5 cm.
 TEST(MpcAblation, WithoutTheWarmStartPrimitivesThePointRunCanStallAtTheObstacle) {
   double worst_with = 0.0, worst_without = 0.0;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
