@@ -78,6 +78,20 @@ TEST(MpcAblation, WithoutTheWarmStartPrimitivesThePointRunCanStallAtTheObstacle)
   EXPECT_GT(worst_without, 1.5 * worst_with);
 }
 
+// The route's grid (0.1 m) keeps the robot about a cell beyond an obstacle's
+// disc, where the least-error path hugs it; pulling each node target from
+// the route's point towards the reference, up to 4 cm from the disc,
+// narrows the pass. Eight, seeds 1-3: 16.44, 16.09, 16.41 cm with the pull,
+// 17.29, 16.72, 17.10 cm without (docs/results.md).
+TEST(MpcAblation, WithoutTheRoutePullTheEightPassesObstaclesWider) {
+  for (std::uint64_t seed = 1; seed <= 2; ++seed) {
+    const RunMetrics pulled = runScenario("eight", seed);
+    const RunMetrics unpulled = runScenario("eight", seed, {"controller.mpc.route.pull_clearance_m=-1"});
+    EXPECT_EQ(pulled.collisions, 0) << "seed " << seed;
+    EXPECT_GT(unpulled.mean_position_error_m, pulled.mean_position_error_m + 0.004) << "seed " << seed;
+  }
+}
+
 // SLSQP's cost-change test stops some solves a few millimetres short of the
 // constraints; without the second pass each of them is a fallback.
 TEST(MpcAblation, WithoutThePolishPassConvergedSolvesFallBack) {
