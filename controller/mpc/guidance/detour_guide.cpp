@@ -4,7 +4,6 @@
 #include <limits>
 
 #include "common/angles.hpp"
-#include "common/obstacle_motion.hpp"
 #include "controller/mpc/guidance/segment_disc.hpp"
 
 namespace ugv {
@@ -66,13 +65,8 @@ Pose DetourGuide::guide(const Pose& robot, const Pose& target, const std::vector
 
 void DetourGuide::shape(const ShapingContext& context, std::vector<Pose>& node_targets) {
   for (int i = context.nodes() - 1; i >= 0; --i) {  // farthest first: it picks the side
-    std::vector<GuideDisc> discs;
-    for (const Obstacle& o : context.obstacles) {
-      const Obstacle predicted = predictObstacle(o, context.nodeLead(i));
-      discs.push_back(GuideDisc{o.id, predicted.x, predicted.y, safety_radius_ + o.radius});
-    }
     Pose& target = node_targets[i];
-    const Pose aim = guide(context.robot, target, discs);
+    const Pose aim = guide(context.robot, target, discsAtNode(context, i, safety_radius_));
     target.x = aim.x;
     target.y = aim.y;
   }

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "common/types.hpp"
+#include "controller/mpc/guidance/segment_disc.hpp"
 #include "controller/mpc/guidance/target_shaper.hpp"
 
 namespace ugv {
@@ -46,14 +47,6 @@ struct DetourGuideOptions {
   double switch_hysteresis_rad = 1.5;
   /// Ways round that differ by less than this (radians of arc) count as a tie.
   double tie_band_rad = 0.2;
-};
-
-/// An obstacle disc as the guide sees it: centre and inflated radius.
-struct GuideDisc {
-  std::int32_t id = 0;
-  double x = 0.0;
-  double y = 0.0;
-  double radius = 0.0;  ///< safety radius + obstacle radius
 };
 
 class DetourGuide final : public TargetShaper {

@@ -88,19 +88,12 @@ const std::optional<Route>& RoutePlanner::update(Slot k, double t_s, const Pose&
 void RoutePlanner::shape(const ShapingContext& context, std::vector<Pose>& node_targets) {
   update(context.k, static_cast<double>(context.k) * context.ts_s, context.robot, context.obstacles);
   if (!route_) return;
-  std::vector<GuideDisc> discs;
   for (int i = 0; i < context.nodes(); ++i) {
-    Pose target;
-    if (options_.pull_clearance_m < 0.0) {
-      target = routeTarget(context.nodeTime(i), node_targets[i]);
-    } else {
-      discs.clear();
-      for (const Obstacle& o : context.obstacles) {
-        const Obstacle p = predictObstacle(o, context.nodeLead(i));
-        discs.push_back(GuideDisc{o.id, p.x, p.y, safety_radius_ + o.radius + options_.pull_clearance_m});
-      }
-      target = pulledTarget(route_->at(context.nodeTime(i)), node_targets[i], discs);
-    }
+    const Pose target =
+        options_.pull_clearance_m < 0.0
+            ? routeTarget(context.nodeTime(i), node_targets[i])
+            : pulledTarget(route_->at(context.nodeTime(i)), node_targets[i],
+                           discsAtNode(context, i, safety_radius_ + options_.pull_clearance_m));
     node_targets[i].x = target.x;
     node_targets[i].y = target.y;
   }
@@ -170,8 +163,7 @@ Route RoutePlanner::plan(double t_s, const Pose& robot, const std::vector<Obstac
   // Every step's layer is kept, so the way back is found by looking for the
   // cheapest predecessor instead of storing it, which keeps the relaxation a
   // plain vectorisable minimum.
-  sizeGrids();
-  std::vector<std::vector<float>>& layers = layers_;
+  std::vector<std::vector<float>>& layers = layers_;  // sized by the constructor
   for (std::vector<float>& layer : layers) std::fill(layer.begin(), layer.end(), inf);
   layers[0][index(centre, centre)] = 0.0f;
   // within[w][i][j] (w >= 1): the least cost within w cells of (i, j) along

@@ -34,7 +34,7 @@
 
 #include "common/reference.hpp"
 #include "common/types.hpp"
-#include "controller/mpc/guidance/detour_guide.hpp"
+#include "controller/mpc/guidance/segment_disc.hpp"
 #include "controller/mpc/guidance/target_shaper.hpp"
 
 namespace ugv {
@@ -136,7 +136,7 @@ class RoutePlanner final : public TargetShaper {
   double keepOutRadius(const Obstacle& o) const;
   bool needed(double t_s, const Pose& robot, const std::vector<Obstacle>& obstacles_now) const;
   Route plan(double t_s, const Pose& robot, const std::vector<Obstacle>& obstacles_now);
-  /// Sizes layers_ and within_ for the options (a no-op once they are).
+  /// Sizes layers_ and within_ for the options (once, when built).
   void sizeGrids();
 
   RoutePlannerOptions options_;

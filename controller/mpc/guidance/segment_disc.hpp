@@ -1,15 +1,39 @@
-// Where a straight segment first enters a disc: the geometry the detour guide
-// (is the way to a target blocked?) and the route planner (how far can a
-// target move towards its reference?) share.
+// Obstacle discs as the guidance sees them, and where a straight segment
+// first enters one: the geometry the detour guide (is the way to a target
+// blocked?) and the route planner (how far can a target move towards its
+// reference?) share.
 #pragma once
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <vector>
 
-#include "controller/mpc/guidance/detour_guide.hpp"
+#include "common/obstacle_motion.hpp"
+#include "common/types.hpp"
+#include "controller/mpc/guidance/target_shaper.hpp"
 
 namespace ugv {
+
+/// An obstacle disc as the guidance sees it: centre and inflated radius.
+struct GuideDisc {
+  std::int32_t id = 0;
+  double x = 0.0;
+  double y = 0.0;
+  double radius = 0.0;  ///< safety radius + obstacle radius (+ any clearance)
+};
+
+/// The obstacles' discs at node i's time (predicted at constant velocity),
+/// each of radius obstacle radius + `keep_out_m`.
+inline std::vector<GuideDisc> discsAtNode(const ShapingContext& context, int i, double keep_out_m) {
+  std::vector<GuideDisc> discs;
+  for (const Obstacle& o : context.obstacles) {
+    const Obstacle predicted = predictObstacle(o, context.nodeLead(i));
+    discs.push_back(GuideDisc{o.id, predicted.x, predicted.y, keep_out_m + o.radius});
+  }
+  return discs;
+}
 
 /// Distance along the segment a->b at which it first enters the open disc d:
 /// 0 when a lies inside it, infinity when the segment does not meet it.
