@@ -34,16 +34,17 @@ int main(int argc, char** argv) {
   if (!scenario) return exit_code;
   const ugv::ScenarioConfig& config = *scenario;
   ugv::Simulation simulation(config);
-  std::vector<ugv::TrajectoryRow> rows;
+  // Each slot's CPU time runs from one row to the next; runToEnd reserves
+  // its rows, and these are reserved too, so no slot pays for growing them.
   std::vector<double> slot_cpu_ms;
-  // Grown inside a timed slot, the rows would charge it with their copying.
-  rows.reserve(static_cast<std::size_t>(config.totalSlots()));
-  slot_cpu_ms.reserve(rows.capacity());
-  while (!simulation.done()) {
-    const double start = threadCpuMs();
-    rows.push_back(simulation.step());
-    slot_cpu_ms.push_back(threadCpuMs() - start);
-  }
+  slot_cpu_ms.reserve(static_cast<std::size_t>(config.totalSlots()));
+  double last = threadCpuMs();
+  const std::vector<ugv::TrajectoryRow> rows = ugv::runToEnd(simulation, [&](const ugv::TrajectoryRow&) {
+    const double now = threadCpuMs();
+    slot_cpu_ms.push_back(now - last);
+    last = now;
+    return true;
+  });
   const ugv::RunMetrics m = ugv::computeMetrics(rows, config);
   const ugv::Percentiles cpu = ugv::percentiles(slot_cpu_ms);
   std::printf("scenario %s, %ld slots, horizon %d slots in %zu intervals\n", config.name.c_str(), m.slots,
