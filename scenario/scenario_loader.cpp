@@ -179,6 +179,11 @@ void readMpc(const YamlSection& s, MpcOptions& mpc) {
       s.number("heading_relief_distance_m", problem.heading_relief_distance_m, Range::nonNegative());
   problem.park_align_on_m = s.number("park_align_on_m", problem.park_align_on_m, Range::nonNegative());
   problem.park_align_off_m = s.number("park_align_off_m", problem.park_align_off_m, Range::nonNegative());
+  if (problem.park_align_on_m > 0.0 && problem.park_align_off_m >= problem.park_align_on_m) {
+    // The alignment must release nearer the goal than it engages.
+    throw s.error("park_align_off_m", "expected less than park_align_on_m (" +
+                                          std::to_string(problem.park_align_on_m) + ")");
+  }
   SlsqpOptions& solver = mpc.solver;
   solver.max_evaluations = static_cast<int>(s.integer("max_evaluations", solver.max_evaluations, 1, 100000));
   solver.relative_tolerance = s.number("relative_tolerance", solver.relative_tolerance, Range::between(1e-12, 0.1));

@@ -108,6 +108,8 @@ TEST(ScenarioErrors, EachBadInputNamesFileKeyAndExpectation) {
   expectError(circle, {"controller.mpc.state_weights=[1,2]"}, "controller.mpc.state_weights", "list of 3");
   expectError(circle, {"obstacles.static=[{x: 1, y: 2}]"}, "obstacles.static[0].radius_m", "required");
   expectError(circle, {"robot.safety_radius_m=0.2"}, "robot.safety_radius_m", ">= robot.radius_m");
+  expectError(circle, {"controller.mpc.park_align_off_m=0.02"}, "controller.mpc.park_align_off_m",
+              "less than park_align_on_m");
   expectError(circle, {"run.mode=fast"}, "run.mode", "one of {lockstep, realtime}");
   expectError(circle, {"controller.ekf=3"}, "controller.ekf", "expected a mapping");
   expectError(circle, {"seed=-3"}, "seed", "integer in [0");
