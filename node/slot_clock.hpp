@@ -31,18 +31,21 @@ namespace ugv {
 ///        solving as soon as it is in, at the latest now
 ///   0.7  the controller has published (0.3 + solve budget 0.4)
 ///                                                   --- network --->
-///   0.9  the actuator applies its freshest sequence and publishes the input
+///   0.9  the actuator has applied its freshest sequence and published the
+///        input: as soon as the C->A frame of k is in, at the latest now
 ///   1    the plant steps with the input of k (local hop), or stops
 ///
 /// With Ts = 10 ms that leaves 3 ms for the S->C path, 2 ms for the C->A
-/// path after a solve that used its whole budget, 1 ms for the local hop.
+/// path after a solve that used its whole budget, and for the local hop the
+/// rest of the slot after the frame's arrival, at least 1 ms.
 /// The channel and the controller wait this long for the slot's packet:
 inline constexpr double kSensorWait = 0.3;
 /// The MPC's wall-clock budget (SlsqpOptions::max_time_ms), unless set.
 inline constexpr double kSolveBudget = 0.4;
 /// The controller's deadline: its packet of k published by then.
 inline constexpr double kControlDeadline = kSensorWait + kSolveBudget;
-/// The actuator applies its freshest sequence here; later ones count for k+1.
+/// The actuator applies its freshest sequence by here, when the C->A frame
+/// of k has not come; frames arriving later count for k+1.
 inline constexpr double kActuationPoint = 0.9;
 /// A packet reaching the channel up to this many slots after its own slot
 /// still enters the link (at the slot it arrived in); frames accept packets

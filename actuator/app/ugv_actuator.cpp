@@ -1,10 +1,13 @@
 // ugv_actuator: the actuator end of a distributed run. Each slot k it waits
 // for the channel's ControlFrame of slot k, offers every sequence in it to
 // ActuatorLogic (as ugv_sim), actuates and publishes the AppliedInputPacket of
-// slot k to the plant. In real time it takes every frame that arrives until
-// the actuation point of slot k (0.8 Ts; later ones count for k + 1, which
-// shows as C->A age), actuates then and publishes; one published after the
-// slot's end is a deadline miss. Once a role is contested (real time) it
+// slot k to the plant. In real time it actuates as soon as the channel's
+// frame of slot k is in (the channel sends one per slot, so nothing fresher
+// can come for k), or at the actuation point of slot k (0.9 Ts) if it has not
+// come by then; frames arriving later count for k + 1, which shows as C->A
+// age. Publishing on arrival leaves the hop to the plant the rest of the
+// slot, not only its last 0.1 Ts. An input published after the slot's end is
+// a deadline miss. Once a role is contested (real time) it
 // stops safely for the rest of the run. Writes actuator.csv. Options and exit
 // statuses: node/node.hpp, node_error.hpp; --help.
 #include "actuator/actuator_logic.hpp"
@@ -37,9 +40,9 @@ ActuationResult contestedStop() {
 using FrameInbox = Inbox<ugv_msgs::ControlFrame>;
 
 /// The frames to use at slot k: lock-step the one of slot k; real time every
-/// frame in by the actuation point.
+/// frame in until the one of slot k, or until the actuation point.
 std::vector<ugv_msgs::ControlFrame> framesAt(Node& node, FrameInbox& frames, Slot k) {
-  if (node.realtime()) return frames.collect(k, node.clock().at(k, kActuationPoint), false);
+  if (node.realtime()) return frames.collect(k, node.clock().at(k, kActuationPoint), true);
   std::vector<ugv_msgs::ControlFrame> out;
   if (std::optional<ugv_msgs::ControlFrame> frame = frames.await(k).packet) out.push_back(std::move(*frame));
   return out;
