@@ -22,6 +22,9 @@ struct ControlDecision {
   std::string status;                ///< readable form of status_code
   int iterations = 0;                ///< solver work (evaluations), 0 if none
   bool fallback = false;             ///< the method could not compute and fell back
+  /// The wall-clock cap (real time only) cut the solve short: the decision
+  /// may differ from the one lock-step makes from the same inputs.
+  bool time_capped = false;
   /// Route guidance (MPC only): 0 none, 1 following a route planned
   /// earlier, 2 route planned at this slot.
   int route = 0;

@@ -67,8 +67,8 @@ class Inbox {
   /// arrival order; returns at once when the one for slot k is in if
   /// `until_k`. Packets for later slots wait for a later call. Each accepted
   /// packet's hop latency goes to the node's figures, and so does a packet
-  /// for an earlier slot that was sent before that slot's point (network
-  /// late).
+  /// for an earlier slot (late: it missed its own slot's point), and among
+  /// those one that was sent before that point (network late).
   std::vector<T> collect(Slot k, std::int64_t deadline_ns, bool until_k) {
     std::vector<T> out;
     const std::string hop = hopFrom(producer_);
@@ -83,24 +83,24 @@ class Inbox {
         if (!input || !input->packet) continue;
         node_.figures().addLatency(hop, sent_ns, arrived_ns);
         const std::int64_t slot_point_ns = deadline_ns - (node_.clock().at(k) - node_.clock().at(slot));
+        if (slot < k) node_.figures().countLate(hop);
         if (slot < k && sent_ns <= slot_point_ns && arrived_ns > slot_point_ns) node_.figures().countNetworkLate(hop);
         out.push_back(std::move(*input->packet));
         if (until_k && slot == k) return out;
       }
+      // Waits to the nanosecond: a wait rounded to whole milliseconds, with
+      // the rest slept blind, held a packet arriving in the last fraction of
+      // a millisecond until the deadline (with 2 ms one-way delay, one S->C
+      // frame in seven reached the controller after its point).
       const std::chrono::nanoseconds left(deadline_ns - systemClockNs());
       if (left.count() <= 0) return out;
-      if (left < std::chrono::milliseconds(1)) {  // waitForData counts whole milliseconds
-        SlotClock::sleepUntil(deadline_ns);
-        take(std::chrono::milliseconds(0));
-      } else {
-        take(std::min(std::chrono::milliseconds(50), std::chrono::duration_cast<std::chrono::milliseconds>(left)));
-      }
+      take(std::min<std::chrono::nanoseconds>(std::chrono::milliseconds(50), left));
     }
   }
 
  private:
   /// Calls node.pulse(), then waits up to `timeout` for packets.
-  void take(std::chrono::milliseconds timeout) {
+  void take(std::chrono::nanoseconds timeout) {
     node_.pulse();
     if (reader_.waitForData(timeout)) {
       for (Received<T>& received : reader_.takeAllWithSenders()) pending_.push_back(std::move(received));

@@ -25,8 +25,9 @@ struct PathBudget {
 /// The paths of a slot this process can judge. `one_way_ms`: the median
 /// one-way time from each peer's duty to this process (a duty this process
 /// serves itself is 0 away); `self`: this process's duties.
-/// The schedule leaves: S->C kSensorWait Ts (the sensor packet and its frame
-/// in before the controller's latest start), C->A (kActuationPoint -
+/// The schedule leaves: S->C kSensorWait Ts (the sensor packet in at the
+/// channel before it forwards the frame; the frame's hop to the controller
+/// has kFrameWait - kSensorWait more), C->A (kActuationPoint -
 /// kControlDeadline) Ts (a packet published at the controller's deadline in
 /// before the actuator applies), actuator to plant (1 - kActuationPoint) Ts.
 std::vector<PathBudget> linkBudget(const std::vector<Duty>& self, const std::map<Duty, double>& one_way_ms,

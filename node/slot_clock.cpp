@@ -66,9 +66,11 @@ std::map<std::string, double> RealtimeFigures::summary(Slot first, Slot end) con
     out[hop + "_samples"] = static_cast<double>(sorted.size());
     out[hop + "_network_dropped"] = 0.0;
     out[hop + "_network_late"] = 0.0;
+    out[hop + "_late"] = 0.0;
   }
   for (const auto& [hop, count] : network_dropped_) out[hop + "_network_dropped"] = static_cast<double>(count);
   for (const auto& [hop, count] : network_late_) out[hop + "_network_late"] = static_cast<double>(count);
+  for (const auto& [hop, count] : late_) out[hop + "_late"] = static_cast<double>(count);
   for (const auto& [path, budget] : link_budget_ms_) {
     out["link_budget_" + path + "_ms"] = budget.first;
     out["link_budget_" + path + "_allowed_ms"] = budget.second;

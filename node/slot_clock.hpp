@@ -27,23 +27,30 @@ namespace ugv {
 /// plant itself never waits on the network:
 ///
 ///   0    the plant publishes its sensor packet      --- network --->
-///   0.3  the channel forwards the S->C frame by now; the controller starts
-///        solving as soon as it is in, at the latest now
+///   0.28 the channel forwards the S->C frame by now, with or without the
+///        slot's sensor packet
+///   0.3  the controller starts solving as soon as the frame is in, at the
+///        latest now (the local hop from the channel gets 0.02: a frame
+///        sent at 0.28 because the network lost the sensor packet still
+///        brings the packets the emulator delayed to this slot in time)
 ///   0.7  the controller has published (0.3 + solve budget 0.4)
 ///                                                   --- network --->
 ///   0.9  the actuator has applied its freshest sequence and published the
 ///        input: as soon as the C->A frame of k is in, at the latest now
 ///   1    the plant steps with the input of k (local hop), or stops
 ///
-/// With Ts = 10 ms that leaves 3 ms for the S->C path, 2 ms for the C->A
+/// With Ts = 10 ms that leaves 2.8 ms for the sensor packet's crossing (and
+/// 0.2 ms for its frame's local hop), 2 ms for the C->A
 /// path after a solve that used its whole budget, and for the local hop the
 /// rest of the slot after the frame's arrival, at least 1 ms.
-/// The channel and the controller wait this long for the slot's packet:
-inline constexpr double kSensorWait = 0.3;
+/// The channel waits this long for the slot's sensor packet:
+inline constexpr double kSensorWait = 0.28;
+/// The controller waits this long for the slot's S->C frame:
+inline constexpr double kFrameWait = 0.3;
 /// The MPC's wall-clock budget (SlsqpOptions::max_time_ms), unless set.
 inline constexpr double kSolveBudget = 0.4;
 /// The controller's deadline: its packet of k published by then.
-inline constexpr double kControlDeadline = kSensorWait + kSolveBudget;
+inline constexpr double kControlDeadline = kFrameWait + kSolveBudget;
 /// The actuator applies its freshest sequence by here, when the C->A frame
 /// of k has not come; frames arriving later count for k+1.
 inline constexpr double kActuationPoint = 0.9;
@@ -84,6 +91,10 @@ class RealtimeFigures {
   /// A packet on `hop` was sent in time for its slot and arrived after the
   /// receiver's point for it (it counts for a later slot).
   void countNetworkLate(const std::string& hop) { ++network_late_[hop]; }
+  /// A packet on `hop` entered a later slot than its own, whatever made it
+  /// late (the network, its sender or this receiver); network-late ones
+  /// are among them.
+  void countLate(const std::string& hop) { ++late_[hop]; }
   /// The link budget of `path` (link_budget.hpp), measured at start-up.
   void setLinkBudget(const std::string& path, double need_ms, double allowed_ms) {
     link_budget_ms_[path] = {need_ms, allowed_ms};
@@ -94,7 +105,7 @@ class RealtimeFigures {
   /// "deadline_miss_fraction" (of end - first, so at most 1),
   /// "<deadline>_deadline_misses" per deadline; per hop
   /// "<hop>_latency_ms_{median,p99,max}", "<hop>_samples",
-  /// "<hop>_network_dropped" and "<hop>_network_late"; per path judged
+  /// "<hop>_network_dropped", "<hop>_network_late" and "<hop>_late"; per path judged
   /// "link_budget_<path>_ms" and "link_budget_<path>_allowed_ms".
   std::map<std::string, double> summary(Slot first, Slot end) const;
 
@@ -104,6 +115,7 @@ class RealtimeFigures {
   std::map<std::string, long> misses_;
   std::map<std::string, long> network_dropped_;
   std::map<std::string, long> network_late_;
+  std::map<std::string, long> late_;
   std::map<std::string, std::pair<double, double>> link_budget_ms_;  ///< need, allowed
 };
 

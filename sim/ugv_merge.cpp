@@ -261,6 +261,7 @@ std::string realtimeSection(const std::vector<NodeStats>& stats, const std::vect
       out << YAML::Key << "samples" << YAML::Value << static_cast<long>(s.figures.at(hop + "_samples"));
       out << YAML::Key << "network_dropped" << YAML::Value << static_cast<long>(s.figures.at(hop + "_network_dropped"));
       out << YAML::Key << "network_late" << YAML::Value << static_cast<long>(s.figures.at(hop + "_network_late"));
+      out << YAML::Key << "late" << YAML::Value << static_cast<long>(s.figures.at(hop + "_late"));
       out << YAML::EndMap;
     }
   }

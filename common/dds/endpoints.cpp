@@ -26,10 +26,10 @@ namespace {
 using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
 using Clock = std::chrono::steady_clock;
 
-eprosima::fastrtps::Duration_t toDuration(std::chrono::milliseconds ms) {
-  const auto count = ms.count();
-  return eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(count / 1000),
-                                        static_cast<std::uint32_t>(count % 1000) * 1000000U);
+eprosima::fastrtps::Duration_t toDuration(std::chrono::nanoseconds ns) {
+  const auto count = ns.count();
+  return eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(count / 1'000'000'000),
+                                        static_cast<std::uint32_t>(count % 1'000'000'000));
 }
 
 // Policies shared by writers and readers; see the header for why.
@@ -236,7 +236,7 @@ MatchStatus ReaderBase::waitForMatched(int writers, std::chrono::milliseconds ti
                       "writers");
 }
 
-bool ReaderBase::waitForData(std::chrono::milliseconds timeout) const {
+bool ReaderBase::waitForData(std::chrono::nanoseconds timeout) const {
   return reader_->wait_for_unread_message(toDuration(timeout));
 }
 

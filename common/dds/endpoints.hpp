@@ -163,7 +163,7 @@ class ReaderBase {
   /// Waits until at least `writers` writers are matched, or `timeout`.
   MatchStatus waitForMatched(int writers, std::chrono::milliseconds timeout) const;
   /// Waits until a sample not yet taken is available; false on timeout.
-  bool waitForData(std::chrono::milliseconds timeout) const;
+  bool waitForData(std::chrono::nanoseconds timeout) const;
 
  protected:
   ReaderBase(const DdsParticipant& participant, std::string topic_name,

@@ -2,11 +2,11 @@
 // waits for the channel's SensorFrame of slot k, runs ControllerStation::onSlot
 // (smart receiver + the scenario's controller, as ugv_sim) and publishes the
 // ControlPacket of slot k. In real time it starts slot k on the clock, takes
-// every frame in by 0.3 Ts (returning as soon as the one of slot k is in),
-// plans within a wall-clock cap on the whole plan (controller.mpc.max_solve_time_ms,
-// default 0.4 Ts) and publishes; a packet published after the actuation point (0.8 Ts)
+// every frame in by 0.3 Ts (kFrameWait; returning as soon as the one of slot
+// k is in), plans within a wall-clock cap on the whole plan
+// (controller.mpc.max_solve_time_ms, default 0.4 Ts) and publishes; a packet published after 0.7 Ts (kControlDeadline)
 // is a deadline miss (a controller behind the clock catches up: its frames
-// are already in). A restarted controller joining a run under way starts its
+// are already in), and a plan the cap cut short counts in time_capped_plans. A restarted controller joining a run under way starts its
 // MPC at the next slot from an uninformative prior and holds the vehicle
 // with stop sequences until its estimate is trustworthy
 // (controller.rejoin.*, controller/estimation/estimate_trust.hpp), counting
@@ -33,7 +33,7 @@ using FrameInbox = Inbox<ugv_msgs::SensorFrame>;
 std::vector<ugv_msgs::SensorFrame> framesAt(Node& node, FrameInbox& frames, Slot k) {
   if (node.realtime()) {
     SlotClock::sleepUntil(node.clock().at(k));
-    return frames.collect(k, node.clock().at(k, kSensorWait), true);
+    return frames.collect(k, node.clock().at(k, kFrameWait), true);
   }
   std::vector<ugv_msgs::SensorFrame> out;
   if (std::optional<ugv_msgs::SensorFrame> frame = frames.await(k).packet) out.push_back(std::move(*frame));
@@ -78,6 +78,7 @@ void runController(Node& node) {
   node.start({sink}, {frames.source()});
   ControllerStation station(controllerFor(node));
   long held_slots = 0;
+  long time_capped_plans = 0;
   node.runSlots({sink}, [&](Slot k) {
     std::vector<SensorReading> readings;
     for (const ugv_msgs::SensorFrame& frame : framesAt(node, frames, k)) {
@@ -92,6 +93,8 @@ void runController(Node& node) {
     part.write(controllerRecord(k, decision, delivered));
     held_slots += decision.decision.status_code == kHeldStatusCode ? 1 : 0;
     node.setCounter("held_slots", held_slots);
+    time_capped_plans += decision.decision.time_capped ? 1 : 0;
+    node.setCounter("time_capped_plans", time_capped_plans);
     node.setReceiverCounters("readings", station.invalidReadings(), station.receiver());
   });
 }

@@ -9,7 +9,10 @@ Fails (exit 1, one line per failed check) unless: the run is complete; each
 named process missed at most FRACTION of its deadlines; no collision; the
 mean position error is at most R times ugv_sim's; the network figures of both
 links are reported (and, with --expect-network-loss, some packets were lost);
-and the applied speeds integrate to the distance travelled.
+and the applied speeds integrate to the distance travelled; and, when the run
+was clean (no deadline missed, no packet lost or late on any hop, no plan cut
+short by the controller's time cap), its trajectory.csv is byte for byte
+ugv_sim's: real time then made the same decisions from the same inputs.
 
 That last check: the plant steps p_{k+1} = p_k + Ts (v_k + d_k) (cos, sin)
 theta_k with d_k ~ N(0, sigma_v^2) (sensor/plant.hpp), so the path length
@@ -33,6 +36,24 @@ import yaml
 def rows(path):
     with open(path, newline="") as f:
         return list(csv.DictReader(f))
+
+
+def unclean_events(run):
+    """What made the real-time run depart from lock-step, if anything."""
+    realtime = run.get("realtime", {})
+    events = []
+    misses = sum(realtime.get("deadline_misses", {}).values())
+    if misses:
+        events.append(f"{misses} deadline misses")
+    for hop, figures in realtime.get("hop_latency_ms", {}).items():
+        for key in ("network_dropped", "late"):
+            if figures.get(key, 0):
+                events.append(f"{figures[key]} {key} on {hop}")
+    for name, process in run["dds"]["processes"].items():
+        capped = process.get("counters", {}).get("time_capped_plans", 0)
+        if capped:
+            events.append(f"{capped} time-capped plans in {name}")
+    return events
 
 
 def main():
@@ -95,6 +116,14 @@ def main():
     if abs(path - applied) > bound:
         failures.append(f"applied speeds integrate to {applied:.4f} m, the robot travelled {path:.4f} m "
                         f"(allowed difference {bound:.4f} m)")
+    unclean = unclean_events(run)
+    if unclean:
+        print(f"not a clean run ({', '.join(unclean)}): identity with ugv_sim not expected")
+    elif open(f"{args.run}/trajectory.csv", "rb").read() != open(f"{args.sim}/trajectory.csv", "rb").read():
+        failures.append("a clean run (no miss, no late or lost packet, no time-capped plan) "
+                        "whose trajectory.csv differs from ugv_sim's")
+    else:
+        print("a clean run: trajectory.csv is byte for byte ugv_sim's")
     for failure in failures:
         print(f"FAILED: {failure}", file=sys.stderr)
     return 1 if failures else 0

@@ -36,6 +36,7 @@ TEST(RealtimeFigures, SummarisesLatenciesAndMisses) {
   EXPECT_EQ(summary.at("hop_samples"), 100.0);
   EXPECT_EQ(summary.at("hop_network_dropped"), 0.0);
   EXPECT_EQ(summary.at("hop_network_late"), 0.0);
+  EXPECT_EQ(summary.at("hop_late"), 0.0);
 }
 
 // A channel process serves two links: a slot in which both missed their
@@ -62,9 +63,12 @@ TEST(RealtimeFigures, CountsWhatTheNetworkDidPerHop) {
   figures.countNetworkDropped("sensor_to_channel", 3);
   figures.countNetworkDropped("sensor_to_channel", 1);
   figures.countNetworkLate("channel_to_actuator");
+  figures.countLate("channel_to_actuator");
+  figures.countLate("channel_to_actuator");
   const std::map<std::string, double> summary = figures.summary(0, 100);
   EXPECT_EQ(summary.at("sensor_to_channel_network_dropped"), 4.0);
   EXPECT_EQ(summary.at("channel_to_actuator_network_late"), 1.0);
+  EXPECT_EQ(summary.at("channel_to_actuator_late"), 2.0);
 }
 
 TEST(NetworkTally, GapsInTheSequenceNumbersArePacketsLost) {

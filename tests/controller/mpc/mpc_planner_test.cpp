@@ -9,6 +9,7 @@
 
 #include "common/angles.hpp"
 #include "common/unicycle.hpp"
+#include "controller/mpc/mpc_decision.hpp"
 #include "controller/mpc/mpc_planner.hpp"
 
 namespace ugv {
@@ -204,6 +205,9 @@ TEST(MpcPlanner, APlanPastItsDeadlineSendsTheFeasibleWarmStartUnsolved) {
   const MpcPlan solved = on_time.plan(0, start, {});
   EXPECT_EQ(solved.status, MpcStatus::kOptimal);
   EXPECT_GT(solved.evaluations, 0);
+  // The controller's decision says which one the cap cut short.
+  EXPECT_TRUE(decisionFromPlan(0, start, capped).time_capped);
+  EXPECT_FALSE(decisionFromPlan(0, start, solved).time_capped);
 }
 
 // Parks a robot that stands still 12 mm beside the goal, facing the goal's
