@@ -38,6 +38,15 @@ class Controller {
   /// receiver (fresher than every earlier one), or nullptr if none arrived.
   /// Slots are consecutive, starting at 0.
   virtual ControlDecision step(Slot k, const SensorReading* fresh) = 0;
+
+  /// Called at slot k just before step(k, ...) with the readings delivered
+  /// at k that the smart receiver passed over (older than the freshest it
+  /// holds, seen for the first time), oldest first. They carry information
+  /// the freshest does not (independent noise); a method that can fuse late
+  /// information overrides this (the MPC's estimator, see
+  /// StateEstimatorOptions::fuse_older_readings). The default ignores them,
+  /// as the paper's receiver does.
+  virtual void observeOlder(Slot /*k*/, const std::vector<SensorReading>& /*older*/) {}
 };
 
 }  // namespace ugv

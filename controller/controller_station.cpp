@@ -1,6 +1,8 @@
 #include "controller/controller_station.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <optional>
 
 #include "common/validity.hpp"
 
@@ -10,18 +12,34 @@ ControllerStation::ControllerStation(std::unique_ptr<Controller> controller)
     : controller_(std::move(controller)) {}
 
 StationDecision ControllerStation::onSlot(Slot k, std::vector<SensorReading> delivered) {
-  bool fresher = false;
+  // Passed over: stale on arrival, or accepted and then superseded by a
+  // fresher one of the same slot's delivery.
+  std::vector<SensorReading> passed_over;
+  std::optional<SensorReading> accepted_now;
   for (SensorReading& reading : delivered) {
     if (!isValidReading(reading)) {
       ++invalid_readings_;
       continue;
     }
-    fresher |= receiver_.offer(std::move(reading), k) == ReceiveStatus::kAccepted;
+    switch (receiver_.offer(reading, k)) {
+      case ReceiveStatus::kAccepted:
+        if (accepted_now) passed_over.push_back(std::move(*accepted_now));
+        accepted_now = std::move(reading);
+        break;
+      case ReceiveStatus::kStale:
+        passed_over.push_back(std::move(reading));
+        break;
+      default:
+        break;
+    }
   }
+  std::sort(passed_over.begin(), passed_over.end(),
+            [](const SensorReading& a, const SensorReading& b) { return a.generation_slot < b.generation_slot; });
   StationDecision out;
-  out.accepted = fresher ? receiver_.freshest() : nullptr;
+  out.accepted = accepted_now ? receiver_.freshest() : nullptr;
   out.sensor_age = receiver_.ageOfInformation(k);
   const auto start = std::chrono::steady_clock::now();
+  controller_->observeOlder(k, passed_over);
   out.decision = controller_->step(k, out.accepted);
   out.compute_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

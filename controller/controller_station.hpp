@@ -33,8 +33,9 @@ class ControllerStation {
   explicit ControllerStation(std::unique_ptr<Controller> controller);
 
   /// Slot k: offers every valid reading delivered at k to the smart receiver,
-  /// then runs the controller with the freshest one if it is new. Invalid
-  /// readings are counted and never applied.
+  /// hands the controller those it passed over (Controller::observeOlder),
+  /// then runs it with the freshest one if it is new. Invalid readings are
+  /// counted and never applied.
   StationDecision onSlot(Slot k, std::vector<SensorReading> delivered);
 
   const SmartReceiver<SensorReading>& receiver() const { return receiver_; }

@@ -331,6 +331,7 @@ ScenarioConfig readScenario(const std::vector<std::string>& files, const std::ve
                                                                              : BaselineEstimator::kRaw;
   StateEstimatorOptions& est = c.controller.estimator;
   est.compensation = *parseCompensationMode(controller.choice("compensation", "paper", {"paper", "none", "replay"}));
+  est.fuse_older_readings = controller.boolean("fuse_older_readings", est.fuse_older_readings);
   est.ekf.ts_s = c.ts_s;
   est.ekf.initial_pose = c.plant.initial_pose;
   est.ekf.process_speed_std = c.plant.input_speed_noise_std;

@@ -1,5 +1,6 @@
 #include "controller/estimation/state_estimator.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <utility>
 
@@ -52,7 +53,13 @@ FuseResult StateEstimator::fuseMeasurement(const RangeBearing& z, Slot measured_
     ++counters_.from_future;
     return result;
   }
-  if (last_fused_ && measured_at <= *last_fused_) {
+  const bool older_allowed = options_.fuse_older_readings && options_.compensation == CompensationMode::kPaper;
+  if (older_allowed && fused_slots_.count(measured_at) != 0) {
+    result.status = FuseStatus::kAlreadyFused;
+    ++counters_.already_fused;
+    return result;
+  }
+  if (!older_allowed && last_fused_ && measured_at <= *last_fused_) {
     result.status = FuseStatus::kNotFresher;
     ++counters_.not_fresher;
     return result;
@@ -80,7 +87,8 @@ FuseResult StateEstimator::fuseMeasurement(const RangeBearing& z, Slot measured_
       result.update = replay(z, measured_at);
       break;
   }
-  last_fused_ = measured_at;
+  last_fused_ = last_fused_ ? std::max(*last_fused_, measured_at) : measured_at;
+  if (older_allowed) fused_slots_.insert(measured_at);
   countUpdate(*result.update);
   return result;
 }
@@ -111,6 +119,7 @@ PlanStatus StateEstimator::commitPlan(Slot k, const ControlSequence& plan) {
     }
     history_.pop_front();
   }
+  fused_slots_.erase(fused_slots_.begin(), fused_slots_.lower_bound(oldestRecordedSlot()));
   return valid ? PlanStatus::kCommitted : PlanStatus::kRejectedInvalid;
 }
 

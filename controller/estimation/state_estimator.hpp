@@ -36,7 +36,8 @@
 //           inputs the result equals a filter that received z_j on time.
 //
 // Every measurement is fused at most once, in every mode; the estimator
-// itself refuses one not fresher than the last fused (kNotFresher). A literal
+// itself refuses one not fresher than the last fused (kNotFresher), or, with
+// fuse_older_readings (kPaper), one whose slot it fused before (kAlreadyFused). A literal
 // reading of Algorithm 1 would re-feed the same stale z every slot until a
 // fresher one arrives; that counts its noise once per slot, drives the
 // covariance down without new information and makes the filter overconfident.
@@ -52,6 +53,7 @@
 
 #include <deque>
 #include <optional>
+#include <set>
 #include <string_view>
 #include <vector>
 
@@ -80,6 +82,20 @@ struct StateEstimatorOptions {
   /// The first slot: 0, or the slot at which a restarted controller joins a
   /// real-time run under way (slots are consecutive from it).
   Slot first_slot = 0;
+  /// kPaper only: also fuse a measurement older than the last fused one if
+  /// it was never fused before (kAlreadyFused otherwise), compensated from
+  /// its own slot like any other. The paper's smart receiver drops such a
+  /// reading; with S->C delays of up to 5 slots that is a third to a half
+  /// of the readings, each with noise independent of the rest. kNone and
+  /// kReplay keep the freshest-only rule (kNone fuses a reading as if it
+  /// were current, so an older one would be staler still; kReplay's anchor
+  /// cannot go back before the last fused slot). Off by default: the
+  /// compensated reading measures the position of its own slot, moved on
+  /// with the filter's heading, yet is fused as a measurement of the
+  /// current one, so the filter takes heading information from it that it
+  /// does not hold; the more of them, the more overconfident it gets
+  /// (design.md, "Estimation and compensation").
+  bool fuse_older_readings = false;
 };
 
 /// What fuseMeasurement did with a measurement.
@@ -87,6 +103,7 @@ enum class FuseStatus {
   kApplied,     ///< handed to the EKF; FuseResult::update has its verdict
   kTooOld,      ///< generated before the history; not fused
   kNotFresher,  ///< not newer than the last fused measurement; not fused
+  kAlreadyFused, ///< fuse_older_readings: this slot's measurement was fused before
   kFromFuture,  ///< measured_at > now; not fused
   kWrongSlot    ///< now != slot(); not fused
 };
@@ -118,6 +135,7 @@ struct StateEstimatorCounters {
   long rejected_outlier = 0;     ///< kApplied with UpdateStatus::kRejectedOutlier
   long too_old = 0;
   long not_fresher = 0;
+  long already_fused = 0;
   long from_future = 0;
   long wrong_slot = 0;  ///< from either fuseMeasurement or commitPlan
   long plans_committed = 0;
@@ -166,6 +184,7 @@ class StateEstimator {
   std::optional<Ekf> anchor_;  // kReplay only: filter at anchor_slot_
   Slot anchor_slot_ = 0;
   std::optional<Slot> last_fused_;
+  std::set<Slot> fused_slots_;      // fuse_older_readings: slots fused, within the history
   ControlSequence last_plan_;       // last committed plan; empty inputs before one
   std::deque<SlotRecord> history_;  // slots [oldestRecordedSlot(), slot_)
   Slot slot_ = 0;

@@ -9,7 +9,10 @@ MpcController::MpcController(const StateEstimatorOptions& estimator, const MpcOp
                              const UncertaintyMarginOptions& uncertainty_margin,
                              const ReferenceTrajectory& reference,
                              const std::optional<EstimateTrustOptions>& hold_until_trusted)
-    : estimator_(estimator), planner_(mpc, reference), uncertainty_margin_(uncertainty_margin) {
+    : estimator_(estimator),
+      planner_(mpc, reference),
+      uncertainty_margin_(uncertainty_margin),
+      fuse_older_readings_(estimator.fuse_older_readings) {
   if (hold_until_trusted) trust_.emplace(*hold_until_trusted);
 }
 
@@ -34,6 +37,11 @@ ControlDecision MpcController::step(Slot k, const SensorReading* fresh) {
   ControlDecision decision = decisionFromPlan(k, estimate, planner_.plan(k, estimate, kept_clear));
   estimator_.commitPlan(k, decision.sequence);
   return decision;
+}
+
+void MpcController::observeOlder(Slot k, const std::vector<SensorReading>& older) {
+  if (!fuse_older_readings_) return;
+  for (const SensorReading& reading : older) estimator_.fuseMeasurement(reading.measurement, reading.generation_slot, k);
 }
 
 ControlDecision MpcController::hold(Slot k) {

@@ -33,6 +33,9 @@ class MpcController final : public Controller {
                 const std::optional<EstimateTrustOptions>& hold_until_trusted = std::nullopt);
 
   ControlDecision step(Slot k, const SensorReading* fresh) override;
+  /// Fuses each reading (StateEstimatorOptions::fuse_older_readings), or
+  /// ignores them all when that is off.
+  void observeOlder(Slot k, const std::vector<SensorReading>& older) override;
 
   const StateEstimator& estimator() const { return estimator_; }
   const MpcPlanner& planner() const { return planner_; }
@@ -45,6 +48,7 @@ class MpcController final : public Controller {
   MpcPlanner planner_;
   std::optional<EstimateTrust> trust_;
   UncertaintyMarginOptions uncertainty_margin_;
+  bool fuse_older_readings_;
   std::vector<Obstacle> observed_obstacles_;
   Slot obstacles_observed_at_ = 0;
 };

@@ -62,9 +62,10 @@ def summary_text(folder):
     metrics = common.read_metrics(folder)
     config = common.read_config(folder)
     run = metrics["run"]
-    title = "%s: %s (%s compensation), seed %s, %s slots" % (
-        run["scenario"], metrics["controller"]["algorithm"], metrics["controller"]["compensation"], run["seed"],
-        run["slots"])
+    method = metrics["controller"]["algorithm"]
+    if "compensation" in metrics["controller"]:  # the EKF's methods only
+        method += " (%s compensation)" % metrics["controller"]["compensation"]
+    title = "%s: %s, seed %s, %s slots" % (run["scenario"], method, run["seed"], run["slots"])
     lines = rows(metrics, config)
     width = max(len(r[0]) for r in lines)
     ours = max(len(r[1]) for r in lines + [("", "ours", "")])

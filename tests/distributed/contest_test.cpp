@@ -101,7 +101,10 @@ TEST(Contest, AClaimBeforeTheLaunchersControllerFailsTheRun) {
 }
 
 TEST(Contest, ASecondClaimMidRunEndsTheRun) {
-  const ContestedRun run = runContested("contest_mid_run", {"duration_s=30", "controller.algorithm=pid"},
+  // Long enough that the claim lands mid-run on a fast host: a PID run in
+  // lock-step does some 3000 slots/s, and 30 s of them once ended before
+  // the claim; the contest ends the run at once, so the length costs nothing.
+  const ContestedRun run = runContested("contest_mid_run", {"duration_s=600", "controller.algorithm=pid"},
                                         "actuator", false);
   EXPECT_EQ(run.exit_code, 5) << test::readText(run.dir + "/run_scenario.log");
   EXPECT_NE(run.metrics.find("role_contested: true"), std::string::npos) << run.metrics;

@@ -74,6 +74,15 @@ def main():
     line = [l for l in done.stdout.splitlines() if "S→C PER" in l]
     if done.returncode != 0 or len(line) != 1 or "gilbert_elliott" not in line[0] or line[0].split()[-1] != "—":
         fail("Gilbert-Elliott run: %s" % done.stdout)
+    # A baseline has no EKF and no compensation: its title names the method
+    # alone (the summary once failed on the missing key).
+    pid = work / "point_pid"
+    subprocess.run([str(BUILD / "ugv_sim"), "--config", str(REPO / "deploy/scenarios/point_stabilization.yaml"),
+                    "--set", "duration_s=1", "--set", "controller.algorithm=pid", "--out", str(pid),
+                    "--log-level", "warn"], check=True)
+    done = subprocess.run([sys.executable, str(SUMMARY), str(pid), "--no-plot"], capture_output=True, text=True)
+    if done.returncode != 0 or not done.stdout.startswith("point_stabilization: pid, seed"):
+        fail("PID run: exit %d: %s%s" % (done.returncode, done.stdout, done.stderr))
     empty = work / "empty"
     empty.mkdir(parents=True, exist_ok=True)
     done = subprocess.run([sys.executable, str(SUMMARY), str(empty)], capture_output=True, text=True)

@@ -1,8 +1,10 @@
 #include "controller/estimation/state_estimator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
+#include <random>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
@@ -188,6 +190,8 @@ TEST(StateEstimator, ReplayAdvancesAnchorOutOfShortHistory) {
 }
 
 TEST(StateEstimator, EachMeasurementFusedOnce) {
+  // The paper's rule (the default): only a measurement fresher than the
+  // last fused.
   const testing::TruthRun run = noisyTruth(20, 5);
   for (CompensationMode mode :
        {CompensationMode::kPaper, CompensationMode::kNone, CompensationMode::kReplay}) {
@@ -200,6 +204,79 @@ TEST(StateEstimator, EachMeasurementFusedOnce) {
     EXPECT_EQ(est.estimate().x, after.x);
     EXPECT_EQ(est.counters().not_fresher, 2);
     EXPECT_EQ(est.counters().fused, 1);
+  }
+}
+
+TEST(StateEstimator, FusesAnOlderMeasurementOnceWhenAllowed) {
+  const testing::TruthRun run = noisyTruth(20, 5);
+  StateEstimatorOptions o = options(CompensationMode::kPaper);
+  o.fuse_older_readings = true;
+  StateEstimator paper(o);
+  runLoop(&paper, run, {}, 9);
+  EXPECT_EQ(paper.fuseMeasurement(run.measurements[7], 7, 9).status, FuseStatus::kApplied);
+  const Pose after_fresh = paper.estimate();
+  EXPECT_EQ(paper.fuseMeasurement(run.measurements[5], 5, 9).status, FuseStatus::kApplied);
+  EXPECT_NE(paper.estimate().x, after_fresh.x);
+  const Pose after_both = paper.estimate();
+  EXPECT_EQ(paper.fuseMeasurement(run.measurements[5], 5, 9).status, FuseStatus::kAlreadyFused);
+  EXPECT_EQ(paper.fuseMeasurement(run.measurements[7], 7, 9).status, FuseStatus::kAlreadyFused);
+  EXPECT_EQ(paper.estimate().x, after_both.x);
+  EXPECT_EQ(paper.counters().fused, 2);
+  EXPECT_EQ(paper.counters().already_fused, 2);
+  // kNone and kReplay keep the freshest-only rule whatever the option says.
+  for (CompensationMode mode : {CompensationMode::kNone, CompensationMode::kReplay}) {
+    StateEstimatorOptions other = options(mode);
+    other.fuse_older_readings = true;
+    StateEstimator est(other);
+    runLoop(&est, run, {}, 9);
+    EXPECT_EQ(est.fuseMeasurement(run.measurements[7], 7, 9).status, FuseStatus::kApplied);
+    EXPECT_EQ(est.fuseMeasurement(run.measurements[5], 5, 9).status, FuseStatus::kNotFresher);
+  }
+}
+
+// Uniform 0..5-slot delays, as on the paper's S->C link, so packets overtake
+// one another. Each slot the freshest arrival is offered (refused unless it
+// is fresher than the last fused, under the paper's rule) and, first, the
+// others, as ControllerStation passes them over. Returns how many
+// measurements the filter took (fused or gated).
+long overtakingRunFused(bool fuse_older, std::uint64_t seed) {
+  const int slots = 600, max_delay = 5;
+  const testing::TruthRun run = noisyTruth(slots, seed);
+  StateEstimatorOptions o = options(CompensationMode::kPaper);
+  o.fuse_older_readings = fuse_older;
+  StateEstimator est(o);
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<int> delay(0, max_delay);
+  std::multimap<Slot, Slot> arrivals;  // arrival slot -> measurement slot
+  for (Slot j = 0; j < slots; ++j) arrivals.emplace(j + delay(rng), j);
+  for (Slot k = 0; k < slots; ++k) {
+    std::vector<Slot> arrived;
+    const auto [first, last] = arrivals.equal_range(k);
+    for (auto it = first; it != last; ++it) arrived.push_back(it->second);
+    std::sort(arrived.begin(), arrived.end());
+    for (std::size_t i = 0; i + 1 < arrived.size() && fuse_older; ++i) {
+      EXPECT_EQ(est.fuseMeasurement(run.measurements[arrived[i]], arrived[i], k).status, FuseStatus::kApplied);
+    }
+    if (!arrived.empty()) est.fuseMeasurement(run.measurements[arrived.back()], arrived.back(), k);
+    est.commitPlan(k, plan(k));
+  }
+  const StateEstimatorCounters& c = est.counters();
+  return c.fused + c.range_only + c.position_fix + c.rejected_outlier + c.rejected_non_finite;
+}
+
+TEST(StateEstimator, FusingOlderMeasurementsUsesEveryOneOnce) {
+  // With the option every measurement that arrived is fused once (those of
+  // the last max_delay slots may still be in flight); without it a large
+  // share is dropped. Not asserted: a lower error. Over 39 seeds of this
+  // run the error with them all was 0.31-0.95 of the freshest-only one on
+  // 34 and 1.13-2.74 on 5, the filter overconfident (design.md, "Estimation
+  // and compensation"), so the option is off by default.
+  for (std::uint64_t seed : {21u, 22u, 23u}) {
+    const long fused_all = overtakingRunFused(true, seed);
+    const long fused_freshest = overtakingRunFused(false, seed);
+    EXPECT_GE(fused_all, 600 - 5) << "seed " << seed;
+    EXPECT_LE(fused_all, 600) << "seed " << seed;
+    EXPECT_LT(fused_freshest, 0.8 * fused_all) << "seed " << seed;
   }
 }
 
