@@ -39,6 +39,40 @@ StateEstimator::StateEstimator(const StateEstimatorOptions& options)
     throw std::invalid_argument("StateEstimatorOptions: history_slots must be >= 1");
   }
   if (options_.compensation == CompensationMode::kReplay) anchor_ = filter_;
+  if (olderAllowed()) current_prior_ = filter_;
+}
+
+bool StateEstimator::olderAllowed() const {
+  return options_.fuse_older_readings && options_.compensation == CompensationMode::kPaper;
+}
+
+namespace {
+bool changesTheFilter(UpdateStatus s) {
+  return s == UpdateStatus::kFused || s == UpdateStatus::kRangeOnly || s == UpdateStatus::kPositionFix;
+}
+}  // namespace
+
+UpdateStatus StateEstimator::fuseAtItsSlot(const RangeBearing& z, Slot measured_at) {
+  SlotRecord& at = record(measured_at);
+  Ekf refiltered = *at.prior;
+  for (const RangeBearing& m : at.fused) refiltered.update(m);
+  const UpdateStatus status = refiltered.update(z);
+  if (!changesTheFilter(status)) return status;  // the filter stays as it is
+  at.fused.push_back(z);
+  for (Slot t = measured_at; t < slot_; ++t) {
+    refiltered.predict(record(t).believed_input);
+    std::vector<RangeBearing>* fused_there = &current_fused_;
+    if (t + 1 < slot_) {
+      SlotRecord& next = record(t + 1);
+      next.prior = refiltered;
+      fused_there = &next.fused;
+    } else {
+      current_prior_ = refiltered;
+    }
+    for (const RangeBearing& m : *fused_there) refiltered.update(m);
+  }
+  filter_ = refiltered;
+  return status;
 }
 
 FuseResult StateEstimator::fuseMeasurement(const RangeBearing& z, Slot measured_at, Slot now) {
@@ -53,7 +87,7 @@ FuseResult StateEstimator::fuseMeasurement(const RangeBearing& z, Slot measured_
     ++counters_.from_future;
     return result;
   }
-  const bool older_allowed = options_.fuse_older_readings && options_.compensation == CompensationMode::kPaper;
+  const bool older_allowed = olderAllowed();
   if (older_allowed && fused_slots_.count(measured_at) != 0) {
     result.status = FuseStatus::kAlreadyFused;
     ++counters_.already_fused;
@@ -79,8 +113,14 @@ FuseResult StateEstimator::fuseMeasurement(const RangeBearing& z, Slot measured_
       result.update = filter_.update(z);
       break;
     case CompensationMode::kPaper:
+      if (older_allowed && last_fused_ && measured_at < *last_fused_) {
+        result.fused_measurement = z;
+        result.update = fuseAtItsSlot(z, measured_at);
+        break;
+      }
       result.fused_measurement = compensate(z, measured_at);
       result.update = filter_.update(result.fused_measurement);
+      if (older_allowed && changesTheFilter(*result.update)) current_fused_.push_back(result.fused_measurement);
       break;
     case CompensationMode::kReplay:
       result.fused_measurement = z;
@@ -100,7 +140,12 @@ PlanStatus StateEstimator::commitPlan(Slot k, const ControlSequence& plan) {
   }
   const bool valid = isValidControlSequence(plan);
   SlotRecord record{
-      valid ? plan.inputs.front() : believedInputWithoutPlan(k), filter_.estimate().theta, {}};
+      valid ? plan.inputs.front() : believedInputWithoutPlan(k), filter_.estimate().theta, {}, {}, {}};
+  if (olderAllowed()) {
+    record.prior = std::move(current_prior_);
+    record.fused = std::move(current_fused_);
+    current_fused_.clear();
+  }
   if (valid) {
     record.plan = plan.inputs;
     last_plan_ = plan;
@@ -111,6 +156,7 @@ PlanStatus StateEstimator::commitPlan(Slot k, const ControlSequence& plan) {
   filter_.predict(record.believed_input);  // finite by construction
   history_.push_back(std::move(record));
   ++slot_;
+  if (olderAllowed()) current_prior_ = filter_;
 
   while (history_.size() > static_cast<std::size_t>(options_.history_slots)) {
     if (anchor_ && anchor_slot_ == oldestRecordedSlot()) {
@@ -124,6 +170,10 @@ PlanStatus StateEstimator::commitPlan(Slot k, const ControlSequence& plan) {
 }
 
 const StateEstimator::SlotRecord& StateEstimator::record(Slot s) const {
+  return history_[static_cast<std::size_t>(s - oldestRecordedSlot())];
+}
+
+StateEstimator::SlotRecord& StateEstimator::record(Slot s) {
   return history_[static_cast<std::size_t>(s - oldestRecordedSlot())];
 }
 

@@ -83,19 +83,18 @@ struct StateEstimatorOptions {
   /// real-time run under way (slots are consecutive from it).
   Slot first_slot = 0;
   /// kPaper only: also fuse a measurement older than the last fused one if
-  /// it was never fused before (kAlreadyFused otherwise), compensated from
-  /// its own slot like any other. The paper's smart receiver drops such a
-  /// reading; with S->C delays of up to 5 slots that is a third to a half
-  /// of the readings, each with noise independent of the rest. kNone and
-  /// kReplay keep the freshest-only rule (kNone fuses a reading as if it
-  /// were current, so an older one would be staler still; kReplay's anchor
-  /// cannot go back before the last fused slot). Off by default: the
-  /// compensated reading measures the position of its own slot, moved on
-  /// with the filter's heading, yet is fused as a measurement of the
-  /// current one, so the filter takes heading information from it that it
-  /// does not hold; the more of them, the more overconfident it gets
-  /// (design.md, "Estimation and compensation").
-  bool fuse_older_readings = false;
+  /// it was never fused before (kAlreadyFused otherwise). The paper's smart
+  /// receiver drops such a reading; with S->C delays of up to 5 slots that
+  /// is a third to a half of the readings, each with noise independent of
+  /// the rest. It is fused at its own slot, from the filter as it was then,
+  /// and the slots since are re-run (their inputs and fusions as recorded):
+  /// an out-of-sequence update. Compensating it instead, as the freshest
+  /// one is, made the filter overconfident (the roll-forward with the
+  /// filter's own heading cancels the heading's part of the innovation).
+  /// kNone and kReplay keep the freshest-only rule (kNone fuses a reading as
+  /// if it were current, so an older one would be staler still; kReplay's
+  /// anchor cannot go back before the last fused slot).
+  bool fuse_older_readings = true;
 };
 
 /// What fuseMeasurement did with a measurement.
@@ -169,10 +168,18 @@ class StateEstimator {
     Input believed_input;     // input assumed applied during the slot
     double reported_heading;  // estimate().theta when the plan was committed
     std::vector<Input> plan;  // U* committed at the slot; empty if rejected
+    // fuse_older_readings only: the filter at the start of the slot and the
+    // measurements fused in it (as handed to the EKF), so that a reading of
+    // the slot arriving later can be fused there and the slots since re-run.
+    std::optional<Ekf> prior;
+    std::vector<RangeBearing> fused;
   };
 
   Slot oldestRecordedSlot() const { return slot_ - static_cast<Slot>(history_.size()); }
   const SlotRecord& record(Slot s) const;
+  SlotRecord& record(Slot s);
+  bool olderAllowed() const;
+  UpdateStatus fuseAtItsSlot(const RangeBearing& z, Slot measured_at);
   Input believedInputWithoutPlan(Slot k) const;
   RangeBearing compensate(const RangeBearing& z, Slot measured_at) const;
   UpdateStatus replay(const RangeBearing& z, Slot measured_at);
@@ -185,6 +192,8 @@ class StateEstimator {
   Slot anchor_slot_ = 0;
   std::optional<Slot> last_fused_;
   std::set<Slot> fused_slots_;      // fuse_older_readings: slots fused, within the history
+  std::optional<Ekf> current_prior_;         // fuse_older_readings: the filter at the start of slot_
+  std::vector<RangeBearing> current_fused_;  // fuse_older_readings: fused in slot_ so far
   ControlSequence last_plan_;       // last committed plan; empty inputs before one
   std::deque<SlotRecord> history_;  // slots [oldestRecordedSlot(), slot_)
   Slot slot_ = 0;

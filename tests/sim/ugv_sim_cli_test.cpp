@@ -38,7 +38,8 @@ TEST(UgvSimCli, PredictionsHoldTheMpcNodesOfEverySlot) {
   ASSERT_TRUE(std::getline(in, line));
   EXPECT_EQ(line, "slot,node,x,y");
   // circle.yaml: 7 shooting intervals, so 8 nodes per slot; node 0 is the
-  // estimate the decision started from, near the start pose (5, 0).
+  // estimate the decision started from: near the start pose (5, 0), within
+  // 0.3 m plus what the robot can have driven by then (1 m/s).
   int rows = 0;
   while (std::getline(in, line)) {
     int slot = -1, node = -1;
@@ -47,7 +48,7 @@ TEST(UgvSimCli, PredictionsHoldTheMpcNodesOfEverySlot) {
     EXPECT_EQ(slot, rows / 8) << line;
     EXPECT_EQ(node, rows % 8) << line;
     if (node == 0) {
-      EXPECT_LT(std::hypot(x - 5.0, y), 0.3) << line;
+      EXPECT_LT(std::hypot(x - 5.0, y), 0.3 + 1.0 * 0.01 * slot) << line;
     }
     ++rows;
   }

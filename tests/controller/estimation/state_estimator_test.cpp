@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <random>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
+#include <Eigen/LU>
 
 #include "common/angles.hpp"
 #include "common/beacon_model.hpp"
@@ -190,12 +192,13 @@ TEST(StateEstimator, ReplayAdvancesAnchorOutOfShortHistory) {
 }
 
 TEST(StateEstimator, EachMeasurementFusedOnce) {
-  // The paper's rule (the default): only a measurement fresher than the
-  // last fused.
+  // The paper's rule: only a measurement fresher than the last fused.
   const testing::TruthRun run = noisyTruth(20, 5);
   for (CompensationMode mode :
        {CompensationMode::kPaper, CompensationMode::kNone, CompensationMode::kReplay}) {
-    StateEstimator est(options(mode));
+    StateEstimatorOptions o = options(mode);
+    o.fuse_older_readings = false;
+    StateEstimator est(o);
     runLoop(&est, run, {}, 9);
     EXPECT_EQ(est.fuseMeasurement(run.measurements[5], 5, 9).status, FuseStatus::kApplied);
     const Pose after = est.estimate();
@@ -207,16 +210,23 @@ TEST(StateEstimator, EachMeasurementFusedOnce) {
   }
 }
 
-TEST(StateEstimator, FusesAnOlderMeasurementOnceWhenAllowed) {
+TEST(StateEstimator, FusesAnOlderMeasurementOnceAtItsOwnSlot) {
   const testing::TruthRun run = noisyTruth(20, 5);
-  StateEstimatorOptions o = options(CompensationMode::kPaper);
-  o.fuse_older_readings = true;
+  const StateEstimatorOptions o = options(CompensationMode::kPaper);  // fuse_older_readings by default
   StateEstimator paper(o);
   runLoop(&paper, run, {}, 9);
-  EXPECT_EQ(paper.fuseMeasurement(run.measurements[7], 7, 9).status, FuseStatus::kApplied);
-  const Pose after_fresh = paper.estimate();
+  const FuseResult fresh = paper.fuseMeasurement(run.measurements[7], 7, 9);
+  EXPECT_EQ(fresh.status, FuseStatus::kApplied);
   EXPECT_EQ(paper.fuseMeasurement(run.measurements[5], 5, 9).status, FuseStatus::kApplied);
-  EXPECT_NE(paper.estimate().x, after_fresh.x);
+  // z_5 goes in at slot 5, from the filter as it was there, and the slots
+  // since are re-run with their believed inputs and their fusions (z_7,
+  // compensated to slot 9 when it came): the filter that had z_5 on time.
+  Ekf reference(o.ekf);
+  for (Slot t = 0; t < 5; ++t) reference.predict(command(t));
+  reference.update(run.measurements[5]);
+  for (Slot t = 5; t < 9; ++t) reference.predict(command(t));
+  reference.update(fresh.fused_measurement);
+  expectSameFilter(paper, reference);
   const Pose after_both = paper.estimate();
   EXPECT_EQ(paper.fuseMeasurement(run.measurements[5], 5, 9).status, FuseStatus::kAlreadyFused);
   EXPECT_EQ(paper.fuseMeasurement(run.measurements[7], 7, 9).status, FuseStatus::kAlreadyFused);
@@ -225,9 +235,7 @@ TEST(StateEstimator, FusesAnOlderMeasurementOnceWhenAllowed) {
   EXPECT_EQ(paper.counters().already_fused, 2);
   // kNone and kReplay keep the freshest-only rule whatever the option says.
   for (CompensationMode mode : {CompensationMode::kNone, CompensationMode::kReplay}) {
-    StateEstimatorOptions other = options(mode);
-    other.fuse_older_readings = true;
-    StateEstimator est(other);
+    StateEstimator est(options(mode));
     runLoop(&est, run, {}, 9);
     EXPECT_EQ(est.fuseMeasurement(run.measurements[7], 7, 9).status, FuseStatus::kApplied);
     EXPECT_EQ(est.fuseMeasurement(run.measurements[5], 5, 9).status, FuseStatus::kNotFresher);
@@ -237,9 +245,15 @@ TEST(StateEstimator, FusesAnOlderMeasurementOnceWhenAllowed) {
 // Uniform 0..5-slot delays, as on the paper's S->C link, so packets overtake
 // one another. Each slot the freshest arrival is offered (refused unless it
 // is fresher than the last fused, under the paper's rule) and, first, the
-// others, as ControllerStation passes them over. Returns how many
-// measurements the filter took (fused or gated).
-long overtakingRunFused(bool fuse_older, std::uint64_t seed) {
+// others, as ControllerStation passes them over.
+struct OvertakingRun {
+  long fused = 0;             ///< measurements the filter took (fused or gated)
+  double squared_error = 0;   ///< sum over the second half of |p_hat - p|^2
+  double nees = 0;            ///< sum over the second half of e^T P^-1 e (position)
+  int scored_slots = 0;
+};
+
+OvertakingRun overtakingRun(bool fuse_older, std::uint64_t seed) {
   const int slots = 600, max_delay = 5;
   const testing::TruthRun run = noisyTruth(slots, seed);
   StateEstimatorOptions o = options(CompensationMode::kPaper);
@@ -249,6 +263,7 @@ long overtakingRunFused(bool fuse_older, std::uint64_t seed) {
   std::uniform_int_distribution<int> delay(0, max_delay);
   std::multimap<Slot, Slot> arrivals;  // arrival slot -> measurement slot
   for (Slot j = 0; j < slots; ++j) arrivals.emplace(j + delay(rng), j);
+  OvertakingRun out;
   for (Slot k = 0; k < slots; ++k) {
     std::vector<Slot> arrived;
     const auto [first, last] = arrivals.equal_range(k);
@@ -258,26 +273,47 @@ long overtakingRunFused(bool fuse_older, std::uint64_t seed) {
       EXPECT_EQ(est.fuseMeasurement(run.measurements[arrived[i]], arrived[i], k).status, FuseStatus::kApplied);
     }
     if (!arrived.empty()) est.fuseMeasurement(run.measurements[arrived.back()], arrived.back(), k);
+    if (k >= slots / 2) {
+      const Eigen::Vector2d e(est.estimate().x - run.poses[k].x, est.estimate().y - run.poses[k].y);
+      out.squared_error += e.squaredNorm();
+      out.nees += e.dot(est.covariance().topLeftCorner<2, 2>().inverse() * e);
+      ++out.scored_slots;
+    }
     est.commitPlan(k, plan(k));
   }
   const StateEstimatorCounters& c = est.counters();
-  return c.fused + c.range_only + c.position_fix + c.rejected_outlier + c.rejected_non_finite;
+  out.fused = c.fused + c.range_only + c.position_fix + c.rejected_outlier + c.rejected_non_finite;
+  return out;
 }
 
-TEST(StateEstimator, FusingOlderMeasurementsUsesEveryOneOnce) {
+TEST(StateEstimator, FusingOlderMeasurementsAtTheirSlotUsesEveryOneAndStaysConsistent) {
   // With the option every measurement that arrived is fused once (those of
   // the last max_delay slots may still be in flight); without it a large
-  // share is dropped. Not asserted: a lower error. Over 39 seeds of this
-  // run the error with them all was 0.31-0.95 of the freshest-only one on
-  // 34 and 1.13-2.74 on 5, the filter overconfident (design.md, "Estimation
-  // and compensation"), so the option is off by default.
-  for (std::uint64_t seed : {21u, 22u, 23u}) {
-    const long fused_all = overtakingRunFused(true, seed);
-    const long fused_freshest = overtakingRunFused(false, seed);
-    EXPECT_GE(fused_all, 600 - 5) << "seed " << seed;
-    EXPECT_LE(fused_all, 600) << "seed " << seed;
-    EXPECT_LT(fused_freshest, 0.8 * fused_all) << "seed " << seed;
+  // share is dropped. Over 30 seeds the pooled position error is lower with
+  // them all (0.67 of the freshest-only one over 199 seeds; single runs
+  // vary, 37 of 199 were worse), and the filter stays consistent: the mean
+  // NEES of the 2-D position is near its expectation, 2, in both (1.77 and
+  // 1.84 over 39 seeds), not above it as an overconfident filter's would be.
+  OvertakingRun all, freshest;
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    const OvertakingRun a = overtakingRun(true, seed), f = overtakingRun(false, seed);
+    EXPECT_GE(a.fused, 600 - 5) << "seed " << seed;
+    EXPECT_LE(a.fused, 600) << "seed " << seed;
+    EXPECT_LT(f.fused, 0.8 * a.fused) << "seed " << seed;
+    all.squared_error += a.squared_error;
+    all.nees += a.nees;
+    all.scored_slots += a.scored_slots;
+    freshest.squared_error += f.squared_error;
+    freshest.nees += f.nees;
+    freshest.scored_slots += f.scored_slots;
   }
+  const double ratio = std::sqrt(all.squared_error / freshest.squared_error);
+  EXPECT_LT(ratio, 0.85);
+  const double nees_all = all.nees / all.scored_slots, nees_freshest = freshest.nees / freshest.scored_slots;
+  EXPECT_GT(nees_all, 1.0);
+  EXPECT_LT(nees_all, 3.0);
+  EXPECT_LT(nees_all, 1.3 * nees_freshest);
+  std::printf("RMS ratio %.3f, mean NEES %.2f (freshest only %.2f)\n", ratio, nees_all, nees_freshest);
 }
 
 TEST(StateEstimator, RefusesMeasurementOlderThanHistory) {
