@@ -4,10 +4,11 @@
 // ControlPacket of slot k. In real time it starts slot k on the clock, takes
 // every frame in by 0.3 Ts (kFrameWait; returning as soon as the one of slot
 // k is in), plans within a wall-clock cap on the whole plan
-// (controller.mpc.max_solve_time_ms, default 0.4 Ts) and publishes; a packet published after 0.7 Ts (kControlDeadline)
-// is a deadline miss (a controller behind the clock catches up: its frames
-// are already in), and a plan the cap cut short counts in time_capped_plans. A restarted controller joining a run under way starts its
-// MPC at the next slot from an uninformative prior and holds the vehicle
+// (controller.mpc.max_solve_time_ms, default 0.4 Ts) and publishes; a packet
+// published after 0.7 Ts (kControlDeadline) is a deadline miss (a controller
+// behind the clock catches up: its frames are already in), and a plan the cap
+// cut short counts in time_capped_plans. A restarted controller joining a run
+// under way starts its MPC at the next slot from an uninformative prior and holds the vehicle
 // with stop sequences until its estimate is trustworthy
 // (controller.rejoin.*, controller/estimation/estimate_trust.hpp), counting
 // the held slots (counter held_slots); it writes controller.<n>.csv

@@ -39,10 +39,10 @@ StateEstimator::StateEstimator(const StateEstimatorOptions& options)
     throw std::invalid_argument("StateEstimatorOptions: history_slots must be >= 1");
   }
   if (options_.compensation == CompensationMode::kReplay) anchor_ = filter_;
-  if (olderAllowed()) current_prior_ = filter_;
+  if (fusesOlderMeasurements()) current_prior_ = filter_;
 }
 
-bool StateEstimator::olderAllowed() const {
+bool StateEstimator::fusesOlderMeasurements() const {
   return options_.fuse_older_readings && options_.compensation == CompensationMode::kPaper;
 }
 
@@ -87,7 +87,7 @@ FuseResult StateEstimator::fuseMeasurement(const RangeBearing& z, Slot measured_
     ++counters_.from_future;
     return result;
   }
-  const bool older_allowed = olderAllowed();
+  const bool older_allowed = fusesOlderMeasurements();
   if (older_allowed && fused_slots_.count(measured_at) != 0) {
     result.status = FuseStatus::kAlreadyFused;
     ++counters_.already_fused;
@@ -141,7 +141,7 @@ PlanStatus StateEstimator::commitPlan(Slot k, const ControlSequence& plan) {
   const bool valid = isValidControlSequence(plan);
   SlotRecord record{
       valid ? plan.inputs.front() : believedInputWithoutPlan(k), filter_.estimate().theta, {}, {}, {}};
-  if (olderAllowed()) {
+  if (fusesOlderMeasurements()) {
     record.prior = std::move(current_prior_);
     record.fused = std::move(current_fused_);
     current_fused_.clear();
@@ -156,7 +156,7 @@ PlanStatus StateEstimator::commitPlan(Slot k, const ControlSequence& plan) {
   filter_.predict(record.believed_input);  // finite by construction
   history_.push_back(std::move(record));
   ++slot_;
-  if (olderAllowed()) current_prior_ = filter_;
+  if (fusesOlderMeasurements()) current_prior_ = filter_;
 
   while (history_.size() > static_cast<std::size_t>(options_.history_slots)) {
     if (anchor_ && anchor_slot_ == oldestRecordedSlot()) {

@@ -158,6 +158,10 @@ class StateEstimator {
   const Pose& estimate() const { return filter_.estimate(); }
   const Eigen::Matrix3d& covariance() const { return filter_.covariance(); }
 
+  /// Whether a measurement older than the last fused one is fused
+  /// (StateEstimatorOptions::fuse_older_readings, in kPaper only).
+  bool fusesOlderMeasurements() const;
+
   /// The slot k whose state estimate() describes.
   Slot slot() const { return slot_; }
   const StateEstimatorCounters& counters() const { return counters_; }
@@ -178,7 +182,6 @@ class StateEstimator {
   Slot oldestRecordedSlot() const { return slot_ - static_cast<Slot>(history_.size()); }
   const SlotRecord& record(Slot s) const;
   SlotRecord& record(Slot s);
-  bool olderAllowed() const;
   UpdateStatus fuseAtItsSlot(const RangeBearing& z, Slot measured_at);
   Input believedInputWithoutPlan(Slot k) const;
   RangeBearing compensate(const RangeBearing& z, Slot measured_at) const;

@@ -9,10 +9,7 @@ MpcController::MpcController(const StateEstimatorOptions& estimator, const MpcOp
                              const UncertaintyMarginOptions& uncertainty_margin,
                              const ReferenceTrajectory& reference,
                              const std::optional<EstimateTrustOptions>& hold_until_trusted)
-    : estimator_(estimator),
-      planner_(mpc, reference),
-      uncertainty_margin_(uncertainty_margin),
-      fuse_older_readings_(estimator.fuse_older_readings) {
+    : estimator_(estimator), planner_(mpc, reference), uncertainty_margin_(uncertainty_margin) {
   if (hold_until_trusted) trust_.emplace(*hold_until_trusted);
 }
 
@@ -40,7 +37,7 @@ ControlDecision MpcController::step(Slot k, const SensorReading* fresh) {
 }
 
 void MpcController::observeOlder(Slot k, const std::vector<SensorReading>& older) {
-  if (!fuse_older_readings_) return;
+  if (!estimator_.fusesOlderMeasurements()) return;
   for (const SensorReading& reading : older) estimator_.fuseMeasurement(reading.measurement, reading.generation_slot, k);
 }
 

@@ -33,8 +33,9 @@ class MpcController final : public Controller {
                 const std::optional<EstimateTrustOptions>& hold_until_trusted = std::nullopt);
 
   ControlDecision step(Slot k, const SensorReading* fresh) override;
-  /// Fuses each reading (StateEstimatorOptions::fuse_older_readings), or
-  /// ignores them all when that is off.
+  /// Fuses each reading when the estimator fuses older measurements
+  /// (StateEstimatorOptions::fuse_older_readings, compensation paper), or
+  /// ignores them all.
   void observeOlder(Slot k, const std::vector<SensorReading>& older) override;
 
   const StateEstimator& estimator() const { return estimator_; }
@@ -48,7 +49,6 @@ class MpcController final : public Controller {
   MpcPlanner planner_;
   std::optional<EstimateTrust> trust_;
   UncertaintyMarginOptions uncertainty_margin_;
-  bool fuse_older_readings_;
   std::vector<Obstacle> observed_obstacles_;
   Slot obstacles_observed_at_ = 0;
 };
