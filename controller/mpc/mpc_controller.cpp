@@ -22,7 +22,8 @@ ControlDecision MpcController::step(Slot k, const SensorReading* fresh) {
     obstacles_observed_at_ = fresh->generation_slot;
   }
   if (trust_ && !trust_->observe(fused, estimator_.covariance())) return hold(k);
-  const double age_s = static_cast<double>(k - obstacles_observed_at_) * planner_.options().problem.ts_s;
+  if (!obstacles_observed_at_) return hold(k);
+  const double age_s = static_cast<double>(k - *obstacles_observed_at_) * planner_.options().problem.ts_s;
   std::vector<Obstacle> obstacles_now;
   obstacles_now.reserve(observed_obstacles_.size());
   for (const Obstacle& o : observed_obstacles_) obstacles_now.push_back(predictObstacle(o, age_s));

@@ -7,6 +7,13 @@
 // estimate's uncertainty along its direction (uncertainty_margin.hpp) before
 // the planner sees it.
 //
+// Until its first reading it knows nothing of the obstacles, so it plans
+// nothing and sends stop sequences (status kHeldStatusName): a plan made
+// without them drove the point-stabilisation robot into the obstacle's
+// safety disc, which sits 1.7 cm from the start, and the next 0.3 s went on
+// backing out of it. The first reading comes within max_delay of the S->C
+// link unless it is lost: a few slots.
+//
 // A controller joining a run under way (a restart) is built with
 // `hold_until_trusted`: until EstimateTrust says its estimate is trustworthy
 // it fuses readings but plans nothing and sends stop sequences (status
@@ -50,7 +57,8 @@ class MpcController final : public Controller {
   std::optional<EstimateTrust> trust_;
   UncertaintyMarginOptions uncertainty_margin_;
   std::vector<Obstacle> observed_obstacles_;
-  Slot obstacles_observed_at_ = 0;
+  /// Generation slot of the reading the obstacles came from; none before the first.
+  std::optional<Slot> obstacles_observed_at_;
 };
 
 }  // namespace ugv

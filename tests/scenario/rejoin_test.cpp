@@ -1,7 +1,8 @@
 // A controller joining a run under way (estimator.first_slot > 0): the
 // factory gives it an uninformative prior and holds the vehicle (zero
 // sequences of the horizon's length, status "held") until EstimateTrust
-// trusts the estimate, then it plans; a controller from slot 0 never holds.
+// trusts the estimate, then it plans; a controller from slot 0 holds only
+// until its first reading, which tells it the obstacles.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -58,10 +59,19 @@ TEST(Rejoin, TheCovarianceBoundCanBeTheLastCondition) {
   EXPECT_EQ(heldSlots(*controller, 50, Pose{5.0, 0.0, 1.5}, config.controller.mpc.problem.horizon_slots), 4);
 }
 
-TEST(Rejoin, AControllerFromSlotZeroNeverHolds) {
+TEST(Rejoin, AControllerFromSlotZeroHoldsOnlyUntilItsFirstReading) {
   const ScenarioConfig config = loadScenario(kCircle);
   const auto controller = makeController(config);
-  EXPECT_EQ(heldSlots(*controller, 0, Pose{5.0, 0.0, 1.5}, config.controller.mpc.problem.horizon_slots), 0);
+  // No reading at slots 0-2 (delayed or lost): nothing known of the
+  // obstacles, so stop sequences; the reading at slot 3 ends the hold.
+  for (Slot k = 0; k < 3; ++k) {
+    const ControlDecision decision = controller->step(k, nullptr);
+    EXPECT_EQ(decision.status, kHeldStatusName) << k;
+    for (const Input& u : decision.sequence.inputs) EXPECT_TRUE(u.v == 0.0 && u.omega == 0.0);
+  }
+  EXPECT_EQ(heldSlots(*controller, 3, Pose{5.0, 0.0, 1.5}, config.controller.mpc.problem.horizon_slots), 0);
+  // Once planning, a slot without a reading plans on the prediction.
+  EXPECT_NE(controller->step(4, nullptr).status, kHeldStatusName);
 }
 
 }  // namespace

@@ -29,10 +29,18 @@ TEST(UgvSimCli, RerunWithSameSeedIsByteIdentical) {
   EXPECT_EQ(slurp(a + "/predictions.csv"), slurp(b + "/predictions.csv"));
 }
 
-TEST(UgvSimCli, PredictionsHoldTheMpcNodesOfEverySlot) {
+TEST(UgvSimCli, PredictionsHoldTheMpcNodesOfEveryPlannedSlot) {
   const std::string dir = freshDir("predictions");
   ASSERT_EQ(run("--config " + kScenarios + "circle.yaml --set duration_s=0.5 --log-level warn --out " + dir).exit_code,
             0);
+  // The MPC holds the vehicle (status "held", no plan) until its first
+  // reading; from then on it plans every slot.
+  const std::string trajectory = slurp(dir + "/trajectory.csv");
+  int held = 0;
+  for (std::size_t at = trajectory.find(",held,"); at != std::string::npos; at = trajectory.find(",held,", at + 1)) {
+    ++held;
+  }
+  EXPECT_LE(held, 6);  // the first reading arrives within max_delay (5 slots) unless lost
   std::ifstream in(dir + "/predictions.csv");
   std::string line;
   ASSERT_TRUE(std::getline(in, line));
@@ -45,14 +53,14 @@ TEST(UgvSimCli, PredictionsHoldTheMpcNodesOfEverySlot) {
     int slot = -1, node = -1;
     double x = 0, y = 0;
     ASSERT_EQ(std::sscanf(line.c_str(), "%d,%d,%lf,%lf", &slot, &node, &x, &y), 4) << line;
-    EXPECT_EQ(slot, rows / 8) << line;
+    EXPECT_EQ(slot, held + rows / 8) << line;
     EXPECT_EQ(node, rows % 8) << line;
     if (node == 0) {
       EXPECT_LT(std::hypot(x - 5.0, y), 0.3 + 1.0 * 0.01 * slot) << line;
     }
     ++rows;
   }
-  EXPECT_EQ(rows, 50 * 8);
+  EXPECT_EQ(rows, (50 - held) * 8);
 }
 
 TEST(UgvSimCli, WritesMetricsWithTheDocumentedKeys) {
