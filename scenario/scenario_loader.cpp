@@ -6,6 +6,8 @@
 
 #include "common/angles.hpp"
 #include "common/atomic_file.hpp"
+#include "channel/link_emulator.hpp"
+#include "controller/estimation/expected_input.hpp"
 #include "scenario/link_section.hpp"
 #include "scenario/scenario_config.hpp"
 #include "scenario/yaml_section.hpp"
@@ -332,6 +334,12 @@ ScenarioConfig readScenario(const std::vector<std::string>& files, const std::ve
   StateEstimatorOptions& est = c.controller.estimator;
   est.compensation = *parseCompensationMode(controller.choice("compensation", "paper", {"paper", "none", "replay"}));
   est.fuse_older_readings = controller.boolean("fuse_older_readings", est.fuse_older_readings);
+  if (controller.boolean("expected_actuation", true)) {
+    // A few lags beyond the delay bound carry the mass that losses push back.
+    const LinkOptions& c2a = c.controller_to_actuator;
+    est.actuation_lag_probabilities =
+        actuationLagProbabilities(analyticalPacketErrorRate(c2a), c2a.max_delay_slots, c2a.max_delay_slots + 4);
+  }
   est.ekf.ts_s = c.ts_s;
   est.ekf.initial_pose = c.plant.initial_pose;
   est.ekf.process_speed_std = c.plant.input_speed_noise_std;

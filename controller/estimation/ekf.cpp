@@ -117,14 +117,15 @@ Ekf::Ekf(const EkfOptions& options) : options_(options), estimate_(options.initi
   }
 }
 
-PredictStatus Ekf::predict(const Input& u) {
-  if (!isFiniteInput(u)) return PredictStatus::kRejectedNonFinite;
+PredictStatus Ekf::predict(const Input& u, const Eigen::Vector2d& extra_input_variance) {
+  if (!isFiniteInput(u) || !extra_input_variance.allFinite()) return PredictStatus::kRejectedNonFinite;
   const double ts = options_.ts_s;
   const Eigen::Matrix3d a = unicycleStateJacobian(estimate_, u, ts);
   const Eigen::Matrix<double, 3, 2> b = unicycleInputJacobian(estimate_, ts);
   Eigen::Matrix2d q = process_noise_;
   q(0, 0) += std::pow(options_.input_proportional_std[0] * u.v, 2);
   q(1, 1) += std::pow(options_.input_proportional_std[1] * u.omega, 2);
+  q.diagonal() += extra_input_variance;
   covariance_ = a * covariance_ * a.transpose() + b * q * b.transpose();
   estimate_ = stepUnicycle(estimate_, u, ts);
   estimate_.theta = wrapAngle(estimate_.theta);

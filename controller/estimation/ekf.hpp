@@ -71,10 +71,11 @@ struct EkfOptions {
   double process_yaw_rate_std = 0.0349;
   /// Extra input noise proportional to the input itself: the std of d_v
   /// grows by this fraction of |v|, that of d_omega by this fraction of
-  /// |omega|. The paper's EKF has none (0, 0). Model mismatch in motion (a
-  /// plan other than the believed one applied after a C->A loss, slip) is
-  /// largest at speed; a filter that ignores it leaves the stop overconfident
-  /// and slow to correct its bias at rest.
+  /// |omega|. The paper's EKF has none (0, 0), nor do the scenarios: a
+  /// plan other than the believed one applied after a C->A loss or delay is
+  /// modelled slot by slot instead (StateEstimatorOptions::
+  /// actuation_lag_probabilities). For mismatch that grows with speed
+  /// (slip, a plant unlike the model).
   std::array<double, 2> input_proportional_std = {0.0, 0.0};
   /// sigma_r of the range noise assumed in R, metres; must be > 0.
   double range_std = 0.1;
@@ -115,8 +116,10 @@ class Ekf {
   /// or is not finite.
   explicit Ekf(const EkfOptions& options);
 
-  /// Time update with the input believed applied during this slot.
-  PredictStatus predict(const Input& u);
+  /// Time update with the input believed applied during this slot; its
+  /// uncertainty beyond the options' input noise, a variance per (v, omega),
+  /// is added to Q (expected_input.hpp).
+  PredictStatus predict(const Input& u, const Eigen::Vector2d& extra_input_variance = Eigen::Vector2d::Zero());
 
   /// Measurement update with a reading of the vehicle at the current slot.
   UpdateStatus update(const RangeBearing& z);

@@ -1,6 +1,8 @@
 #include "controller/estimation/state_estimator.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <numeric>
 #include <stdexcept>
 #include <utility>
 
@@ -10,6 +12,7 @@
 #include "common/angles.hpp"
 #include "common/unicycle.hpp"
 #include "common/beacon_model.hpp"
+#include "controller/estimation/expected_input.hpp"
 
 namespace ugv {
 
@@ -38,6 +41,14 @@ StateEstimator::StateEstimator(const StateEstimatorOptions& options)
   if (options_.history_slots < 1) {
     throw std::invalid_argument("StateEstimatorOptions: history_slots must be >= 1");
   }
+  const std::vector<double>& w = options_.actuation_lag_probabilities;
+  const double total = std::accumulate(w.begin(), w.end(), 0.0);
+  if (!w.empty() && (std::any_of(w.begin(), w.end(), [](double p) { return !(p >= 0.0); }) ||
+                     std::abs(total - 1.0) > 1e-9 || w.size() > static_cast<std::size_t>(options_.history_slots))) {
+    throw std::invalid_argument(
+        "StateEstimatorOptions: actuation_lag_probabilities must be non-negative, sum to 1 and be at most "
+        "history_slots long");
+  }
   if (options_.compensation == CompensationMode::kReplay) anchor_ = filter_;
   if (fusesOlderMeasurements()) current_prior_ = filter_;
 }
@@ -60,7 +71,7 @@ UpdateStatus StateEstimator::fuseAtItsSlot(const RangeBearing& z, Slot measured_
   if (!changesTheFilter(status)) return status;  // the filter stays as it is
   at.fused.push_back(z);
   for (Slot t = measured_at; t < slot_; ++t) {
-    refiltered.predict(record(t).believed_input);
+    refiltered.predict(record(t).believed_input, record(t).believed_input_variance);
     std::vector<RangeBearing>* fused_there = &current_fused_;
     if (t + 1 < slot_) {
       SlotRecord& next = record(t + 1);
@@ -139,8 +150,7 @@ PlanStatus StateEstimator::commitPlan(Slot k, const ControlSequence& plan) {
     return PlanStatus::kWrongSlot;
   }
   const bool valid = isValidControlSequence(plan);
-  SlotRecord record{
-      valid ? plan.inputs.front() : believedInputWithoutPlan(k), filter_.estimate().theta, {}, {}, {}};
+  SlotRecord record = believedRecord(k, plan, valid);
   if (fusesOlderMeasurements()) {
     record.prior = std::move(current_prior_);
     record.fused = std::move(current_fused_);
@@ -153,14 +163,14 @@ PlanStatus StateEstimator::commitPlan(Slot k, const ControlSequence& plan) {
   } else {
     ++counters_.plans_rejected;
   }
-  filter_.predict(record.believed_input);  // finite by construction
+  filter_.predict(record.believed_input, record.believed_input_variance);  // finite by construction
   history_.push_back(std::move(record));
   ++slot_;
   if (fusesOlderMeasurements()) current_prior_ = filter_;
 
   while (history_.size() > static_cast<std::size_t>(options_.history_slots)) {
     if (anchor_ && anchor_slot_ == oldestRecordedSlot()) {
-      anchor_->predict(history_.front().believed_input);
+      anchor_->predict(history_.front().believed_input, history_.front().believed_input_variance);
       ++anchor_slot_;
     }
     history_.pop_front();
@@ -179,6 +189,34 @@ StateEstimator::SlotRecord& StateEstimator::record(Slot s) {
 
 // Mirrors the actuator's safe-stop logic with a zero-delay link: keep applying
 // the last committed plan while it covers slot k, then stop.
+StateEstimator::SlotRecord StateEstimator::believedRecord(Slot k, const ControlSequence& plan, bool valid) const {
+  SlotRecord r;
+  r.believed_input = valid ? plan.inputs.front() : believedInputWithoutPlan(k);
+  r.reported_heading = filter_.estimate().theta;
+  const std::vector<double>& w = options_.actuation_lag_probabilities;
+  if (w.empty()) return r;
+  // Candidate j: what the actuator applies holding the plan of slot k - j.
+  // Before the history (the run's start) it held none and stood still; a
+  // slot whose plan was rejected left the actuator on an older plan, whose
+  // element that slot believed applied.
+  std::vector<Input> candidates(w.size());
+  candidates[0] = r.believed_input;
+  for (std::size_t j = 1; j < w.size(); ++j) {
+    const Slot s = k - static_cast<Slot>(j);
+    if (s < oldestRecordedSlot()) break;
+    const SlotRecord& older = record(s);
+    if (older.plan.empty()) {
+      candidates[j] = older.believed_input;
+    } else if (j < older.plan.size()) {
+      candidates[j] = older.plan[j];
+    }
+  }
+  const ExpectedInput expected = expectedInput(w, candidates);
+  r.believed_input = expected.mean;
+  r.believed_input_variance = expected.variance;
+  return r;
+}
+
 Input StateEstimator::believedInputWithoutPlan(Slot k) const {
   const Slot index = k - last_plan_.generation_slot;
   if (last_plan_.inputs.empty() || index >= static_cast<Slot>(last_plan_.inputs.size())) {
@@ -217,7 +255,7 @@ UpdateStatus StateEstimator::replay(const RangeBearing& z, Slot measured_at) {
 }
 
 void StateEstimator::predictOver(Ekf* filter, Slot from, Slot to) const {
-  for (Slot t = from; t < to; ++t) filter->predict(record(t).believed_input);
+  for (Slot t = from; t < to; ++t) filter->predict(record(t).believed_input, record(t).believed_input_variance);
 }
 
 void StateEstimator::countUpdate(UpdateStatus status) {

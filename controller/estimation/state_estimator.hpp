@@ -95,6 +95,14 @@ struct StateEstimatorOptions {
   /// if it were current, so an older one would be staler still; kReplay's
   /// anchor cannot go back before the last fused slot).
   bool fuse_older_readings = true;
+  /// w_j: the probability that the actuator applies, in slot k, the plan
+  /// committed at slot k - j (expected_input.hpp). Empty: the plan of slot k
+  /// itself is believed applied, exactly (the paper). Otherwise the believed
+  /// input is the mean of U*_{k-j}[j] under w (a stop where a plan is
+  /// missing or has run out) and their spread is added as input noise.
+  /// Non-negative, summing to 1. The scenario loader derives them from the
+  /// C->A link (controller.expected_actuation).
+  std::vector<double> actuation_lag_probabilities;
 };
 
 /// What fuseMeasurement did with a measurement.
@@ -170,6 +178,7 @@ class StateEstimator {
   // What the estimator knew about one past slot.
   struct SlotRecord {
     Input believed_input;     // input assumed applied during the slot
+    Eigen::Vector2d believed_input_variance = Eigen::Vector2d::Zero();  // its spread (expected_input.hpp)
     double reported_heading;  // estimate().theta when the plan was committed
     std::vector<Input> plan;  // U* committed at the slot; empty if rejected
     // fuse_older_readings only: the filter at the start of the slot and the
@@ -184,6 +193,10 @@ class StateEstimator {
   SlotRecord& record(Slot s);
   UpdateStatus fuseAtItsSlot(const RangeBearing& z, Slot measured_at);
   Input believedInputWithoutPlan(Slot k) const;
+  /// The record of slot k (now slot_) for `plan`, committed or not: its
+  /// believed input, and with actuation_lag_probabilities their mean over
+  /// the plans the actuator may hold.
+  SlotRecord believedRecord(Slot k, const ControlSequence& plan, bool valid) const;
   RangeBearing compensate(const RangeBearing& z, Slot measured_at) const;
   UpdateStatus replay(const RangeBearing& z, Slot measured_at);
   void predictOver(Ekf* filter, Slot from, Slot to) const;

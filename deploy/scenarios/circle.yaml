@@ -45,9 +45,6 @@ controller:
   algorithm: mpc
   compensation: paper
   ekf:
-    # Not in the paper: input noise grows with |v| and |omega| (10 %), which
-    # keeps the filter honest about model mismatch in motion (README, EKF).
-    input_proportional_std: [0.1, 0.1]
     # Not in the paper: readings whose innovation lies outside the 99.9 %
     # chi-square gate are not fused (docs/design.md, EKF).
     outlier_gate_probability: 0.999

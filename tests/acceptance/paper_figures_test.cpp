@@ -7,11 +7,9 @@
 //   circle (Experiment 1): mean Euclidean error <= the paper's 22.38 cm, and
 //   <= 11.5 cm as a regression guard (seeds 1-20 give 9.4-10.1 cm; the
 //   target of 9.0 cm median, 9.5 worst, is not reached);
-//   point stabilisation (Experiment 3): steady-state error <= 1.0 cm, the
-//   target (seeds 1-20: 0.33 cm median, 0.88 worst), within 5 cm of the goal
-//   for good by 3.7 s as a regression guard (seeds 1-20: 3.18 s median; the
-//   target of 3.5 s is missed on seed 15, 3.61 s, where the plan drives the
-//   last half metre at 0.5 m/s), heading at rest
+//   point stabilisation (Experiment 3): steady-state error <= 1.0 cm and
+//   within 5 cm of the goal for good by 3.5 s, the targets (seeds 1-20:
+//   0.33 cm median, 0.57 worst; 3.16 s median, 3.28 worst), heading at rest
 //   within 8 deg (it is not observed: docs/results.md, horizon section); over
 //   the worst channel of its table (5 dB, 50 ms) no collision and a mean
 //   steady-state error <= 1.89 cm;
@@ -58,7 +56,7 @@ TEST_P(PaperFigures, ReachedWithoutCollision) {
     EXPECT_LE(m.mean_position_error_m, 0.175);  // regression guard, see above
   } else {
     EXPECT_LE(m.steady_state_position_error_m, 0.010);
-    EXPECT_LE(m.settling_time_s, 3.7);  // regression guard, see above
+    EXPECT_LE(m.settling_time_s, 3.5);
     EXPECT_LE(m.steady_state_heading_error_deg, 8.0);
   }
 }

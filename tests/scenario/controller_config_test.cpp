@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "common/angles.hpp"
+#include "channel/link_emulator.hpp"
 #include "scenario/config_error.hpp"
 #include "scenario/controller_factory.hpp"
 #include "scenario/scenario_config.hpp"
@@ -51,6 +52,23 @@ TEST(ControllerConfig, AlgorithmSelectsTheController) {
 
 // The cited baseline has none of the project's guidance; the guided variant
 // keeps the scenario's.
+TEST(ControllerConfig, ExpectedActuationFollowsTheControllerToActuatorLink) {
+  // Nominal C->A link: 10 ms = 1 slot of delay, so lags 0..4; U*_k is held
+  // in slot k when it came at once (1/2) and was not lost, U*_{k-1} when it
+  // was not lost and U*_k did not come.
+  const ScenarioConfig nominal = load({});
+  const double p = analyticalPacketErrorRate(nominal.controller_to_actuator);
+  const std::vector<double>& w = nominal.controller.estimator.actuation_lag_probabilities;
+  ASSERT_EQ(w.size(), 5u);
+  EXPECT_DOUBLE_EQ(w[0], (1.0 - p) * 0.5);
+  EXPECT_DOUBLE_EQ(w[1], (1.0 - p) * (1.0 - (1.0 - p) * 0.5));
+  // Delays up to 30 ms: 4 steps of a_i = (1 - p)(i + 1) / 4, and 3 more lags.
+  const ScenarioConfig slow = load({"channel.controller_to_actuator.max_delay_ms=30"});
+  EXPECT_EQ(slow.controller.estimator.actuation_lag_probabilities.size(), 7u);
+  EXPECT_TRUE(load({"controller.expected_actuation=false"}).controller.estimator.actuation_lag_probabilities.empty());
+  EXPECT_EQ(rejectedKey({"controller.expected_actuation=maybe"}), "controller.expected_actuation");
+}
+
 TEST(ControllerConfig, MpcBasicPlansWithoutGuidance) {
   const auto planner = [](const std::string& name) {
     const auto c = makeController(load({"controller.algorithm=" + name}));
