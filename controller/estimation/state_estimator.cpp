@@ -187,8 +187,6 @@ StateEstimator::SlotRecord& StateEstimator::record(Slot s) {
   return history_[static_cast<std::size_t>(s - oldestRecordedSlot())];
 }
 
-// Mirrors the actuator's safe-stop logic with a zero-delay link: keep applying
-// the last committed plan while it covers slot k, then stop.
 StateEstimator::SlotRecord StateEstimator::believedRecord(Slot k, const ControlSequence& plan, bool valid) const {
   SlotRecord r;
   r.believed_input = valid ? plan.inputs.front() : believedInputWithoutPlan(k);
@@ -217,6 +215,8 @@ StateEstimator::SlotRecord StateEstimator::believedRecord(Slot k, const ControlS
   return r;
 }
 
+// Mirrors the actuator's safe-stop logic with a zero-delay link: keep applying
+// the last committed plan while it covers slot k, then stop.
 Input StateEstimator::believedInputWithoutPlan(Slot k) const {
   const Slot index = k - last_plan_.generation_slot;
   if (last_plan_.inputs.empty() || index >= static_cast<Slot>(last_plan_.inputs.size())) {

@@ -8,8 +8,9 @@
 //       call fuseMeasurement(z_j, j, k);
 //   (c) read estimate() as s_hat_k and solve the MPC;
 //   (d) call commitPlan(k, U*_k): the plan is buffered, U*_k[0] is taken as
-//       the input believed applied during slot k, and the filter predicts to
-//       k + 1.
+//       the input believed applied during slot k (or, with
+//       actuation_lag_probabilities, the mean of what the actuator may apply
+//       from the plans it may hold), and the filter predicts to k + 1.
 // The estimator starts at slot 0 with the prior EkfOptions::initial_pose.
 //
 // Compensation modes, for a measurement z_j fused at slot k >= j:
