@@ -168,19 +168,26 @@ TEST(Realtime, ARestartedControllerHoldsTheVehicleUntilItsEstimateIsTrusted) {
                                                                     "run.peer_timeout_s=1"}, dir);
   EXPECT_EQ(metrics["safety"]["collisions"].as<long>(), 0);
   EXPECT_GE(metrics["safety"]["min_clearance_m"].as<double>(), 0.10);
+  // Held slots: the first incarnation's few before its first reading, then
+  // the restarted one's until it trusts its estimate.
   const long held = metrics["realtime"]["controller_held_slots"].as<long>();
-  EXPECT_GE(held, 20) << "at least min_fused_readings slots";
-  EXPECT_LT(held, 200);
-  EXPECT_EQ(metrics["dds"]["processes"]["controller.2"]["counters"]["held_slots"].as<long>(), held);
-  // Then it steers again: inputs other than stops after the held slots.
   const CsvTable table = readCsv(dir + "/trajectory.csv");
   const auto status = std::find(table.columns.begin(), table.columns.end(), "controller_status_name") -
                       table.columns.begin();
-  const std::vector<double> v = column(dir, "v");
-  long last_held = -1, moving_after = 0;
+  long held_before_kill = 0, last_held = -1;
   for (std::size_t k = 0; k < table.rows.size(); ++k) {
-    if (table.rows[k][static_cast<std::size_t>(status)] == "held") last_held = static_cast<long>(k);
+    if (table.rows[k][static_cast<std::size_t>(status)] != "held") continue;
+    last_held = static_cast<long>(k);
+    held_before_kill += k < 300;
   }
+  EXPECT_LE(held_before_kill, 10) << "only the slots before the first reading";
+  const long held_after_restart = held - held_before_kill;
+  EXPECT_GE(held_after_restart, 20) << "at least min_fused_readings slots";
+  EXPECT_LT(held_after_restart, 200);
+  EXPECT_EQ(metrics["dds"]["processes"]["controller.2"]["counters"]["held_slots"].as<long>(), held_after_restart);
+  // Then it steers again: inputs other than stops after the held slots.
+  const std::vector<double> v = column(dir, "v");
+  long moving_after = 0;
   ASSERT_GT(last_held, 300);
   for (std::size_t k = static_cast<std::size_t>(last_held) + 1; k < v.size(); ++k) moving_after += v[k] != 0.0;
   EXPECT_GT(moving_after, 100) << "control did not resume";
