@@ -83,7 +83,13 @@ class Node {
   /// rejoin.
   void start(const std::vector<WriterTo>& writers, const std::vector<ReaderFrom>& readers);
   /// How far ahead of the moment all peers are ready the plant puts slot 0.
-  static constexpr std::chrono::milliseconds kStartDelay{500};
+  /// A peer that learns the epoch more than kMaxLateSlots after it joins as
+  /// a restart (held until its estimate is trusted); 500 ms was too little
+  /// over a lossy link: in one of two CI runs of the vehicle / ground
+  /// station test (2 ms, 5 % loss) the controller learned it 1.25 s late
+  /// and joined at slot 126. 2 s of slack for the peers' status to get
+  /// through, once, at the start of a run.
+  static constexpr std::chrono::milliseconds kStartDelay{2000};
   /// Runs `slot` for every slot from firstSlot() to the scenario's end
   /// (beginSlot before, endSlot after each), then finish(writers).
   void runSlots(const std::vector<WriterTo>& writers, const std::function<void(Slot)>& slot);
