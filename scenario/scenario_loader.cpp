@@ -195,6 +195,7 @@ void readMpc(const YamlSection& s, MpcOptions& mpc) {
   rejectRenamedKeys(s);
   const YamlSection warm_start = s.section("warm_start");
   mpc.warm_start.motion_primitives = warm_start.boolean("motion_primitives", mpc.warm_start.motion_primitives);
+  mpc.warm_start.advanced_plan = warm_start.boolean("advanced_plan", mpc.warm_start.advanced_plan);
   warm_start.finish();
   const YamlSection fallback = s.section("fallback");
   mpc.fallback.motion_primitives = fallback.boolean("motion_primitives", mpc.fallback.motion_primitives);

@@ -104,8 +104,9 @@ MpcPlan MpcPlanner::plan(Slot k, const Pose& estimate, const std::vector<Obstacl
                          const Deadline& deadline) {
   const long replans_before = route_.replans();
   MpcProblemData data = buildProblem(k, estimate, obstacles_now);  // stages 1 and 2
-  const BestCandidate warm_start =                                  // stage 3
-      bestWarmStart(MpcProblem(data), shiftedIntervalInputs(last_slot_inputs_, grid_), options_.warm_start);
+  const MpcProblem unrelieved(data);                                // stage 3
+  const BestCandidate warm_start =
+      bestWarmStart(unrelieved, shiftedPlan(unrelieved, last_slot_inputs_, options_.warm_start), options_.warm_start);
   relieveHeadingWeights(data, warm_start.z, options_.problem.heading_relief_distance_m);
   const MpcProblem problem(std::move(data));
   const SlsqpResult solved = solveSlsqp(problem, warm_start.z, options_.solver, deadline);    // stage 4

@@ -6,16 +6,46 @@
 
 namespace ugv {
 
-std::vector<Input> shiftedIntervalInputs(const std::vector<Input>& previous, const std::vector<int>& interval_slots) {
+namespace {
+
+// Sum over the obstacle constraints of the squared depth inside the disc, m^2.
+double squaredPenetration(const MpcProblem& problem, const std::vector<double>& z) {
+  double penetration_sq = 0.0;
+  for (const NodeObstacleConstraint& o : problem.data().obstacles) {
+    const double* s = z.data() + MpcProblem::stateOffset(o.node);
+    const double depth = o.min_distance - std::hypot(s[0] - o.x, s[1] - o.y);
+    if (depth > 0.0) penetration_sq += depth * depth;
+  }
+  return penetration_sq;
+}
+
+}  // namespace
+
+std::vector<Input> shiftedIntervalInputs(const std::vector<Input>& previous, const std::vector<int>& interval_slots,
+                                         int shift_slots) {
   std::vector<Input> inputs;
   if (previous.empty()) return inputs;
   const size_t last = previous.size() - 1;
-  size_t first_slot = 0;  // of interval i, from slot k
+  size_t first_slot = static_cast<size_t>(std::max(shift_slots, 0));  // of interval i, in the previous plan
   for (int m : interval_slots) {
-    inputs.push_back(previous[std::min<size_t>(1 + first_slot, last)]);
+    inputs.push_back(previous[std::min(first_slot, last)]);
     first_slot += static_cast<size_t>(m);
   }
   return inputs;
+}
+
+std::vector<Input> shiftedPlan(const MpcProblem& problem, const std::vector<Input>& previous,
+                               const WarmStartOptions& options) {
+  const std::vector<int>& grid = problem.data().interval_slots;
+  std::vector<Input> shifted = shiftedIntervalInputs(previous, grid);
+  if (!options.advanced_plan || shifted.empty() || grid.empty() || grid.front() <= 1) return shifted;
+  std::vector<Input> advanced = shiftedIntervalInputs(previous, grid, grid.front());
+  const std::vector<double> advanced_z = problem.rollout(advanced), shifted_z = problem.rollout(shifted);
+  // Never into an obstacle deeper than the one-slot shift goes: SQP from a
+  // start inside a disc can find its linearised constraints inconsistent.
+  if (squaredPenetration(problem, advanced_z) > squaredPenetration(problem, shifted_z)) return shifted;
+  const double advanced_score = scoreRollout(problem, advanced_z, options.scoring);
+  return advanced_score < scoreRollout(problem, shifted_z, options.scoring) ? advanced : shifted;
 }
 
 std::vector<Input> shiftedSlotInputs(const std::vector<Input>& previous, int horizon_slots) {
@@ -74,13 +104,7 @@ std::vector<std::vector<Input>> candidateInputs(const MpcProblemData& data, cons
 }
 
 double scoreRollout(const MpcProblem& problem, const std::vector<double>& z, const CandidateScoring& scoring) {
-  double penetration_sq = 0.0;
-  for (const NodeObstacleConstraint& o : problem.data().obstacles) {
-    const double* s = z.data() + MpcProblem::stateOffset(o.node);
-    const double depth = o.min_distance - std::hypot(s[0] - o.x, s[1] - o.y);
-    if (depth > 0.0) penetration_sq += depth * depth;
-  }
-  return problem.cost(z.data(), nullptr) + scoring.penetration_penalty * penetration_sq;
+  return problem.cost(z.data(), nullptr) + scoring.penetration_penalty * squaredPenetration(problem, z);
 }
 
 BestCandidate bestCandidate(const MpcProblem& problem, const std::vector<Input>& shifted_plan, bool motion_primitives,

@@ -6,7 +6,8 @@
 // several candidate input sequences are rolled out through the exact dynamics
 // and scored by the MPC cost plus a steep penalty on obstacle penetration; the
 // best one seeds SQP:
-//   - the previous optimal plan, shifted by one slot (the usual warm start);
+//   - the previous optimal plan, shifted by one slot (the usual warm start),
+//     or advanced past its first interval if that scores better (below);
 //   - the reference feed-forward inputs;
 //   - motion primitives: face the goal (or its opposite) and drive, and a
 //     turn at a few yaw rates and speeds for the first half of the horizon,
@@ -15,6 +16,16 @@
 // The same candidates, scored the same way, are the fallback pool of plan
 // selection (plan_selection.hpp), which has its own switch for the
 // primitives. All of this is deterministic and costs a few dozen rollouts.
+//
+// Why the advanced shift: with move blocking, the shifted plan gives each
+// interval the input of its first slot. A plan that stands (turns in place)
+// for its first interval and drives after it is, one slot later, again a
+// plan that stands for a whole interval; SQP from there keeps it, and the
+// robot waits an interval's worth each slot, for as long as the loop
+// lasts (0.2-0.5 s against the obstacle in the point run). Advancing the
+// previous plan by its first interval instead drops the wait: the same way,
+// started now. It is scored like every candidate, so it replaces the
+// one-slot shift only where it is the better start.
 #pragma once
 
 #include <vector>
@@ -36,13 +47,24 @@ struct CandidateScoring {
 struct WarmStartOptions {
   /// Try motion primitives besides the shifted plan and the feed-forward.
   bool motion_primitives = true;
+  /// Let the previous plan advanced past its first interval stand for the
+  /// shifted plan where it scores better (file comment). Off: the one-slot
+  /// shift only, the usual warm start.
+  bool advanced_plan = true;
   CandidateScoring scoring;
 };
 
-/// U*_{k-1} (slot inputs) shifted by one slot onto the K intervals of
-/// `interval_slots`: interval i takes the input of its first slot. Empty
-/// when `previous` is.
-std::vector<Input> shiftedIntervalInputs(const std::vector<Input>& previous, const std::vector<int>& interval_slots);
+/// U*_{k-1} (slot inputs) shifted by `shift_slots` slots onto the K
+/// intervals of `interval_slots`: interval i takes the input of its first
+/// slot (the previous plan's last beyond its end). Empty when `previous` is.
+std::vector<Input> shiftedIntervalInputs(const std::vector<Input>& previous, const std::vector<int>& interval_slots,
+                                         int shift_slots = 1);
+
+/// The shifted plan the warm start offers for U*_{k-1} = `previous`: the
+/// one-slot shift, or, when options.advanced_plan, the shift by the first
+/// interval's length if its rollout scores lower. Empty when `previous` is.
+std::vector<Input> shiftedPlan(const MpcProblem& problem, const std::vector<Input>& previous,
+                               const WarmStartOptions& options);
 
 /// U*_{k-1} shifted by one slot and ended stopped (the plan runs out), or
 /// `horizon_slots` stops when there is none.

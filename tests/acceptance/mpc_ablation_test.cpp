@@ -78,6 +78,20 @@ TEST(MpcAblation, WithoutTheWarmStartPrimitivesThePointRunCanStallAtTheObstacle)
   EXPECT_GT(worst_without, 1.5 * worst_with);
 }
 
+// With move blocking the one-slot shift keeps a plan that turns in place
+// for its first interval and drives after it waiting a whole interval each
+// slot; against the obstacle's disc the point robot then stands for 0.2-0.5
+// s. Seed 190 (not an evaluation seed): within 5 cm of the goal by 2.88 s
+// with the advanced shift, 3.71 s without (two stands, 0.74-0.92 s and
+// 1.37-1.84 s; docs/results.md).
+TEST(MpcAblation, WithoutTheAdvancedShiftThePointRobotWaitsAtTheObstacle) {
+  const RunMetrics advanced = runScenario("point_stabilization", 190);
+  const RunMetrics shifted = runScenario("point_stabilization", 190, {"controller.mpc.warm_start.advanced_plan=false"});
+  EXPECT_EQ(advanced.collisions, 0);
+  EXPECT_LT(advanced.settling_time_s, 3.1);
+  EXPECT_GT(shifted.settling_time_s, 3.5);
+}
+
 // The route's grid (0.1 m) keeps the robot about a cell beyond an obstacle's
 // disc, where the least-error path hugs it; pulling each node target from
 // the route's point towards the reference, up to 4 cm from the disc,

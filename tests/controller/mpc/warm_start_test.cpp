@@ -1,5 +1,5 @@
-// Warm starts by hand: the shifted plan on the grid, the candidate list and
-// the preference for the shifted plan.
+// Warm starts by hand: the shifted plan on the grid, the advanced shift, the
+// candidate list and the preference for the shifted plan.
 #include <gtest/gtest.h>
 
 #include "controller/mpc/warm_start.hpp"
@@ -37,6 +37,52 @@ TEST(WarmStart, ShiftsThePreviousPlanBySlotOntoTheGrid) {
   EXPECT_DOUBLE_EQ(slots[1].v, 0.2);
   EXPECT_DOUBLE_EQ(slots[2].v, 0.0);  // ends stopped
   EXPECT_EQ(shiftedSlotInputs({}, 4).size(), 4u);
+}
+
+TEST(WarmStart, ShiftsBySeveralSlotsAndHoldsTheLastBeyondTheEnd) {
+  // Shifted by the first interval (2 slots): the old plan's slots 2, 4, 6.
+  const std::vector<Input> advanced = shiftedIntervalInputs(numbered(8), {2, 2, 4}, 2);
+  ASSERT_EQ(advanced.size(), 3u);
+  EXPECT_DOUBLE_EQ(advanced[0].v, 0.2);
+  EXPECT_DOUBLE_EQ(advanced[1].v, 0.4);
+  EXPECT_DOUBLE_EQ(advanced[2].v, 0.6);
+  // Past the end the previous plan's last slot stands in.
+  EXPECT_DOUBLE_EQ(shiftedIntervalInputs(numbered(5), {2, 2, 4}, 2)[2].v, 0.4);
+}
+
+// A plan that waits its first interval (2 slots) and then drives to the goal
+// 1 m ahead: shifted by one slot it waits a whole interval again, advanced
+// past the wait it drives at once and scores lower, so it stands for the
+// shifted plan; switched off, the one-slot shift is kept.
+TEST(WarmStart, AWaitingPlanIsAdvancedPastItsFirstInterval) {
+  MpcProblemData data = restingProblem();
+  data.ts_s = 0.1;
+  const MpcProblem problem(data);
+  std::vector<Input> wait_then_drive(8, Input{0.5, 0.0});
+  wait_then_drive[0] = wait_then_drive[1] = Input{0.0, 0.0};
+  WarmStartOptions options;
+  const std::vector<Input> advanced = shiftedPlan(problem, wait_then_drive, options);
+  ASSERT_EQ(advanced.size(), 3u);
+  EXPECT_DOUBLE_EQ(advanced[0].v, 0.5);
+  options.advanced_plan = false;
+  EXPECT_DOUBLE_EQ(shiftedPlan(problem, wait_then_drive, options)[0].v, 0.0);
+  EXPECT_TRUE(shiftedPlan(problem, {}, WarmStartOptions{}).empty());
+}
+
+// Where the previous plan's first interval does the work (drive the 0.1 m to
+// the goal, then stand), skipping it would stand 0.1 m short: the one-slot
+// shift stays.
+TEST(WarmStart, APlanWhoseFirstIntervalCountsKeepsTheOneSlotShift) {
+  MpcProblemData data = restingProblem();
+  data.ts_s = 0.1;
+  data.reference_states.assign(4, Pose{0.1, 0.0, 0.0});
+  const MpcProblem problem(data);
+  std::vector<Input> drive_then_stand(8, Input{0.0, 0.0});
+  drive_then_stand[0] = drive_then_stand[1] = Input{0.5, 0.0};
+  const std::vector<Input> kept = shiftedPlan(problem, drive_then_stand, WarmStartOptions{});
+  ASSERT_EQ(kept.size(), 3u);
+  EXPECT_DOUBLE_EQ(kept[0].v, 0.5);
+  EXPECT_DOUBLE_EQ(kept[1].v, 0.0);
 }
 
 TEST(WarmStart, CandidatesAreShiftedFeedForwardThenPrimitivesWithinTheLimits) {
