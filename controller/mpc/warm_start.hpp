@@ -25,7 +25,10 @@
 // lasts (0.2-0.5 s against the obstacle in the point run). Advancing the
 // previous plan by its first interval instead drops the wait: the same way,
 // started now. It is scored like every candidate, so it replaces the
-// one-slot shift only where it is the better start.
+// one-slot shift only where it is the better start, and only if it goes no
+// deeper into an obstacle (SQP from a start inside a disc can find its
+// linearised constraints inconsistent); it then has the shifted plan's
+// preference over the other candidates.
 #pragma once
 
 #include <vector>
@@ -62,7 +65,8 @@ std::vector<Input> shiftedIntervalInputs(const std::vector<Input>& previous, con
 
 /// The shifted plan the warm start offers for U*_{k-1} = `previous`: the
 /// one-slot shift, or, when options.advanced_plan, the shift by the first
-/// interval's length if its rollout scores lower. Empty when `previous` is.
+/// interval's length if its rollout scores lower and penetrates the
+/// obstacles no deeper. Empty when `previous` is.
 std::vector<Input> shiftedPlan(const MpcProblem& problem, const std::vector<Input>& previous,
                                const WarmStartOptions& options);
 
