@@ -69,6 +69,29 @@ TEST(WarmStart, AWaitingPlanIsAdvancedPastItsFirstInterval) {
   EXPECT_TRUE(shiftedPlan(problem, {}, WarmStartOptions{}).empty());
 }
 
+// The same waiting plan beside an obstacle that driving at once would graze
+// (1 mm inside its disc at the first node, a penalty far below what the
+// earlier start gains): the one-slot shift is kept, since SQP from inside a
+// disc can find its linearised constraints inconsistent.
+TEST(WarmStart, TheAdvancedPlanGoesNoDeeperIntoAnObstacle) {
+  MpcProblemData data = restingProblem();
+  data.ts_s = 0.1;
+  NodeObstacleConstraint grazed;
+  grazed.node = 1;
+  grazed.x = 0.15;  // the advanced plan is at x = 0.1 at node 1, the shifted one at 0
+  grazed.min_distance = 0.051;
+  data.obstacles.push_back(grazed);
+  const MpcProblem problem(data);
+  std::vector<Input> wait_then_drive(8, Input{0.5, 0.0});
+  wait_then_drive[0] = wait_then_drive[1] = Input{0.0, 0.0};
+  const std::vector<Input> kept = shiftedPlan(problem, wait_then_drive, WarmStartOptions{});
+  ASSERT_EQ(kept.size(), 3u);
+  EXPECT_DOUBLE_EQ(kept[0].v, 0.0);
+  EXPECT_LT(scoreRollout(problem, problem.rollout(shiftedIntervalInputs(wait_then_drive, {2, 2, 4}, 2)),
+                         CandidateScoring{}),
+            scoreRollout(problem, problem.rollout(kept), CandidateScoring{}));  // it would score better
+}
+
 // Where the previous plan's first interval does the work (drive the 0.1 m to
 // the goal, then stand), skipping it would stand 0.1 m short: the one-slot
 // shift stays.
