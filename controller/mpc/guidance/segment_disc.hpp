@@ -35,8 +35,15 @@ inline std::vector<GuideDisc> discsAtNode(const ShapingContext& context, int i, 
   return discs;
 }
 
+/// Fraction of a segment inside a disc up to which it only touches it.
+inline constexpr double kTouchTolerance = 1e-9;
+
 /// Distance along the segment a->b at which it first enters the open disc d:
-/// 0 when a lies inside it, infinity when the segment does not meet it.
+/// 0 when a lies inside it, infinity when the segment does not meet it or
+/// only touches it (a segment from a point on the circle that leaves
+/// outwards does not enter: the uncertainty margin puts the circle through
+/// the robot whenever the robot is inside it, and every target would
+/// otherwise count as blocked).
 inline double segmentEntryDistance(const Pose& a, const Pose& b, const GuideDisc& d) {
   const double dx = b.x - a.x, dy = b.y - a.y;
   const double fx = a.x - d.x, fy = a.y - d.y;
@@ -48,8 +55,9 @@ inline double segmentEntryDistance(const Pose& a, const Pose& b, const GuideDisc
   if (disc < 0.0) return std::numeric_limits<double>::infinity();
   const double t = (-bq - std::sqrt(disc)) / len_sq;
   const double t_exit = (-bq + std::sqrt(disc)) / len_sq;
-  if (t_exit < 0.0 || t > 1.0) return std::numeric_limits<double>::infinity();
-  return std::max(t, 0.0) * std::sqrt(len_sq);
+  const double entry = std::max(t, 0.0), exit = std::min(t_exit, 1.0);
+  if (exit - entry <= kTouchTolerance) return std::numeric_limits<double>::infinity();
+  return entry * std::sqrt(len_sq);
 }
 
 }  // namespace ugv

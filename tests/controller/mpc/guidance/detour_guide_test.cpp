@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "controller/mpc/guidance/detour_guide.hpp"
 
@@ -47,6 +48,26 @@ TEST(DetourGuide, FreeWayAndDisabledLeaveTheTarget) {
   off.enabled = false;
   DetourGuide disabled(off);
   EXPECT_EQ(disabled.guide(Pose{0.0, 0.0, 0.1}, kTarget, {kDisc}).y, 0.0);
+}
+
+// The uncertainty margin puts a disc's circle through the robot whenever the
+// robot stands inside the margin (uncertainty_margin.hpp). From a point on
+// the circle, (0.5, 0) on kDisc's near side, a segment that leaves outwards
+// or along the tangent does not enter the disc and blocks nothing; one that
+// heads in enters at once. Counting the first as blocked sent every node's
+// target 60 deg round the disc, to one side or the other from slot to slot,
+// and the eight's robot stood and backed for 1.5 s at a static obstacle.
+TEST(DetourGuide, ARobotOnTheCircleIsBlockedOnlyTowardsTheDisc) {
+  const Pose on_circle{0.5, 0.0, 3.0};
+  EXPECT_EQ(segmentEntryDistance(on_circle, Pose{0.0, -1.0, 0.0}, kDisc), std::numeric_limits<double>::infinity());
+  EXPECT_EQ(segmentEntryDistance(on_circle, Pose{0.5, 1.0, 0.0}, kDisc), std::numeric_limits<double>::infinity());
+  EXPECT_EQ(segmentEntryDistance(on_circle, kTarget, kDisc), 0.0);
+  DetourGuide guide;
+  const Pose away{0.2, -0.6, 0.0};
+  const Pose aim = guide.guide(on_circle, away, {kDisc});
+  EXPECT_EQ(aim.x, away.x);
+  EXPECT_EQ(aim.y, away.y);
+  EXPECT_NE(guide.guide(on_circle, kTarget, {kDisc}).y, 0.0);  // behind the disc: round it
 }
 
 // As a TargetShaper: the obstacle's disc is its radius plus the safety
