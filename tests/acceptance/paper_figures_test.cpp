@@ -5,7 +5,7 @@
 // least 0.15 m (the safety band is 0.20 m; docs/design.md, "Uncertainty
 // margin"). Further:
 //   circle (Experiment 1): mean Euclidean error <= the paper's 22.38 cm, and
-//   <= 11.5 cm as a regression guard (seeds 1-20 give 9.3-10.3 cm; the
+//   <= 11.5 cm as a regression guard (seeds 1-20 give 9.2-10.0 cm; the
 //   target of 9.0 cm median, 9.5 worst, is not reached);
 //   point stabilisation (Experiment 3): steady-state error <= 1.0 cm and
 //   within 5 cm of the goal for good by 3.5 s, the targets (seeds 1-20:
@@ -17,7 +17,7 @@
 //   the worst channel of its table (5 dB, 50 ms) no collision and a mean
 //   steady-state error <= 1.89 cm;
 //   eight (Experiment 2): <= 17.5 cm as a regression guard (seeds 1-20 give
-//   15.3-15.9 cm; the target of 14.5 cm median, 15.5 worst, is not reached). Its
+//   15.0-16.0 cm; the target of 14.5 cm median, 15.5 worst, is not reached). Its
 //   13.48 cm is NOT reached with all eight obstacles: moving obstacle 4
 //   (from (6.5, 3) heading -180 deg at 0.5 m/s) closes the way over static
 //   obstacle 1 just when the reference runs there, and even a holonomic point
