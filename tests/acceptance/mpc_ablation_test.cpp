@@ -63,8 +63,8 @@ TEST(MpcAblation, WithoutTheRoutePlannerTheEightFallsFarBehind) {
 // behind an obstacle: without them SQP starts from the shifted plan and the
 // feed-forward (zero at a resting goal) only, and on some seeds the robot is
 // slow to commit to a way round, or never does. Seeds 1-3, mean error: with
-// them 24.0, 22.1 and 23.1 cm; without, 25.6 cm, 2.12 m (seed 2 never leaves
-// the start) and 34.5 cm.
+// them 19.9, 20.8 and 20.3 cm; without, 99.9 cm (seed 1 stands at the start
+// for most of the run), 24.9 and 20.8 cm.
 TEST(MpcAblation, WithoutTheWarmStartPrimitivesThePointRunCanStallAtTheObstacle) {
   double worst_with = 0.0, worst_without = 0.0;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
