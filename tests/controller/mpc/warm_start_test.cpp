@@ -22,6 +22,21 @@ MpcProblemData restingProblem() {
   return data;
 }
 
+// restingProblem at 0.1 s slots, where 2 cm more or less of position counts.
+MpcProblemData tenthSecondProblem() {
+  MpcProblemData data = restingProblem();
+  data.ts_s = 0.1;
+  return data;
+}
+
+// An 8-slot previous plan: `first` over the first interval (2 slots), then
+// `rest`.
+std::vector<Input> firstIntervalThen(const Input& first, const Input& rest) {
+  std::vector<Input> inputs(8, rest);
+  inputs[0] = inputs[1] = first;
+  return inputs;
+}
+
 TEST(WarmStart, ShiftsThePreviousPlanBySlotOntoTheGrid) {
   // Intervals of 2, 2, 4 slots start at slots 0, 2, 4 from k: the old plan's
   // slots 1, 3 and 5.
@@ -55,11 +70,8 @@ TEST(WarmStart, ShiftsBySeveralSlotsAndHoldsTheLastBeyondTheEnd) {
 // past the wait it drives at once and scores lower, so it stands for the
 // shifted plan; switched off, the one-slot shift is kept.
 TEST(WarmStart, AWaitingPlanIsAdvancedPastItsFirstInterval) {
-  MpcProblemData data = restingProblem();
-  data.ts_s = 0.1;
-  const MpcProblem problem(data);
-  std::vector<Input> wait_then_drive(8, Input{0.5, 0.0});
-  wait_then_drive[0] = wait_then_drive[1] = Input{0.0, 0.0};
+  const MpcProblem problem(tenthSecondProblem());
+  const std::vector<Input> wait_then_drive = firstIntervalThen(Input{0.0, 0.0}, Input{0.5, 0.0});
   WarmStartOptions options;
   const std::vector<Input> advanced = shiftedPlan(problem, wait_then_drive, options);
   ASSERT_EQ(advanced.size(), 3u);
@@ -74,16 +86,14 @@ TEST(WarmStart, AWaitingPlanIsAdvancedPastItsFirstInterval) {
 // earlier start gains): the one-slot shift is kept, since SQP from inside a
 // disc can find its linearised constraints inconsistent.
 TEST(WarmStart, TheAdvancedPlanGoesNoDeeperIntoAnObstacle) {
-  MpcProblemData data = restingProblem();
-  data.ts_s = 0.1;
+  MpcProblemData data = tenthSecondProblem();
   NodeObstacleConstraint grazed;
   grazed.node = 1;
   grazed.x = 0.15;  // the advanced plan is at x = 0.1 at node 1, the shifted one at 0
   grazed.min_distance = 0.051;
   data.obstacles.push_back(grazed);
   const MpcProblem problem(data);
-  std::vector<Input> wait_then_drive(8, Input{0.5, 0.0});
-  wait_then_drive[0] = wait_then_drive[1] = Input{0.0, 0.0};
+  const std::vector<Input> wait_then_drive = firstIntervalThen(Input{0.0, 0.0}, Input{0.5, 0.0});
   const std::vector<Input> kept = shiftedPlan(problem, wait_then_drive, WarmStartOptions{});
   ASSERT_EQ(kept.size(), 3u);
   EXPECT_DOUBLE_EQ(kept[0].v, 0.0);
@@ -96,12 +106,10 @@ TEST(WarmStart, TheAdvancedPlanGoesNoDeeperIntoAnObstacle) {
 // the goal, then stand), skipping it would stand 0.1 m short: the one-slot
 // shift stays.
 TEST(WarmStart, APlanWhoseFirstIntervalCountsKeepsTheOneSlotShift) {
-  MpcProblemData data = restingProblem();
-  data.ts_s = 0.1;
+  MpcProblemData data = tenthSecondProblem();
   data.reference_states.assign(4, Pose{0.1, 0.0, 0.0});
   const MpcProblem problem(data);
-  std::vector<Input> drive_then_stand(8, Input{0.0, 0.0});
-  drive_then_stand[0] = drive_then_stand[1] = Input{0.5, 0.0};
+  const std::vector<Input> drive_then_stand = firstIntervalThen(Input{0.5, 0.0}, Input{0.0, 0.0});
   const std::vector<Input> kept = shiftedPlan(problem, drive_then_stand, WarmStartOptions{});
   ASSERT_EQ(kept.size(), 3u);
   EXPECT_DOUBLE_EQ(kept[0].v, 0.5);
@@ -123,9 +131,7 @@ TEST(WarmStart, CandidatesAreShiftedFeedForwardThenPrimitivesWithinTheLimits) {
 }
 
 TEST(WarmStart, TheShiftedPlanWinsUnlessAnotherIsClearlyBetter) {
-  MpcProblemData data = restingProblem();
-  data.ts_s = 0.1;
-  const MpcProblem problem(data);
+  const MpcProblem problem(tenthSecondProblem());
   // The goal is 1 m ahead: backing off 1.6 cm costs a few per cent more
   // than standing still (the feed-forward), but the shifted plan keeps its
   // place while it scores within 20 % of the best; backing off at full
