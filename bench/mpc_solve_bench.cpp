@@ -30,7 +30,11 @@ double threadCpuMs() {
 
 int main(int argc, char** argv) {
   int exit_code = 0;
-  const std::optional<ugv::ScenarioConfig> scenario = ugv::benchScenario(argc, argv, exit_code);
+  const std::optional<ugv::ScenarioConfig> scenario = ugv::benchScenario(
+      argc, argv,
+      "Times the MPC's per-slot solve over a whole scenario run (median, p95, p99, max) and prints the "
+      "evaluation counts.",
+      exit_code);
   if (!scenario) return exit_code;
   const ugv::ScenarioConfig& config = *scenario;
   ugv::Simulation simulation(config);

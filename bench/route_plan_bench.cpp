@@ -16,7 +16,9 @@
 
 int main(int argc, char** argv) {
   int exit_code = 0;
-  const std::optional<ugv::ScenarioConfig> scenario = ugv::benchScenario(argc, argv, exit_code);
+  const std::optional<ugv::ScenarioConfig> scenario = ugv::benchScenario(
+      argc, argv, "Times the route plans along a scenario, every 0.1 s of the run (median, p95, max).",
+      exit_code);
   if (!scenario) return exit_code;
   const ugv::ScenarioConfig& config = *scenario;
   const ugv::ReferenceTrajectory reference(config.reference);

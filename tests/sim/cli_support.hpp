@@ -1,5 +1,5 @@
-// What the ugv_sim command-line tests share: running the built ugv_sim and
-// reading what it wrote.
+// What the command-line tests share: running the built ugv_sim (or another
+// built program) and reading what it wrote.
 #pragma once
 
 #include <sys/wait.h>
@@ -20,10 +20,10 @@ struct Outcome {
   std::string output;  // stdout and stderr
 };
 
-/// ugv_sim with `args` (a shell word list), to the end.
-inline Outcome run(const std::string& args) {
+/// `program` with `args` (a shell word list), to the end.
+inline Outcome runProgram(const std::string& program, const std::string& args) {
   Outcome outcome;
-  FILE* pipe = popen((kSim + " " + args + " 2>&1").c_str(), "r");
+  FILE* pipe = popen((program + " " + args + " 2>&1").c_str(), "r");
   if (!pipe) return outcome;
   char buffer[4096];
   while (size_t n = fread(buffer, 1, sizeof buffer, pipe)) outcome.output.append(buffer, n);
@@ -31,6 +31,9 @@ inline Outcome run(const std::string& args) {
   outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return outcome;
 }
+
+/// ugv_sim with `args`, to the end.
+inline Outcome run(const std::string& args) { return runProgram(kSim, args); }
 
 inline std::string slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
