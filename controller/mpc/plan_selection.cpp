@@ -34,8 +34,8 @@ SelectedPlan selectPlan(const MpcProblem& problem, const SlsqpResult& solved, co
     return plan;
   }
   const std::vector<int>& grid = problem.data().interval_slots;
-  const BestCandidate pool = bestCandidate(problem, shiftedIntervalInputs(previous, grid), options.motion_primitives,
-                                           options.scoring);
+  const BestCandidate pool = bestCandidate(problem, rolledOut(problem, shiftedIntervalInputs(previous, grid)),
+                                           options.motion_primitives, options.scoring);
   if (pool.scored && !pool.is_shifted_plan) {
     plan.status = MpcStatus::kFallbackWarmStart;
     plan.slot_inputs = slotInputs(problem, pool.z);

@@ -34,18 +34,25 @@ std::vector<Input> shiftedIntervalInputs(const std::vector<Input>& previous, con
   return inputs;
 }
 
-std::vector<Input> shiftedPlan(const MpcProblem& problem, const std::vector<Input>& previous,
-                               const WarmStartOptions& options) {
+RolledOutPlan rolledOut(const MpcProblem& problem, std::vector<Input> inputs) {
+  RolledOutPlan plan;
+  if (inputs.empty()) return plan;
+  plan.z = problem.rollout(inputs);
+  plan.inputs = std::move(inputs);
+  return plan;
+}
+
+RolledOutPlan shiftedPlan(const MpcProblem& problem, const std::vector<Input>& previous,
+                          const WarmStartOptions& options) {
   const std::vector<int>& grid = problem.data().interval_slots;
-  std::vector<Input> shifted = shiftedIntervalInputs(previous, grid);
-  if (!options.advanced_plan || shifted.empty() || grid.empty() || grid.front() <= 1) return shifted;
-  std::vector<Input> advanced = shiftedIntervalInputs(previous, grid, grid.front());
-  const std::vector<double> advanced_z = problem.rollout(advanced), shifted_z = problem.rollout(shifted);
+  RolledOutPlan shifted = rolledOut(problem, shiftedIntervalInputs(previous, grid));
+  if (!options.advanced_plan || shifted.inputs.empty() || grid.empty() || grid.front() <= 1) return shifted;
+  RolledOutPlan advanced = rolledOut(problem, shiftedIntervalInputs(previous, grid, grid.front()));
   // Never into an obstacle deeper than the one-slot shift goes: SQP from a
   // start inside a disc can find its linearised constraints inconsistent.
-  if (squaredPenetration(problem, advanced_z) > squaredPenetration(problem, shifted_z)) return shifted;
-  const double advanced_score = scoreRollout(problem, advanced_z, options.scoring);
-  return advanced_score < scoreRollout(problem, shifted_z, options.scoring) ? advanced : shifted;
+  if (squaredPenetration(problem, advanced.z) > squaredPenetration(problem, shifted.z)) return shifted;
+  const double advanced_score = scoreRollout(problem, advanced.z, options.scoring);
+  return advanced_score < scoreRollout(problem, shifted.z, options.scoring) ? advanced : shifted;
 }
 
 std::vector<Input> shiftedSlotInputs(const std::vector<Input>& previous, int horizon_slots) {
@@ -107,22 +114,24 @@ double scoreRollout(const MpcProblem& problem, const std::vector<double>& z, con
   return problem.cost(z.data(), nullptr) + scoring.penetration_penalty * squaredPenetration(problem, z);
 }
 
-BestCandidate bestCandidate(const MpcProblem& problem, const std::vector<Input>& shifted_plan, bool motion_primitives,
+BestCandidate bestCandidate(const MpcProblem& problem, const RolledOutPlan& shifted_plan, bool motion_primitives,
                             const CandidateScoring& scoring) {
-  const auto candidates = candidateInputs(problem.data(), shifted_plan, motion_primitives);
+  const auto candidates = candidateInputs(problem.data(), shifted_plan.inputs, motion_primitives);
+  const bool has_shifted = !shifted_plan.inputs.empty();
   BestCandidate best;
-  best.z = problem.rollout(candidates.front());
-  best.is_shifted_plan = !shifted_plan.empty();
+  best.is_shifted_plan = has_shifted;
   double best_score = std::numeric_limits<double>::infinity();
   for (std::size_t c = 0; c < candidates.size(); ++c) {
-    std::vector<double> z = problem.rollout(candidates[c]);
-    const bool shifted = c == 0 && !shifted_plan.empty();
+    const bool shifted = c == 0 && has_shifted;
+    std::vector<double> z = shifted ? shifted_plan.z : problem.rollout(candidates[c]);
     const double score = scoreRollout(problem, z, scoring) * (shifted ? 1.0 - scoring.shifted_plan_preference : 1.0);
     if (score < best_score) {
       best_score = score;
       best.z = std::move(z);
       best.is_shifted_plan = shifted;
       best.scored = true;
+    } else if (c == 0) {
+      best.z = std::move(z);  // unscored so far: the first candidate stands in
     }
   }
   return best;

@@ -63,12 +63,23 @@ struct WarmStartOptions {
 std::vector<Input> shiftedIntervalInputs(const std::vector<Input>& previous, const std::vector<int>& interval_slots,
                                          int shift_slots = 1);
 
+/// A candidate's interval inputs with their rollout through the problem's
+/// dynamics, so that a plan already rolled out to be chosen is not rolled
+/// out again to be scored.
+struct RolledOutPlan {
+  std::vector<Input> inputs;  ///< one per interval; empty: no plan
+  std::vector<double> z;      ///< problem.rollout(inputs); empty with inputs
+};
+
+/// `inputs` with their rollout (none when `inputs` is empty).
+RolledOutPlan rolledOut(const MpcProblem& problem, std::vector<Input> inputs);
+
 /// The shifted plan the warm start offers for U*_{k-1} = `previous`: the
 /// one-slot shift, or, when options.advanced_plan, the shift by the first
 /// interval's length if its rollout scores lower and penetrates the
 /// obstacles no deeper. Empty when `previous` is.
-std::vector<Input> shiftedPlan(const MpcProblem& problem, const std::vector<Input>& previous,
-                               const WarmStartOptions& options);
+RolledOutPlan shiftedPlan(const MpcProblem& problem, const std::vector<Input>& previous,
+                          const WarmStartOptions& options);
 
 /// U*_{k-1} shifted by one slot and ended stopped (the plan runs out), or
 /// `horizon_slots` stops when there is none.
@@ -92,11 +103,11 @@ struct BestCandidate {
 /// The best-scoring candidate (first one wins ties; the shifted plan, when
 /// given, is favoured by shifted_plan_preference). If no score is finite (a
 /// non-finite state), the first candidate, unscored.
-BestCandidate bestCandidate(const MpcProblem& problem, const std::vector<Input>& shifted_plan, bool motion_primitives,
+BestCandidate bestCandidate(const MpcProblem& problem, const RolledOutPlan& shifted_plan, bool motion_primitives,
                             const CandidateScoring& scoring);
 
 /// The warm start: bestCandidate with the warm start's options.
-inline BestCandidate bestWarmStart(const MpcProblem& problem, const std::vector<Input>& shifted_plan,
+inline BestCandidate bestWarmStart(const MpcProblem& problem, const RolledOutPlan& shifted_plan,
                                    const WarmStartOptions& options) {
   return bestCandidate(problem, shifted_plan, options.motion_primitives, options.scoring);
 }

@@ -73,12 +73,12 @@ TEST(WarmStart, AWaitingPlanIsAdvancedPastItsFirstInterval) {
   const MpcProblem problem(tenthSecondProblem());
   const std::vector<Input> wait_then_drive = firstIntervalThen(Input{0.0, 0.0}, Input{0.5, 0.0});
   WarmStartOptions options;
-  const std::vector<Input> advanced = shiftedPlan(problem, wait_then_drive, options);
+  const std::vector<Input> advanced = shiftedPlan(problem, wait_then_drive, options).inputs;
   ASSERT_EQ(advanced.size(), 3u);
   EXPECT_DOUBLE_EQ(advanced[0].v, 0.5);
   options.advanced_plan = false;
-  EXPECT_DOUBLE_EQ(shiftedPlan(problem, wait_then_drive, options)[0].v, 0.0);
-  EXPECT_TRUE(shiftedPlan(problem, {}, WarmStartOptions{}).empty());
+  EXPECT_DOUBLE_EQ(shiftedPlan(problem, wait_then_drive, options).inputs[0].v, 0.0);
+  EXPECT_TRUE(shiftedPlan(problem, {}, WarmStartOptions{}).inputs.empty());
 }
 
 // The same waiting plan beside an obstacle that driving at once would graze
@@ -94,7 +94,7 @@ TEST(WarmStart, TheAdvancedPlanGoesNoDeeperIntoAnObstacle) {
   data.obstacles.push_back(grazed);
   const MpcProblem problem(data);
   const std::vector<Input> wait_then_drive = firstIntervalThen(Input{0.0, 0.0}, Input{0.5, 0.0});
-  const std::vector<Input> kept = shiftedPlan(problem, wait_then_drive, WarmStartOptions{});
+  const std::vector<Input> kept = shiftedPlan(problem, wait_then_drive, WarmStartOptions{}).inputs;
   ASSERT_EQ(kept.size(), 3u);
   EXPECT_DOUBLE_EQ(kept[0].v, 0.0);
   EXPECT_LT(scoreRollout(problem, problem.rollout(shiftedIntervalInputs(wait_then_drive, {2, 2, 4}, 2)),
@@ -110,7 +110,7 @@ TEST(WarmStart, APlanWhoseFirstIntervalCountsKeepsTheOneSlotShift) {
   data.reference_states.assign(4, Pose{0.1, 0.0, 0.0});
   const MpcProblem problem(data);
   const std::vector<Input> drive_then_stand = firstIntervalThen(Input{0.5, 0.0}, Input{0.0, 0.0});
-  const std::vector<Input> kept = shiftedPlan(problem, drive_then_stand, WarmStartOptions{});
+  const std::vector<Input> kept = shiftedPlan(problem, drive_then_stand, WarmStartOptions{}).inputs;
   ASSERT_EQ(kept.size(), 3u);
   EXPECT_DOUBLE_EQ(kept[0].v, 0.5);
   EXPECT_DOUBLE_EQ(kept[1].v, 0.0);
@@ -137,11 +137,11 @@ TEST(WarmStart, TheShiftedPlanWinsUnlessAnotherIsClearlyBetter) {
   // place while it scores within 20 % of the best; backing off at full
   // speed does not.
   const std::vector<Input> creep_back(3, Input{-0.02, 0.0});
-  const BestCandidate kept = bestCandidate(problem, creep_back, false, CandidateScoring{});
+  const BestCandidate kept = bestCandidate(problem, rolledOut(problem, creep_back), false, CandidateScoring{});
   EXPECT_TRUE(kept.is_shifted_plan);
   EXPECT_TRUE(kept.scored);
   const std::vector<Input> backwards(3, Input{-1.0, 0.0});
-  const BestCandidate replaced = bestCandidate(problem, backwards, false, CandidateScoring{});
+  const BestCandidate replaced = bestCandidate(problem, rolledOut(problem, backwards), false, CandidateScoring{});
   EXPECT_FALSE(replaced.is_shifted_plan);
   EXPECT_DOUBLE_EQ(replaced.z[MpcProblem::inputOffset(0)], 0.0);  // the feed-forward
 }
