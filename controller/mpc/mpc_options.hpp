@@ -49,7 +49,12 @@ struct MpcProblemOptions {
   /// backing onto it, whichever is nearer the present heading) until the
   /// estimate comes within park_align_off_m; then the goal's heading again,
   /// which the robot turns to on the spot. 0 turns it off.
-  double park_align_on_m = 0.010;
+  /// 4 mm, not the 1 cm of the criterion: the robot parks where its estimate
+  /// says the goal is, and at rest the estimate is a few millimetres off the
+  /// truth (2.4 mm in range, 2.1 mm across, one sigma), so an offset left
+  /// just inside 1 cm parked the robot 1.01-1.29 cm off on 5 of 360 held-out
+  /// seeds. The price is more late alignments (heading at rest, design.md).
+  double park_align_on_m = 0.004;
   double park_align_off_m = 0.002;
   double park_align_range_m = 0.05;
   double park_align_max_speed_mps = 0.05;

@@ -210,11 +210,11 @@ TEST(MpcPlanner, APlanPastItsDeadlineSendsTheFeasibleWarmStartUnsolved) {
   EXPECT_FALSE(decisionFromPlan(0, start, solved).time_capped);
 }
 
-// Parks a robot that stands still 12 mm beside the goal, facing the goal's
-// heading (the sideways offset a unicycle cannot remove by driving), with a
-// perfect model and the point scenario's weights; returns the distance left
-// after `seconds`, and the heading then in `heading`.
-double sidewaysOffsetLeft(double park_align_on_m, double seconds, double* heading) {
+// Parks a robot that stands still `offset_m` beside the goal, facing the
+// goal's heading (the sideways offset a unicycle cannot remove by driving),
+// with a perfect model and the point scenario's weights; returns the distance
+// left after `seconds`, and the heading then in `heading`.
+double sidewaysOffsetLeft(double offset_m, double park_align_on_m, double seconds, double* heading) {
   MpcOptions options;
   options.problem.weights.state = {100.0, 100.0, 0.05};
   options.problem.weights.terminal = {500.0, 500.0, 5.0};
@@ -222,7 +222,7 @@ double sidewaysOffsetLeft(double park_align_on_m, double seconds, double* headin
   options.problem.weights.input_rate = {0.05, 0.005};
   options.problem.park_align_on_m = park_align_on_m;
   MpcPlanner planner(options, pointGoal());
-  Pose s{1.5, 1.488, 0.0};
+  Pose s{1.5, 1.5 - offset_m, 0.0};
   const Slot slots = static_cast<Slot>(std::lround(seconds / options.problem.ts_s));
   for (Slot k = 0; k < slots; ++k) s = stepUnicycle(s, planner.plan(k, s, {}).slot_inputs[0], options.problem.ts_s);
   *heading = s.theta;
@@ -232,11 +232,21 @@ double sidewaysOffsetLeft(double park_align_on_m, double seconds, double* headin
 TEST(MpcPlanner, ParkingAlignmentRemovesASidewaysOffsetAndTurnsBack) {
   double heading = 0.0;
   // Without it the stopped robot is at a stationary point of the cost and stays put.
-  EXPECT_GT(sidewaysOffsetLeft(0.0, 4.0, &heading), 0.0119);
+  EXPECT_GT(sidewaysOffsetLeft(0.012, 0.0, 4.0, &heading), 0.0119);
   // With it the robot turns onto the line to the goal, drives the 12 mm and
   // (within park_align_off_m = 2 mm) turns back to the goal's heading.
-  const double left = sidewaysOffsetLeft(MpcProblemOptions{}.park_align_on_m, 4.0, &heading);
+  const double left = sidewaysOffsetLeft(0.012, MpcProblemOptions{}.park_align_on_m, 4.0, &heading);
   EXPECT_LT(left, 0.002);
+  EXPECT_LT(std::abs(wrapAngle(heading)), 0.05);
+}
+
+TEST(MpcPlanner, ParkingAlignmentEngagesWellInsideTheCentimetreCriterion) {
+  // The estimate at rest is a few millimetres off the truth, so an offset the
+  // robot believes is 6 mm may be over 1 cm in truth: the default threshold
+  // must engage there (a 1 cm threshold left it; the robot stays put).
+  double heading = 0.0;
+  EXPECT_GT(sidewaysOffsetLeft(0.006, 0.010, 4.0, &heading), 0.0059);
+  EXPECT_LT(sidewaysOffsetLeft(0.006, MpcProblemOptions{}.park_align_on_m, 4.0, &heading), 0.002);
   EXPECT_LT(std::abs(wrapAngle(heading)), 0.05);
 }
 
