@@ -234,12 +234,16 @@ def write_tables(out, rows, markdown_title, markdown_header, markdown_rows, note
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
-    lines = ["# " + markdown_title, "", "| " + " | ".join(markdown_header) + " |",
-             "|" + " --- |" * len(markdown_header)]
-    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in markdown_rows]
-    lines += [""] + ["%s" % n for n in notes]
-    (out / (stem + ".md")).write_text("\n".join(lines).rstrip() + "\n")
+    write_markdown(out / (stem + ".md"), markdown_title, markdown_header, markdown_rows, notes)
     print("wrote %s and %s" % (out / (stem + ".csv"), out / (stem + ".md")), flush=True)
+
+
+def write_markdown(path, title, header, rows, notes=()):
+    """A Markdown table: '# title', the header, one line per row, then the notes."""
+    lines = ["# " + title, "", "| " + " | ".join(header) + " |", "|" + " --- |" * len(header)]
+    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
+    lines += [""] + ["%s" % n for n in notes]
+    Path(path).write_text("\n".join(lines).rstrip() + "\n")
 
 
 def slot_count(scenario, duration_s=None):

@@ -14,7 +14,9 @@ Writes to --out (default results/compare_methods/): table.csv (every
 configuration, with and without obstacles), table.md (ours beside the
 paper's Tables "Experiment 1/2", with the collision-aware figures: runs with
 a collision, collision slots per run, the mean error over the collision-free
-runs), table_no_obstacles.md, boxplots.png (per-slot Euclidean
+runs), table_no_obstacles.md, table_summary.md (the README's table: per
+method, the error with and without obstacles, the runs with a collision and
+the error over the collision-free ones), boxplots.png (per-slot Euclidean
 error and processing time per method, the paper's Fig. "box plots"),
 trajectories_<scenario>.png (seed 1 of every method, the paper's "comparing
 of the performance of different methods"), and <scenario>_mpc/ with the
@@ -74,6 +76,7 @@ def median_worst(values, digits):
 
 def tables(args, runs, folders):
     rows, markdown, free_markdown = [], [], []
+    summary = {}  # (scenario, method) -> the summary row's cells, with obstacles first
     for suffix, scenario, method in itertools.product(OBSTACLE_SETTINGS, SCENARIOS, METHODS):
         group = [r for r in runs if r.label == "%s %s%s" % (scenario, method, suffix)]
         m = [common.read_metrics(folders[r]) for r in group]
@@ -100,12 +103,16 @@ def tables(args, runs, folders):
                     "min_clearance_cm": min(clearance), "paper_time_ms": paper[0], "paper_error_cm": paper[1],
                     "paper_heading_deg": paper[2], "paper_collision_avoidance": paper[3]})
         rows.append(row)
+        cells = summary.setdefault((scenario, method), [scenario, "`%s` (%s)" % (method, PAPER_NAME[method])])
         if suffix:
+            cells.append(median_worst(errors, 2))
             free_markdown.append([scenario, "`%s` (%s)" % (method, PAPER_NAME[method]),
                                   median_worst(errors, 2), common.pm(errors, 2),
                                   common.pm(value("tracking.mean_heading_error_deg"), 2),
                                   common.pm(value("estimation.position_rmse_m", 100), 2)])
             continue
+        cells += [median_worst(errors, 2), "%d of %d" % (sum(c > 0 for c in collisions), len(collisions)),
+                  median_worst(clean, 2), common.pm(value("estimation.position_rmse_m", 100), 2)]
         markdown.append([scenario, "`%s` (%s)" % (method, PAPER_NAME[method]),
                          common.pm(value("controller.solve_ms.median"), 4),
                          common.pm(value("controller.solve_ms.mean"), 4), "%s" % paper[0],
@@ -135,11 +142,15 @@ def tables(args, runs, folders):
              "Estimate RMSE: the controller's position estimate against the truth (the baselines' raw localisation, "
              "or the EKF for mpc and the *_ekf ablation)."]
     common.write_tables(args.out, rows, "Experiments 1 and 2: methods compared", header, markdown, notes)
-    free_lines = ["# The same references without any obstacle", "", "| " + " | ".join(free_header) + " |",
-                  "|" + " --- |" * len(free_header)]
-    free_lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in free_markdown]
-    free_lines += ["", notes[0]]
-    (args.out / "table_no_obstacles.md").write_text("\n".join(free_lines) + "\n")
+    common.write_markdown(args.out / "table_no_obstacles.md", "The same references without any obstacle",
+                          free_header, free_markdown, notes[:1])
+    summary_header = ["scenario", "method", "mean error, median (worst) (cm)", "runs with a collision",
+                      "error over collision-free runs, median (worst) (cm)", "estimate RMSE (cm)",
+                      "without obstacles: mean error, median (worst) (cm)"]
+    common.write_markdown(args.out / "table_summary.md", "Methods compared: with and without obstacles",
+                          summary_header, [summary[key] for key in itertools.product(SCENARIOS, METHODS)],
+                          [notes[0], notes[3]])
+
 
 
 def boxplots(args, runs, folders):

@@ -77,6 +77,16 @@ def behaviour(experiment, rows, out):
     elif experiment == "compare_methods":
         expect((out / "table_no_obstacles.md").read_text().count("\n| ") == 16,
                "table_no_obstacles.md: header, separator and 14 rows")
+        summary = [line.split(" | ") for line in (out / "table_summary.md").read_text().splitlines()
+                   if line.startswith("| ")][2:]
+        expect(len(summary) == 14 and all(len(cells) == 7 for cells in summary),
+               "table_summary.md: 14 rows of 7 cells")
+        for cells in summary:
+            scenario, method = cells[0].lstrip("| "), cells[1].split("`")[1]
+            row = next(r for r in rows if (r["scenario"], r["method"], r["obstacles"]) == (scenario, method, "all"))
+            expect(cells[3] == "%s of %s" % (row["runs_with_collisions"], row["seeds"]),
+                   "table_summary.md: %s %s has table.csv's %s runs with a collision" % (
+                       scenario, method, row["runs_with_collisions"]))
         for scenario in ("circle", "eight"):
             group = {r["method"]: r for r in rows if r["scenario"] == scenario and r["obstacles"] == "all"}
             errors = {m: float(r["position_error_cm_mean"]) for m, r in group.items()}
