@@ -103,26 +103,25 @@ def tables(args, runs, folders):
                     "min_clearance_cm": min(clearance), "paper_time_ms": paper[0], "paper_error_cm": paper[1],
                     "paper_heading_deg": paper[2], "paper_collision_avoidance": paper[3]})
         rows.append(row)
-        cells = summary.setdefault((scenario, method), [scenario, "`%s` (%s)" % (method, PAPER_NAME[method])])
+        name, error_cell = "`%s` (%s)" % (method, PAPER_NAME[method]), median_worst(errors, 2)
+        cells = summary.setdefault((scenario, method), [scenario, name])
         if suffix:
-            cells.append(median_worst(errors, 2))
-            free_markdown.append([scenario, "`%s` (%s)" % (method, PAPER_NAME[method]),
-                                  median_worst(errors, 2), common.pm(errors, 2),
+            cells.append(error_cell)
+            free_markdown.append([scenario, name, error_cell, common.pm(errors, 2),
                                   common.pm(value("tracking.mean_heading_error_deg"), 2),
                                   common.pm(value("estimation.position_rmse_m", 100), 2)])
             continue
-        cells += [median_worst(errors, 2), "%d of %d" % (sum(c > 0 for c in collisions), len(collisions)),
-                  median_worst(clean, 2), common.pm(value("estimation.position_rmse_m", 100), 2)]
-        markdown.append([scenario, "`%s` (%s)" % (method, PAPER_NAME[method]),
+        collided = "%d of %d" % (sum(c > 0 for c in collisions), len(collisions))
+        clean_cell, rmse_cell = median_worst(clean, 2), common.pm(value("estimation.position_rmse_m", 100), 2)
+        cells += [error_cell, collided, clean_cell, rmse_cell]
+        markdown.append([scenario, name,
                          common.pm(value("controller.solve_ms.median"), 4),
                          common.pm(value("controller.solve_ms.mean"), 4), "%s" % paper[0],
-                         median_worst(errors, 2), "%s" % paper[1],
-                         "%d of %d" % (sum(c > 0 for c in collisions), len(collisions)),
-                         "%.0f" % (sum(collisions) / len(collisions)), median_worst(clean, 2),
+                         error_cell, "%s" % paper[1], collided,
+                         "%.0f" % (sum(collisions) / len(collisions)), clean_cell,
                          common.pm(value("tracking.mean_heading_error_deg"), 2),
                          common.pm(value("tracking.mean_heading_increment_error_deg"), 3), "%s" % paper[2],
-                         paper[3], "%.1f" % min(clearance),
-                         common.pm(value("estimation.position_rmse_m", 100), 2)])
+                         paper[3], "%.1f" % min(clearance), rmse_cell])
     header = ["scenario", "method", "time/step median (ms)", "time/step mean (ms)", "paper multi-core time (ms)",
               "mean Euclidean error, median (worst) (cm)", "paper (cm)", "runs with a collision",
               "collision slots per run", "error over collision-free runs, median (worst) (cm)",
@@ -150,7 +149,6 @@ def tables(args, runs, folders):
     common.write_markdown(args.out / "table_summary.md", "Methods compared: with and without obstacles",
                           summary_header, [summary[key] for key in itertools.product(SCENARIOS, METHODS)],
                           [notes[0], notes[3]])
-
 
 
 def boxplots(args, runs, folders):

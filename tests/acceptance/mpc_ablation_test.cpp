@@ -38,7 +38,7 @@ TEST(MpcAblation, WithoutTheDetourGuideAShortHorizonNeverLeavesTheStart) {
 // to the goal's heading while still away from it, and a unicycle cannot
 // move sideways: it parks beside the goal, or never commits to a way round
 // the obstacle. The relief lets it close the distance first. Seeds 1-5 at
-// N = 20, seeds 1-5: 0.1-0.7 cm off with it; without, seeds 1-4 never leave
+// N = 20: 0.1-0.7 cm off with it; without, seeds 1-4 never leave
 // the start (2.1 m) and seed 5 parks 0.18 cm off (docs/results.md).
 TEST(MpcAblation, WithoutTheHeadingReliefAShortHorizonStaysAwayFromTheGoal) {
   const RunMetrics relieved = shortHorizonPoint(3);

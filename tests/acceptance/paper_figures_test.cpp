@@ -12,8 +12,8 @@
 //   docs/results.md), heading at rest within 20 deg as a regression guard
 //   (it is not observed: docs/results.md, horizon section; a parking
 //   alignment that starts in the last 3 s of the run is still turning back
-//   at its end: seed 17 starts one at 16.6 s and ends 17.3 deg off, and 2 of
-//   tuning seeds 21-260 end 38 and 43 deg off, the others within 5 deg); over
+//   at its end: seeds 1-20 end within 3.1 deg, but 8 of held-out seeds
+//   21-380 end 5-24 deg off); over
 //   the worst channel of its table (5 dB, 50 ms) no collision and a mean
 //   steady-state error <= 1.89 cm;
 //   eight (Experiment 2): <= 17.5 cm as a regression guard (seeds 1-20 give
