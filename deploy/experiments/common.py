@@ -216,6 +216,14 @@ def pm(values, digits):
     return "%.*f ± %.*f" % (digits, mean, digits, std)
 
 
+def median_worst(values, digits, worst=max):
+    """'median (worst)' of values, to `digits` decimals, the worst by `worst`
+    (max for an error, min for a clearance); — when empty."""
+    if not values:
+        return "—"
+    return "%.*f (%.*f)" % (digits, statistics.median(values), digits, worst(values))
+
+
 def check(collisions):
     """The paper's collision-avoidance mark from each run's collision slots:
     ✓ if no run has any."""

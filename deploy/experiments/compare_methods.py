@@ -67,13 +67,6 @@ def runs_for(args):
             for scenario in SCENARIOS for method in METHODS for seed in range(1, args.seeds + 1)]
 
 
-def median_worst(values, digits):
-    """'median (worst)' of values, to `digits` decimals; — when empty."""
-    if not values:
-        return "—"
-    return "%.*f (%.*f)" % (digits, statistics.median(values), digits, max(values))
-
-
 def tables(args, runs, folders):
     rows, markdown, free_markdown = [], [], []
     summary = {}  # (scenario, method) -> the summary row's cells, with obstacles first
@@ -103,7 +96,7 @@ def tables(args, runs, folders):
                     "min_clearance_cm": min(clearance), "paper_time_ms": paper[0], "paper_error_cm": paper[1],
                     "paper_heading_deg": paper[2], "paper_collision_avoidance": paper[3]})
         rows.append(row)
-        name, error_cell = "`%s` (%s)" % (method, PAPER_NAME[method]), median_worst(errors, 2)
+        name, error_cell = "`%s` (%s)" % (method, PAPER_NAME[method]), common.median_worst(errors, 2)
         cells = summary.setdefault((scenario, method), [scenario, name])
         if suffix:
             cells.append(error_cell)
@@ -112,7 +105,7 @@ def tables(args, runs, folders):
                                   common.pm(value("estimation.position_rmse_m", 100), 2)])
             continue
         collided = "%d of %d" % (sum(c > 0 for c in collisions), len(collisions))
-        clean_cell, rmse_cell = median_worst(clean, 2), common.pm(value("estimation.position_rmse_m", 100), 2)
+        clean_cell, rmse_cell = common.median_worst(clean, 2), common.pm(value("estimation.position_rmse_m", 100), 2)
         cells += [error_cell, collided, clean_cell, rmse_cell]
         markdown.append([scenario, name,
                          common.pm(value("controller.solve_ms.median"), 4),

@@ -4,7 +4,7 @@
 # Debian interpreter, which has matplotlib, yaml and PIL, and use both cores,
 # so CTest runs them one at a time (PROCESSORS 2).
 set(UGV_SYSTEM_PYTHON /usr/bin/python3 CACHE FILEPATH "Python 3 with python3-matplotlib, -yaml and -pil")
-foreach(name compare_methods horizon_sweep channel_sweep plot_run)
+foreach(name compare_methods horizon_sweep channel_sweep margin_sweep plot_run)
   add_test(NAME experiments.${name}
            COMMAND ${UGV_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_experiment.py ${name}
                    ${PROJECT_BINARY_DIR}/experiments/${name})

@@ -4,7 +4,7 @@
 and are images, and a few things the results must show; or, for
 `plot_run`, plots a short ugv_sim run including the GIF.
 
-  check_experiment.py compare_methods|horizon_sweep|channel_sweep|plot_run OUT
+  check_experiment.py compare_methods|horizon_sweep|channel_sweep|margin_sweep|plot_run OUT
 
 Prints one line per check; exits 1 if any failed.
 """
@@ -27,6 +27,7 @@ EXPECTED = {
                         ["%s_mpc/%s" % (s, p) for s in ("circle", "eight") for p in RUN_PLOTS]),
     "horizon_sweep": (5, 5, ["horizon.png", "trajectories.png"] + ["N100/" + p for p in RUN_PLOTS]),
     "channel_sweep": (15, 15, ["per.png", "errors.png"] + ["snr5_50ms/" + p for p in RUN_PLOTS]),
+    "margin_sweep": (12, 12, ["margin.png"]),
 }
 failures = []
 
@@ -102,6 +103,18 @@ def behaviour(experiment, rows, out):
                     expect(int(group[method]["collision_slots"]) > 0,
                            "%s: %s beats mpc (%.1f < %.1f cm) only by driving through obstacles" % (
                                scenario, method, error, errors["mpc"]))
+    elif experiment == "margin_sweep":
+        table = {(r["scenario"], int(r["sigmas"])): r for r in rows}
+        for scenario in ("circle", "eight", "point_stabilization"):
+            default, worst = table[(scenario, 2)], float(table[(scenario, 2)]["min_clearance_m_worst"])
+            expect(worst >= 0.15 and int(default["runs_with_collisions"]) == 0,
+                   "%s, k = 2: least true clearance %.3f m >= 0.15 m, no collision" % (scenario, worst))
+        # A wider margin keeps the robot further out in the detours, so it
+        # tracks worse: k = 3 grows each disc by 4.5-7.5 cm over k = 0.
+        for scenario in ("circle", "eight"):
+            errors = [float(table[(scenario, k)]["position_error_cm_median"]) for k in (0, 3)]
+            expect(errors[1] > errors[0], "%s: median mean error grows from k = 0 to k = 3 (%.2f, %.2f cm)" % (
+                scenario, errors[0], errors[1]))
     elif experiment == "horizon_sweep":
         by_n = {int(r["horizon_slots"]): r for r in rows}
         expect(float(by_n[100]["solve_mean_ms_mean"]) > float(by_n[10]["solve_mean_ms_mean"]),
