@@ -15,10 +15,9 @@
 namespace ugv {
 
 /// The scenario named on the command line with its overrides (`description`
-/// heads the --help text), or nothing
-/// after printing why (or the usage, for --help); `exit_code` is then what
-/// main() should return: 0 after --help, 2 after a bad argument or
-/// configuration.
+/// heads the --help text), or nothing after printing why (or the usage, for
+/// --help); `exit_code` is then what main() should return: 0 after --help,
+/// 2 after a bad argument or configuration.
 inline std::optional<ScenarioConfig> benchScenario(int argc, char** argv, const std::string& description,
                                                    int& exit_code) {
   CLI::App app{description};

@@ -78,7 +78,8 @@ def tables(args, values):
         below_band = sum(c < v["band"] for c in v["clearance"])
         below_accepted = sum(c < ACCEPTED_CLEARANCE_M for c in v["clearance"])
         hit = sum(c > 0 for c in v["collisions"])
-        row = {"scenario": scenario, "sigmas": k, "seeds": len(v["error"])}
+        seeds = len(v["error"])
+        row = {"scenario": scenario, "sigmas": k, "seeds": seeds}
         row["position_error_cm_mean"], row["position_error_cm_std"] = common.mean_std(v["error"])
         row["min_clearance_m_mean"], row["min_clearance_m_std"] = common.mean_std(v["clearance"])
         row.update({"position_error_cm_median": statistics.median(v["error"]),
@@ -88,7 +89,6 @@ def tables(args, values):
                     "runs_below_band": below_band, "runs_below_accepted": below_accepted,
                     "runs_with_collisions": hit})
         rows.append(row)
-        seeds = len(v["error"])
         markdown.append([scenario, "%g%s" % (k, " (default)" if k == DEFAULT_SIGMAS else ""),
                          common.median_worst(v["error"], 2), common.median_worst(v["clearance"], 3, worst=min),
                          "%d of %d" % (below_band, seeds), "%d of %d" % (below_accepted, seeds),
