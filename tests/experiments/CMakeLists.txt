@@ -16,8 +16,11 @@ endforeach()
 # check_<name>.py, each on its own real runs (ugv_sim, one core):
 #   tracking_bound: hand-derived synthetic cases, bad input, and the nominal
 #     eight run (then the bound at the default grid; about 30 s);
-#   summary: summary.py (the end of run_scenario.sh and main.sh) on a short run.
-foreach(name tracking_bound summary)
+#   summary: summary.py (the end of run_scenario.sh and main.sh) on a short run;
+#   unicycle_path: a hand-derived swerve, a 5 s point run checked against the
+#     plant's limits, the safety radius and tracking_bound's lower side, and
+#     bad input (about 20 s).
+foreach(name tracking_bound summary unicycle_path)
   add_test(NAME experiments.${name}
            COMMAND ${UGV_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_${name}.py
                    ${PROJECT_BINARY_DIR}/experiments/${name})
