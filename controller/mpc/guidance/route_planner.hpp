@@ -81,7 +81,13 @@ struct RoutePlannerOptions {
   /// 0.04: 16.32 (16.72) cm, 0.201 m and 10.21 (10.97) cm, 0.194 m; 0.02:
   /// 16.05 (16.53) cm, 0.186 m and 10.00 (10.59) cm, 0.153 m (a 5 cm
   /// estimate error at a pass, which the nearer target no longer absorbs).
-  double pull_clearance_m = 0.04;
+  /// That was before the estimator's later changes (late readings fused,
+  /// expected actuation) made its covariance, and so the uncertainty
+  /// margin, match its error. Chosen again on seeds 41-140 (21-40 first):
+  /// 0.04: circle 9.64 (10.08) cm, 0.178 m, eight 15.49 (16.17) cm, 0.185 m;
+  /// 0.02: 9.43 (9.83) cm, 0.180 m and 15.35 (15.95) cm, 0.180 m; 0:
+  /// 9.36 (9.91) cm, 0.161 m and 15.32 (16.20) cm, 0.161 m.
+  double pull_clearance_m = 0.02;
 
   /// How far the point robot moves in one step at `max_speed` (m/s), in cells.
   double reachCells(double max_speed) const { return max_speed * step_s / grid_m; }
