@@ -305,13 +305,20 @@ def plot(path, run_dir, trajectory, obstacles, safety_radius, bound, times, run_
     plot_run.save(fig, path)  # bbox "tight" takes in the legends beside the axes
 
 
-def parse_args():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+def run_parser(doc):
+    """A parser with the options every script on one run folder takes: the
+    folder, --out, and the robot's --safety-radius and --max-speed."""
+    parser = argparse.ArgumentParser(description=doc.split("\n\n")[0],
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("run_dir", type=Path, metavar="RUN_DIR", help="a run folder written by ugv_sim or ugv_merge")
     parser.add_argument("--out", type=Path, help="output folder (default RUN_DIR)")
     parser.add_argument("--safety-radius", type=float, default=0.54, help="m (default %(default)s)")
     parser.add_argument("--max-speed", type=float, default=1.0, help="m/s (default %(default)s)")
+    return parser
+
+
+def parse_args():
+    parser = run_parser(__doc__)
     parser.add_argument("--grid-m", type=float, default=0.0125, help="lattice spacing, m (default %(default)s)")
     parser.add_argument("--step-s", type=float, default=0.2, help="time step, s (default %(default)s)")
     parser.add_argument("--lower", action="store_true",

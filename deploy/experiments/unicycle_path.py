@@ -37,7 +37,6 @@ error (a local optimum, from the run's path, possibly stopped at
 Exit status: 0 done, 1 a window's result breaks a constraint (the figure
 would not be an upper estimate), 2 bad input.
 """
-import argparse
 import csv
 import math
 import sys
@@ -49,7 +48,7 @@ import yaml
 from scipy.optimize import minimize
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from tracking_bound import InputError, read_columns, read_run  # noqa: E402
+from tracking_bound import InputError, read_columns, read_run, run_parser  # noqa: E402
 
 # The run counts as off its reference beyond this distance (m)...
 OFF_REFERENCE_M = 0.005
@@ -195,12 +194,7 @@ class Window:
 
 
 def parse_args():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("run_dir", type=Path, metavar="RUN_DIR", help="a run folder written by ugv_sim or ugv_merge")
-    parser.add_argument("--out", type=Path, help="output folder (default RUN_DIR)")
-    parser.add_argument("--safety-radius", type=float, default=0.54, help="m (default %(default)s)")
-    parser.add_argument("--max-speed", type=float, default=1.0, help="m/s (default %(default)s)")
+    parser = run_parser(__doc__)
     parser.add_argument("--max-yaw-rate-dps", type=float, default=140.0, help="deg/s (default %(default)s)")
     parser.add_argument("--block-slots", type=int, default=5, help="slots each input is held (default %(default)s)")
     parser.add_argument("--iterations", type=int, default=500, help="SLSQP iterations per window "

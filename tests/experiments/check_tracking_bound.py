@@ -161,19 +161,32 @@ def check_bad_input(out):
     (folder / "metrics.yaml").write_text("tracking: {}\n")
     cases.append(("metrics.yaml without the run's error", [folder], "tracking.mean_position_error_m"))
     cases.append(("--grid-m 0", [source, "--grid-m", "0"], "--grid-m"))
+    expect_rejected(SCRIPT, cases)
+
+
+def expect_rejected(script, cases):
+    """Each (what, arguments, named) makes script exit 2 naming `named`."""
     for what, arguments, named in cases:
-        result = run([sys.executable, SCRIPT] + arguments + ["--quiet"])
+        result = run([sys.executable, script] + arguments + ["--quiet"])
         expect(result.returncode == 2 and named in result.stderr and "Traceback" not in result.stderr,
                "%s: exit status 2 naming %s, no traceback (status %d: %s)" % (
                    what, named, result.returncode, result.stderr.strip()))
 
 
+def simulate(folder, scenario, seed, *settings):
+    """Whether ugv_sim ran the scenario (with --set settings) into folder."""
+    command = [BUILD / "ugv_sim", "--config", REPO / "deploy" / "scenarios" / (scenario + ".yaml"),
+               "--seed", str(seed), "--out", folder, "--log-level", "warn"]
+    for setting in settings:
+        command += ["--set", setting]
+    result = run(command)
+    expect(result.returncode == 0, "ugv_sim %s seed %d %s" % (scenario, seed, " ".join(settings)))
+    return result.returncode == 0
+
+
 def check_eight(out):
     folder = out / "eight"
-    result = run([BUILD / "ugv_sim", "--config", REPO / "deploy/scenarios/eight.yaml", "--seed", "1",
-                  "--out", folder, "--log-level", "warn"])
-    expect(result.returncode == 0, "ugv_sim eight seed 1")
-    if result.returncode != 0:
+    if not simulate(folder, "eight", 1):
         return
     summary, path = bound(folder)
     if summary is None:
@@ -194,19 +207,23 @@ def check_eight(out):
         expect(False, "eight: bound.png is an image (%s)" % error)
 
 
-def main():
+def run_checks(doc, checks):
+    """main() of a check script: each check(OUT) in turn, OUT the one argument;
+    exit 1 naming the failed checks."""
     if len(sys.argv) != 2:
-        sys.exit(__doc__)
+        sys.exit(doc)
     out = Path(sys.argv[1])
     out.mkdir(parents=True, exist_ok=True)
-    check_straight_approach(out)
-    check_obstacle_on_reference(out)
-    check_full_speed_reference(out)
-    check_bad_input(out)
-    check_eight(out)
+    for check in checks:
+        check(out)
     if failures:
         print("%d check(s) failed:\n  %s" % (len(failures), "\n  ".join(failures)))
         sys.exit(1)
+
+
+def main():
+    run_checks(__doc__, [check_straight_approach, check_obstacle_on_reference, check_full_speed_reference,
+                         check_bad_input, check_eight])
 
 
 if __name__ == "__main__":

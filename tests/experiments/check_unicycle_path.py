@@ -16,7 +16,7 @@ import numpy as np
 import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from check_tracking_bound import BUILD, REPO, expect, failures, run  # noqa: E402
+from check_tracking_bound import REPO, expect, expect_rejected, run, run_checks, simulate  # noqa: E402
 
 SCRIPT = REPO / "deploy" / "experiments" / "unicycle_path.py"
 BOUND = REPO / "deploy" / "experiments" / "tracking_bound.py"
@@ -82,10 +82,7 @@ def check_bump(out):
 
 def check_point(out):
     folder = out / "point"
-    result = run([BUILD / "ugv_sim", "--config", REPO / "deploy/scenarios/point_stabilization.yaml", "--seed", "1",
-                  "--set", "duration_s=5", "--out", folder, "--log-level", "warn"])
-    expect(result.returncode == 0, "ugv_sim point_stabilization seed 1, 5 s")
-    if result.returncode != 0:
+    if not simulate(folder, "point_stabilization", 1, "duration_s=5"):
         return
     summary, path = unicycle(folder)
     if summary is None:
@@ -129,24 +126,11 @@ def check_bad_input(out):
     cases = [("no run folder", [out / "missing"], "trajectory.csv"),
              ("--block-slots 0", [source, "--block-slots", "0"], "--block-slots"),
              ("--max-yaw-rate-dps -1", [source, "--max-yaw-rate-dps", "-1"], "--max-yaw-rate-dps")]
-    for what, arguments, named in cases:
-        result = run([sys.executable, SCRIPT] + arguments + ["--quiet"])
-        expect(result.returncode == 2 and named in result.stderr and "Traceback" not in result.stderr,
-               "%s: exit status 2 naming %s, no traceback (status %d: %s)" % (
-                   what, named, result.returncode, result.stderr.strip()))
+    expect_rejected(SCRIPT, cases)
 
 
 def main():
-    if len(sys.argv) != 2:
-        sys.exit(__doc__)
-    out = Path(sys.argv[1])
-    out.mkdir(parents=True, exist_ok=True)
-    check_bump(out)
-    check_point(out)
-    check_bad_input(out)
-    if failures:
-        print("%d check(s) failed" % len(failures))
-        sys.exit(1)
+    run_checks(__doc__, [check_bump, check_point, check_bad_input])
 
 
 if __name__ == "__main__":
