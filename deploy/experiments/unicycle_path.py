@@ -18,15 +18,16 @@ Where tracking_bound.py relaxes the robot to a holonomic point, this keeps
 it a unicycle: x' = v cos(theta), y' = v sin(theta), theta' = omega, the
 plant's Euler step at the run's slot time, |v| <= --max-speed and |omega| <=
 --max-yaw-rate-dps. The run is cut into windows where it leaves its
-reference by more than 5 mm, widened by 1 s before and 2 s after and merged
-where they overlap. In each window, from the run's true state at its first
-slot, the inputs are held over blocks of --block-slots slots and chosen by
-SLSQP (SciPy, single shooting with exact gradients) to minimise the summed
-distance to the reference, subject to every slot keeping safety radius +
-obstacle radius from each obstacle's centre and the window ending in the
-run's own state at its last slot, 2 s after the run is back on its reference, so that the
-path goes on as the run's; the search starts from the inputs that reproduce
-the run's own path. Outside the windows the path is the run's.
+reference by more than 5 mm, widened by 0.5 s before and 1 s after and
+merged where they overlap. In each window, from the run's true state at its
+first slot, the inputs are held over blocks of --block-slots slots and
+chosen by SLSQP (SciPy, single shooting with exact gradients) to minimise
+the summed distance to the reference, subject to every slot keeping safety
+radius + obstacle radius from each obstacle's centre and the window ending
+in the run's own state at its last slot, 1 s after the run is back on its
+reference, so that the path goes on as the run's; the search starts from
+the inputs that reproduce the run's own path. Outside the windows the path
+is the run's.
 
 Every window's result is checked against every obstacle at every slot, so
 the path is one a noise-free unicycle with the plant's limits can drive
