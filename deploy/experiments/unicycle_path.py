@@ -13,6 +13,7 @@ obstacles.csv and metrics.yaml, as tracking_bound.py does, and writes to
   unicycle.yaml      path.mean_position_error_m, run.mean_position_error_m,
                      each window's share of both, the parameters
   unicycle_path.csv  t_s,x,y,theta,v,omega,ref_x,ref_y,error_m, one row a slot
+                     (v, omega nan outside the windows, where the path is the run's)
 
 Where tracking_bound.py relaxes the robot to a holonomic point, this keeps
 it a unicycle: x' = v cos(theta), y' = v sin(theta), theta' = omega, the
