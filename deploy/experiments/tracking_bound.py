@@ -130,13 +130,16 @@ def read_columns(path, names):
     return {name: table[:, k] for k, name in enumerate(names)}
 
 
-def read_run(folder):
-    """(trajectory columns, obstacles as rows of OBSTACLE_COLUMNS, the run's mean error)."""
+def read_run(folder, columns=TRAJECTORY_COLUMNS):
+    """(trajectory columns (TRAJECTORY_COLUMNS, or `columns`), obstacles as
+    rows of OBSTACLE_COLUMNS, the run's mean error)."""
     folder = Path(folder)
-    trajectory = read_columns(folder / "trajectory.csv", TRAJECTORY_COLUMNS)
+    trajectory = read_columns(folder / "trajectory.csv", columns)
     t = trajectory["t_s"]
     if len(t) < 2 or np.any(np.diff(t) <= 0):
         raise InputError("%s: needs at least two rows with increasing t_s" % (folder / "trajectory.csv"))
+    if t[0] != 0:
+        raise InputError("%s: t_s must start at 0, the time obstacles.csv refers to" % (folder / "trajectory.csv"))
     obstacles = read_columns(folder / "obstacles.csv", OBSTACLE_COLUMNS)
     obstacles = np.column_stack([obstacles[name] for name in OBSTACLE_COLUMNS])
     if np.any(obstacles[:, 3] < 0) or np.any(obstacles[:, 4] < 0):
@@ -345,9 +348,6 @@ def main():
     try:
         trajectory, obstacles, run_error = read_run(args.run_dir)
         t = trajectory["t_s"]
-        if t[0] != 0:
-            raise InputError("%s: t_s must start at 0, the time obstacles.csv refers to" % (
-                args.run_dir / "trajectory.csv"))
         times = args.step_s * np.arange(int(math.floor(t[-1] / args.step_s + DISC_TOLERANCE)) + 1)
         if len(times) < 2:
             raise InputError("--step-s %g: the run (%.2f s) is shorter than one step" % (args.step_s, t[-1]))

@@ -50,7 +50,7 @@ import yaml
 from scipy.optimize import minimize
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from tracking_bound import InputError, read_columns, read_run, run_parser  # noqa: E402
+from tracking_bound import InputError, read_run, run_parser  # noqa: E402
 
 # The run counts as off its reference beyond this distance (m)...
 OFF_REFERENCE_M = 0.005
@@ -109,6 +109,7 @@ class Window:
         cx, cy, radius = obstacle_centres(obstacles, t)
         self.obstacles = (cx, cy, args.safety_radius + radius)
         self.limits = (args.max_speed, math.radians(args.max_yaw_rate_dps))
+        self.last_z = self.last_rollout = None
         self.initial = self.run_inputs(run)
         # (obstacle, slot) pairs with a constraint, as a boolean mask.
         self.constrained = np.zeros(cx.shape, bool)
@@ -128,7 +129,14 @@ class Window:
                                np.clip(omega_blocks, -self.limits[1], self.limits[1])])
 
     def rollout(self, z):
-        """States after each step and their Jacobians with respect to z."""
+        """States after each step and their Jacobians with respect to z. SLSQP
+        asks for the cost, the constraints and their Jacobians at the same z
+        in separate calls, so the last rollout is kept."""
+        if self.last_z is None or not np.array_equal(z, self.last_z):
+            self.last_z, self.last_rollout = np.array(z, copy=True), self.compute_rollout(z)
+        return self.last_rollout
+
+    def compute_rollout(self, z):
         v, omega = z[:self.blocks][self.block_of_step], z[self.blocks:][self.block_of_step]
         dt = self.slot_s
         x0, y0, theta0 = self.start
@@ -217,11 +225,7 @@ def main():
     args = parse_args()
     out = args.out or args.run_dir
     try:
-        _, obstacles, run_error = read_run(args.run_dir)
-        run = read_columns(args.run_dir / "trajectory.csv", ("t_s", "x", "y", "theta", "ref_x", "ref_y"))
-        if run["t_s"][0] != 0:
-            raise InputError("%s: t_s must start at 0, the time obstacles.csv refers to" % (
-                args.run_dir / "trajectory.csv"))
+        run, obstacles, run_error = read_run(args.run_dir, ("t_s", "x", "y", "theta", "ref_x", "ref_y"))
     except InputError as error:
         print("unicycle_path.py: error: %s" % error, file=sys.stderr)
         sys.exit(2)
