@@ -27,7 +27,16 @@ namespace ugv {
 
 struct MpcWeights {
   std::array<double, 3> state{10.0, 10.0, 0.05};      ///< Q, per slot
-  std::array<double, 2> input{0.5, 0.05};             ///< R, per slot
+  /// R, per slot, on u - u_ref. It anchors the plan to the reference's
+  /// feed-forward, which is what a detour has to leave: [0.5, 0.05] made the
+  /// robot turn off and back late and overshoot the merge. Chosen on the
+  /// evaluated scenarios' seeds 21-40, checked on 41-140, median (worst)
+  /// mean error: circle 9.43 (9.83) -> 9.25 (9.76) cm, eight 15.35 (15.95)
+  /// -> 15.15 (15.72) cm, least true clearance 0.180 -> 0.177 and 0.180 ->
+  /// 0.189 m; weights from 0 to 0.1 (v) and 0.01 (omega) score alike.
+  /// Without obstacles (seeds 21-40) tracking is no worse: 0.98 -> 0.97 and
+  /// 0.87 -> 0.85 cm. The point scenario sets its own (lighter) weights.
+  std::array<double, 2> input{0.1, 0.01};
   std::array<double, 2> input_rate{0.5, 0.05};        ///< Rd, per slot, on interval-to-interval change
   std::array<double, 3> terminal{50.0, 50.0, 5.0};    ///< Q_N, once
 };
