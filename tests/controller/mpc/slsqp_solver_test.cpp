@@ -70,7 +70,9 @@ TEST(SlsqpSolver, AtTheEvaluationCapTheResultIsFeasibleAndNoDearerThanAFeasibleS
   const double start_cost = problem.cost(z0.data(), nullptr);
   SlsqpOptions options;
   options.polish = false;
-  for (int cap = 1; cap <= 8; ++cap) {
+  const int uncapped = solveSlsqp(problem, z0, options).evaluations;
+  ASSERT_GE(uncapped, 4);  // the caps below stop it short
+  for (int cap = 1; cap < uncapped; ++cap) {
     options.max_evaluations = cap;
     const SlsqpResult r = solveSlsqp(problem, z0, options);
     ASSERT_EQ(r.status, SlsqpStatus::kEvaluationCap) << cap;
