@@ -81,6 +81,7 @@ def main():
     args = parser.parse_args()
     args.out = args.out or common.REPO / "results" / "tuning" / args.method
     args.distributed = False
+    args.config = []  # no layers: the tuning scenarios are fixed above
     rng = random.Random(RNG_SEED)
     candidates = [{}] + [draw(SPACE[args.method], rng) for _ in range(CANDIDATES - 1)]
     runs = []

@@ -19,8 +19,10 @@ endforeach()
 #   summary: summary.py (the end of run_scenario.sh and main.sh) on a short run;
 #   unicycle_path: a hand-derived swerve, a 5 s point run checked against the
 #     plant's limits, the safety radius and tracking_bound's lower side, and
-#     bad input (about 20 s).
-foreach(name tracking_bound summary unicycle_path)
+#     bad input (about 20 s);
+#   tune_methods: tune_methods.py pid, its table and best.yaml against the
+#     keep-the-defaults rule and design.md's PID figure (about 1 min).
+foreach(name tracking_bound summary unicycle_path tune_methods)
   add_test(NAME experiments.${name}
            COMMAND ${UGV_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_${name}.py
                    ${PROJECT_BINARY_DIR}/experiments/${name})
