@@ -93,9 +93,9 @@ TEST(MpcAblation, WithoutTheAdvancedShiftThePointRobotWaitsAtTheObstacle) {
 
 // The route's grid (0.1 m) keeps the robot about a cell beyond an obstacle's
 // disc, where the least-error path hugs it; pulling each node target from
-// the route's point towards the reference, up to 4 cm from the disc,
-// narrows the pass. Eight, seeds 1-3: 15.62, 15.18, 15.22 cm with the pull,
-// 16.48, 16.00, 16.23 cm without (docs/results.md).
+// the route's point towards the reference, up to 2 cm from the disc,
+// narrows the pass. Eight, seeds 1-3: 15.73, 14.88, 15.24 cm with the pull,
+// 16.53, 16.07, 15.82 cm without (docs/results.md).
 TEST(MpcAblation, WithoutTheRoutePullTheEightPassesObstaclesWider) {
   for (std::uint64_t seed = 1; seed <= 2; ++seed) {
     const RunMetrics pulled = runScenario("eight", seed);
