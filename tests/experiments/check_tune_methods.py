@@ -8,36 +8,29 @@ table, the defaults' score is the one docs/design.md quotes for PID
     check_tune_methods.py WORK_DIR
 """
 import re
-import subprocess
 import sys
 from pathlib import Path
 
 import yaml
 
-REPO = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from check_tracking_bound import REPO, expect, run, run_checks  # noqa: E402
+
 TUNE = REPO / "deploy" / "experiments" / "tune_methods.py"
 sys.path.insert(0, str(TUNE.parent))
 import tune_methods  # noqa: E402
 
 # docs/design.md, Baselines: "PID's gains ... kept (10.48 cm, next best 10.81)".
 PID_DEFAULTS_CM = 10.48
-failures = []
 
 
-def expect(ok, what):
-    print("%s  %s" % ("ok  " if ok else "FAIL", what), flush=True)
-    if not ok:
-        failures.append(what)
-
-
-def main():
-    out = Path(sys.argv[1]) / "pid"
-    done = subprocess.run([sys.executable, str(TUNE), "pid", "--out", str(out), "--jobs", "2"],
-                          capture_output=True, text=True)
+def check_pid_tuning(work):
+    out = work / "pid"
+    done = run([sys.executable, TUNE, "pid", "--out", out, "--jobs", "2"])
     print(done.stdout[-2000:], done.stderr[-2000:])
     expect(done.returncode == 0, "tune_methods.py pid exits 0 (%d)" % done.returncode)
     if done.returncode != 0:
-        sys.exit(1)
+        return
     rows = re.findall(r"^\| c(\d\d)( \(defaults\))? \| ([0-9.]+) \|", (out / "table.md").read_text(), re.M)
     scores = {int(index): float(score) for index, _, score in rows}
     expect(sorted(scores) == list(range(tune_methods.CANDIDATES)),
@@ -51,10 +44,15 @@ def main():
     picked = min((s, i) for i, s in scores.items() if i != 0)[1] if replaced else 0
     expect(best["candidate"] == picked, "best.yaml picks c%02d by the 5 %% rule (%s)" % (picked, best["candidate"]))
     expect(abs(best["mean_position_error_cm"] - scores[picked]) < 0.0005, "best.yaml's score is its table row's")
-    bad = subprocess.run([sys.executable, str(TUNE), "no_such_method", "--out", str(out / "bad")],
-                         capture_output=True, text=True)
+
+
+def check_unknown_method(work):
+    bad = run([sys.executable, TUNE, "no_such_method", "--out", work / "bad"])
     expect(bad.returncode == 2 and "no_such_method" in bad.stderr, "an unknown method exits 2 naming it")
-    sys.exit(1 if failures else 0)
+
+
+def main():
+    run_checks(__doc__, [check_pid_tuning, check_unknown_method])
 
 
 if __name__ == "__main__":
