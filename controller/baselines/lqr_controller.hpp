@@ -22,15 +22,9 @@
 //     for the slots that follow.
 // Inputs are clamped to |v| <= V_max, |omega| <= W_max after the feedback
 // (the LQR itself is unconstrained). No obstacle avoidance.
-// Defaults: Q_N is the MPC's terminal weight; Q and R were tuned by grid
-// search on circle and eight, seeds 2-5 (seed 1 kept for reporting), like the
-// PID's gains: the lowest mean position error among the weights whose closed
-// loop, noise-free, settles a 0.3 m / 0.2 rad start offset to < 1 cm within
-// about 5 s. The MPC's own per-slot weights (Q = diag(10, 10, 0.05),
-// R = diag(0.5, 0.05)) settle in under 1 s but chase the raw readings' noise
-// (about four times the mean error); still softer weights gain a few
-// millimetres more but leave a weakly damped loop that takes over 15 s to
-// settle.
+// Defaults: the weights tune_methods.py lqr picked (see LqrOptions). Weights
+// as stiff as the MPC's settle in under 1 s but chase the raw readings'
+// noise; much softer ones leave a weakly damped loop.
 //
 // Owns its localizer; copyable, but held by pointer as a Controller.
 #pragma once
