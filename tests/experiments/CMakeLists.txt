@@ -21,7 +21,8 @@ endforeach()
 #     plant's limits, the safety radius and tracking_bound's lower side, and
 #     bad input (about 20 s);
 #   tune_methods: tune_methods.py pid, its table and best.yaml against the
-#     keep-the-defaults rule and design.md's PID figure (about 1 min).
+#     keep-the-defaults rule and design.md's PID figure (a few seconds:
+#     PID runs need no solver).
 foreach(name tracking_bound summary unicycle_path tune_methods)
   add_test(NAME experiments.${name}
            COMMAND ${UGV_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_${name}.py

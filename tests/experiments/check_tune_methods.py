@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""tune_methods.py pid end to end (48 short ugv_sim runs, about 1 min on two
-cores): its table lists every candidate once with the defaults first drawn,
+"""tune_methods.py pid end to end (48 ugv_sim runs of PID, a few seconds on two
+cores): its table lists every candidate once, the defaults marked,
 best.yaml names the candidate the keep-the-defaults rule picks from that
 table, the defaults' score is the one docs/design.md quotes for PID
 (10.48 cm), and a method it does not know exits 2.
