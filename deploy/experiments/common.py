@@ -116,7 +116,9 @@ def _timed(run, folder, distributed, domain, layers):
 def run_all(runs, args):
     """Runs every Run (args.jobs at a time) into args.out/runs/...; prints a
     progress line per finished run; returns {run: folder}. Stops at the first
-    failure, naming it and its log."""
+    failure, naming it and its log. Reads args.jobs, .out, .reuse,
+    .distributed and .config (the layers): a script with its own parser
+    sets every one of them."""
     binaries = ["ugv_sensor", "ugv_channel", "ugv_controller", "ugv_actuator", "ugv_merge"] if args.distributed \
         else ["ugv_sim"]
     missing = [b for b in binaries if not (BUILD / b).exists()]

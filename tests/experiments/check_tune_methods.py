@@ -43,7 +43,8 @@ def check_pid_tuning(work):
     replaced = others <= (1 - tune_methods.KEEP_DEFAULTS_WITHIN) * scores[0]
     picked = min((s, i) for i, s in scores.items() if i != 0)[1] if replaced else 0
     expect(best["candidate"] == picked, "best.yaml picks c%02d by the 5 %% rule (%s)" % (picked, best["candidate"]))
-    expect(abs(best["mean_position_error_cm"] - scores[picked]) < 0.0005, "best.yaml's score is its table row's")
+    # table.md rounds to 0.01 cm, best.yaml to 0.001 cm.
+    expect(abs(best["mean_position_error_cm"] - scores[picked]) <= 0.005, "best.yaml's score is its table row's")
 
 
 def check_unknown_method(work):
