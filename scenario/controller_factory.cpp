@@ -12,11 +12,12 @@ namespace ugv {
 namespace {
 
 // The cited baseline plans with the MPC alone: no route, no detour
-// waypoints, no motion primitives among its warm starts or fallbacks, and
+// waypoints, no path guide, no motion primitives among its warm starts or fallbacks, and
 // the usual one-slot shift as its warm start.
 MpcOptions withoutGuidance(MpcOptions mpc) {
   mpc.guidance.route.enabled = false;
   mpc.guidance.detour.enabled = false;
+  mpc.guidance.path.enabled = false;
   mpc.warm_start.motion_primitives = false;
   mpc.warm_start.advanced_plan = false;
   mpc.fallback.motion_primitives = false;

@@ -129,6 +129,22 @@ void readRoute(const YamlSection& s, RoutePlannerOptions& route, const InputLimi
   s.finish();
 }
 
+void readPathGuide(const YamlSection& s, PathGuideOptions& path) {
+  path.enabled = s.boolean("enabled", path.enabled);
+  path.look_ahead_s = s.number("look_ahead_s", path.look_ahead_s, Range::between(0.1, 30.0));
+  path.off_reference_m = s.number("off_reference_m", path.off_reference_m, Range::positive());
+  path.lead_s = s.number("lead_s", path.lead_s, Range::between(0.0, 10.0));
+  path.trail_s = s.number("trail_s", path.trail_s, Range::between(0.0, 10.0));
+  path.check_every_slots = static_cast<int>(s.integer("check_every_slots", path.check_every_slots, 1, 100000));
+  path.replan_deviation_m = s.number("replan_deviation_m", path.replan_deviation_m, Range::positive());
+  path.obstacle_change_m = s.number("obstacle_change_m", path.obstacle_change_m, Range::positive());
+  PathWindowOptions& window = path.window;
+  window.block_slots = static_cast<int>(s.integer("block_slots", window.block_slots, 1, 1000));
+  window.max_evaluations = static_cast<int>(s.integer("max_evaluations", window.max_evaluations, 1, 100000));
+  window.near_m = s.number("near_m", window.near_m, Range::positive());
+  s.finish();
+}
+
 // Keys of controller.mpc that were renamed: `motion_primitives` switched the
 // warm starts' primitives and, unsaid, the fallback pool's; the detour
 // guide's keys now form a section with the same `enabled` switch as the
@@ -208,6 +224,7 @@ void readMpc(const YamlSection& s, MpcOptions& mpc) {
       detour_section.number("lead_angle_deg", radToDeg(detour.lead_angle_rad), Range::between(1.0, 90.0)));
   detour_section.finish();
   readRoute(s.section("route"), mpc.guidance.route, mpc.limits);
+  readPathGuide(s.section("path"), mpc.guidance.path);
   s.finish();
 }
 

@@ -11,6 +11,7 @@
 
 #include "common/types.hpp"
 #include "controller/mpc/guidance/detour_guide.hpp"
+#include "controller/mpc/guidance/path_guide.hpp"
 #include "controller/mpc/guidance/route_planner.hpp"
 #include "controller/mpc/mpc_problem.hpp"
 #include "controller/mpc/plan_selection.hpp"
@@ -68,6 +69,8 @@ struct MpcGuidanceOptions {
   RoutePlannerOptions route;
   /// Waypoints around obstacles that block the way to the reference (see detour_guide.hpp).
   DetourGuideOptions detour;
+  /// The unicycle's optimised path past the next obstacle (see path_guide.hpp).
+  PathGuideOptions path;
 };
 
 struct MpcOptions {

@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include "common/angles.hpp"
+#include "common/obstacle_motion.hpp"
 #include "common/unicycle.hpp"
 #include "controller/mpc/problem_builder.hpp"
 
@@ -32,7 +33,8 @@ MpcPlanner::MpcPlanner(const MpcOptions& options, const ReferenceTrajectory& ref
       grid_(options.problem.interval_slots.empty() ? defaultShootingGrid(options.problem.horizon_slots)
                                                    : options.problem.interval_slots),
       route_(options.guidance.route, reference, options.problem.safety_radius, options.limits),
-      detour_(options.guidance.detour, options.problem.safety_radius) {
+      detour_(options.guidance.detour, options.problem.safety_radius),
+      path_(options.guidance.path, reference, options.problem.ts_s, options.problem.safety_radius, options.limits) {
   node_offsets_.push_back(0);
   for (int m : grid_) node_offsets_.push_back(node_offsets_.back() + m);
 }
@@ -49,13 +51,41 @@ MpcProblemData MpcPlanner::buildProblem(Slot k, const Pose& estimate, const std:
   referenceAtNodes(reference_, k, problem.ts_s, node_offsets_, data.initial.theta, data.reference_states,
                    data.reference_inputs);
   // Stage 1: route first (when to be where), then the detour guide (the way
-  // round what still blocks the route's targets).
+  // round what still blocks the route's targets), then the path guide (the
+  // unicycle's own way, where it has one). The path guide looks at the route
+  // of the slot before, so that its rollout starts where this slot does.
+  path_.update(k, data.initial, obstacles_now, route_.active(),
+               [this](Slot j, const Pose& start, const std::vector<Obstacle>& obstacles, int slots,
+                      const PathGuide::EnoughFn& enough) { return rollOutGuided(j, start, obstacles, slots, enough); });
   const ShapingContext shaping{k, problem.ts_s, data.initial, obstacles_now, node_offsets_};
   route_.shape(shaping, data.reference_states);
   detour_.shape(shaping, data.reference_states);
+  path_.shape(shaping, data.reference_states);
   alignForParking(data.initial, data);
   data.obstacles = obstacleConstraints(estimate, obstacles_now, node_offsets_, problem, options_.limits);
   return data;
+}
+
+Rollout MpcPlanner::rollOutGuided(Slot k, const Pose& start, const std::vector<Obstacle>& obstacles_now,
+                                  int slots, const PathGuide::EnoughFn& enough) const {
+  MpcPlanner shadow(*this);
+  shadow.options_.guidance.path.enabled = false;
+  shadow.path_ = PathGuide(shadow.options_.guidance.path, reference_, options_.problem.ts_s,
+                           options_.problem.safety_radius, options_.limits);
+  Rollout rollout;
+  Pose s = start;
+  std::vector<Obstacle> obstacles(obstacles_now.size());
+  for (int j = 0; j < slots; ++j) {
+    const double dt = static_cast<double>(j) * options_.problem.ts_s;
+    for (size_t i = 0; i < obstacles.size(); ++i) obstacles[i] = predictObstacle(obstacles_now[i], dt);
+    const MpcPlan plan = shadow.plan(k + j, s, obstacles, Deadline());
+    const Input u = plan.slot_inputs.empty() ? Input{} : plan.slot_inputs.front();
+    s = stepUnicycle(s, u, options_.problem.ts_s);
+    rollout.inputs.push_back(u);
+    rollout.states.push_back(s);
+    if (enough(j, s)) break;
+  }
+  return rollout;
 }
 
 void MpcPlanner::alignForParking(const Pose& estimate, MpcProblemData& data) {

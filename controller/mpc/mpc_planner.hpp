@@ -30,6 +30,7 @@
 #include "common/types.hpp"
 #include "controller/mpc/deadline.hpp"
 #include "controller/mpc/guidance/detour_guide.hpp"
+#include "controller/mpc/guidance/path_guide.hpp"
 #include "controller/mpc/guidance/route_planner.hpp"
 #include "controller/mpc/mpc_options.hpp"
 
@@ -75,6 +76,10 @@ class MpcPlanner {
  private:
   /// Parking alignment (MpcProblemOptions::park_align_on_m) on the node targets.
   void alignForParking(const Pose& estimate, MpcProblemData& data);
+  /// The path guide's rollout: a copy of this planner without it, run
+  /// noise-free from `start`.
+  Rollout rollOutGuided(Slot k, const Pose& start, const std::vector<Obstacle>& obstacles_now, int slots,
+                        const PathGuide::EnoughFn& enough) const;
 
   MpcOptions options_;
   ReferenceTrajectory reference_;
@@ -82,6 +87,7 @@ class MpcPlanner {
   std::vector<int> node_offsets_;        ///< slots from k to node i (K+1)
   RoutePlanner route_;
   DetourGuide detour_;
+  PathGuide path_;
   std::vector<Input> last_slot_inputs_;  ///< U*_{k-1}, empty before the first plan
   long fallbacks_ = 0;
   bool park_aligning_ = false;           ///< heading targets on the line to a resting goal

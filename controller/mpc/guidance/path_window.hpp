@@ -1,0 +1,77 @@
+// One window of a unicycle path, optimised: the path guide's solver
+// (path_guide.hpp), and what deploy/experiments/unicycle_path.py does offline.
+//
+// Over `steps` slots from a start state, the inputs are held over blocks of
+// block_slots slots and chosen by SLSQP (NLopt, single shooting with exact
+// gradients) to minimise the summed distance to the reference,
+//   sum_m sqrt(|p_m - r_m|^2 + smoothing^2),
+// subject to |v| <= V_max, |omega| <= W_max, every constrained (slot, disc)
+// pair keeping the disc's radius from its centre, and the last state equal
+// to `end` (where the window hands back to the path it was cut from). The
+// search starts from `initial` (the inputs of that path), so the result is a
+// local optimum on the same side of every obstacle.
+//
+// Constraints are only posted where the initial path or the reference comes
+// within near_m of a disc; where a result comes within near_m / 2 of a disc
+// elsewhere, those pairs are added and the window solved again from that
+// result, at most constraint_rounds times. The result is then checked
+// against every disc at every slot (PathWindowResult::worst_violation).
+//
+// The state after step m is the plant's Euler step, as stepUnicycle.
+#pragma once
+
+#include <vector>
+
+#include "common/types.hpp"
+#include "controller/mpc/guidance/segment_disc.hpp"
+
+namespace ugv {
+
+struct PathWindowOptions {
+  /// Slots each input is held: the problem has 2 ceil(steps / block_slots)
+  /// variables, and SLSQP's work grows with their cube.
+  int block_slots = 5;
+  /// SLSQP evaluations per round.
+  int max_evaluations = 300;
+  /// Pairs within this distance (m) of a disc get a constraint.
+  double near_m = 0.5;
+  /// Solves at most, each adding the pairs the last result came near.
+  int constraint_rounds = 3;
+  /// Smooths |error| at zero (m), so that the cost has a gradient on the reference.
+  double smoothing_m = 1e-4;
+  /// Relative tolerance on the cost.
+  double relative_tolerance = 1e-8;
+  /// A result counts as feasible within this much (m, rad).
+  double feasibility_tolerance = 1e-5;
+};
+
+struct PathWindowProblem {
+  double ts_s = 0.01;
+  InputLimits limits;
+  Pose start;                                  ///< state before the first step
+  std::vector<Pose> reference;                 ///< reference after each step (steps entries)
+  std::vector<std::vector<GuideDisc>> discs;   ///< keep-out discs after each step (steps entries)
+  Pose end;                                    ///< required state after the last step
+  std::vector<Input> initial;                  ///< one input per step to start from
+
+  int steps() const { return static_cast<int>(reference.size()); }
+};
+
+struct PathWindowResult {
+  std::vector<Input> inputs;  ///< one per step
+  std::vector<Pose> states;   ///< after each step
+  double cost_m = 0.0;        ///< summed distance to the reference (m)
+  double initial_cost_m = 0.0;
+  int evaluations = 0;
+  double worst_violation = 0.0;  ///< largest breach of any disc or of the end state
+  bool feasible = false;         ///< worst_violation within the tolerance
+};
+
+/// Solves the window; never throws (an NLopt failure keeps its last iterate,
+/// which the feasibility check then judges).
+PathWindowResult solvePathWindow(const PathWindowProblem& problem, const PathWindowOptions& options = {});
+
+/// The states after each step of `inputs` from `start` (stepUnicycle).
+std::vector<Pose> rollOut(const Pose& start, const std::vector<Input>& inputs, double ts_s);
+
+}  // namespace ugv
