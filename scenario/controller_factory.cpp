@@ -24,6 +24,15 @@ MpcOptions withoutGuidance(MpcOptions mpc) {
   return mpc;
 }
 
+// The guided variant keeps the route planner, the detour guide and the
+// primitives, but not the path guide: it plans from raw readings (17 cm
+// across at 5 m), which stray past the path's replan_deviation_m almost
+// every slot, and every replan is a rollout of tenths of a second.
+MpcOptions withoutPathGuide(MpcOptions mpc) {
+  mpc.guidance.path.enabled = false;
+  return mpc;
+}
+
 }  // namespace
 
 namespace {
@@ -55,7 +64,7 @@ std::unique_ptr<Controller> makeController(const ScenarioConfig& config) {
     case ControllerAlgorithm::kMpcBasic:
       return std::make_unique<MpcBasicController>(initial, withoutGuidance(c.mpc), reference);
     case ControllerAlgorithm::kMpcBasicGuided:
-      return std::make_unique<MpcBasicController>(initial, c.mpc, reference);
+      return std::make_unique<MpcBasicController>(initial, withoutPathGuide(c.mpc), reference);
     case ControllerAlgorithm::kPid:
       return std::make_unique<PidController>(c.pid, initial, reference, baseline_ekf);
     case ControllerAlgorithm::kLqr:

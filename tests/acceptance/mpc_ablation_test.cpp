@@ -105,6 +105,20 @@ TEST(MpcAblation, WithoutTheRoutePullTheEightPassesObstaclesWider) {
   }
 }
 
+// The route is drawn for a point on a 0.1 m, 0.3 s grid and the MPC sees
+// 1 s of it: it leaves its reference too early and rejoins it late. The
+// path guide hands it the unicycle's optimised way past each obstacle
+// instead. Circle, seeds 1-2: PATH_FIGURES (docs/results.md).
+TEST(MpcAblation, WithoutThePathGuideTheCircleLeavesAndRejoinsItsReferenceLate) {
+  for (std::uint64_t seed = 1; seed <= 2; ++seed) {
+    const RunMetrics guided = runScenario("circle", seed);
+    const RunMetrics unguided = runScenario("circle", seed, {"controller.mpc.path.enabled=false"});
+    EXPECT_EQ(guided.collisions, 0) << "seed " << seed;
+    EXPECT_GE(guided.min_clearance_m, 0.15) << "seed " << seed;
+    EXPECT_GT(unguided.mean_position_error_m, guided.mean_position_error_m + 0.002) << "seed " << seed;
+  }
+}
+
 // SLSQP's cost-change test stops some solves a few millimetres short of the
 // constraints; without the second pass each of them is a fallback.
 TEST(MpcAblation, WithoutThePolishPassConvergedSolvesFallBack) {

@@ -77,10 +77,12 @@ TEST(ControllerConfig, MpcBasicPlansWithoutGuidance) {
   const MpcOptions basic = planner("mpc_basic"), guided = planner("mpc_basic_guided");
   EXPECT_FALSE(basic.guidance.route.enabled);
   EXPECT_FALSE(basic.guidance.detour.enabled);
+  EXPECT_FALSE(basic.guidance.path.enabled);
   EXPECT_FALSE(basic.warm_start.motion_primitives);
   EXPECT_FALSE(basic.fallback.motion_primitives);
   EXPECT_TRUE(guided.guidance.route.enabled);
   EXPECT_TRUE(guided.guidance.detour.enabled);
+  EXPECT_FALSE(guided.guidance.path.enabled);  // raw readings: see controller_factory.cpp
   EXPECT_TRUE(guided.warm_start.motion_primitives);
   EXPECT_TRUE(guided.fallback.motion_primitives);
 }
