@@ -94,12 +94,17 @@ TEST(MpcAblation, WithoutTheAdvancedShiftThePointRobotWaitsAtTheObstacle) {
 // The route's grid (0.1 m) keeps the robot about a cell beyond an obstacle's
 // disc, where the least-error path hugs it; pulling each node target from
 // the route's point towards the reference, up to 2 cm from the disc,
-// narrows the pass. Eight, seeds 1-3: 15.73, 14.88, 15.24 cm with the pull,
-// 16.53, 16.07, 15.82 cm without (docs/results.md).
+// narrows the pass. The path guide takes over the targets wherever it has a
+// window, so the pull is measured on the route alone, without it. Eight,
+// seeds 1-3: 15.73, 14.88, 15.24 cm with the pull, 16.53, 16.07, 15.82 cm
+// without (docs/results.md); with the path guide on, 15.11, 14.83, 15.00 cm
+// with the pull and 15.61, 14.95 (seeds 1-2) without.
 TEST(MpcAblation, WithoutTheRoutePullTheEightPassesObstaclesWider) {
+  const std::string route_alone = "controller.mpc.path.enabled=false";
   for (std::uint64_t seed = 1; seed <= 2; ++seed) {
-    const RunMetrics pulled = runScenario("eight", seed);
-    const RunMetrics unpulled = runScenario("eight", seed, {"controller.mpc.route.pull_clearance_m=-1"});
+    const RunMetrics pulled = runScenario("eight", seed, {route_alone});
+    const RunMetrics unpulled =
+        runScenario("eight", seed, {route_alone, "controller.mpc.route.pull_clearance_m=-1"});
     EXPECT_EQ(pulled.collisions, 0) << "seed " << seed;
     EXPECT_GT(unpulled.mean_position_error_m, pulled.mean_position_error_m + 0.004) << "seed " << seed;
   }
@@ -108,7 +113,8 @@ TEST(MpcAblation, WithoutTheRoutePullTheEightPassesObstaclesWider) {
 // The route is drawn for a point on a 0.1 m, 0.3 s grid and the MPC sees
 // 1 s of it: it leaves its reference too early and rejoins it late. The
 // path guide hands it the unicycle's optimised way past each obstacle
-// instead. Circle, seeds 1-2: PATH_FIGURES (docs/results.md).
+// instead. Circle, seeds 1-5: 8.75, 8.97, 8.79, 8.76, 8.62 cm with it,
+// 9.34, 9.57, 9.24, 9.37, 9.03 cm without (docs/results.md).
 TEST(MpcAblation, WithoutThePathGuideTheCircleLeavesAndRejoinsItsReferenceLate) {
   for (std::uint64_t seed = 1; seed <= 2; ++seed) {
     const RunMetrics guided = runScenario("circle", seed);

@@ -5,8 +5,8 @@
 // least 0.15 m (the safety band is 0.20 m; docs/design.md, "Uncertainty
 // margin"). Further:
 //   circle (Experiment 1): mean Euclidean error <= the paper's 22.38 cm, and
-//   <= 11.5 cm as a regression guard (seeds 1-20 give 9.2-10.0 cm; the
-//   target of 9.0 cm median, 9.5 worst, is not reached);
+//   <= 9.5 cm, the target's worst (seeds 1-20 give 8.64 cm median, 9.23
+//   worst: the median's 9.0 is met too, docs/results.md);
 //   point stabilisation (Experiment 3): steady-state error <= 1.0 cm and
 //   within 5 cm of the goal for good by 3.5 s, the targets (seeds 1-20:
 //   docs/results.md), heading at rest within 20 deg as a regression guard
@@ -16,8 +16,8 @@
 //   21-380 end 5-24 deg off); over
 //   the worst channel of its table (5 dB, 50 ms) no collision and a mean
 //   steady-state error <= 1.89 cm;
-//   eight (Experiment 2): <= 17.5 cm as a regression guard (seeds 1-20 give
-//   15.0-16.0 cm; the target of 14.5 cm median, 15.5 worst, is not reached). Its
+//   eight (Experiment 2): <= 15.5 cm, the target's worst (seeds 1-20 give
+//   14.99 cm median, 15.39 worst; the median's 14.5 is not reached). Its
 //   13.48 cm is NOT reached with all eight obstacles: moving obstacle 4
 //   (from (6.5, 3) heading -180 deg at 0.5 m/s) closes the way over static
 //   obstacle 1 just when the reference runs there, and even a holonomic point
@@ -54,9 +54,9 @@ TEST_P(PaperFigures, ReachedWithoutCollision) {
   EXPECT_GE(m.min_clearance_m, 0.15);
   if (name == "circle") {
     EXPECT_LE(m.mean_position_error_m, 0.2238);
-    EXPECT_LE(m.mean_position_error_m, 0.115);  // regression guard, see above
+    EXPECT_LE(m.mean_position_error_m, 0.095);  // the target's worst, see above
   } else if (name == "eight") {
-    EXPECT_LE(m.mean_position_error_m, 0.175);  // regression guard, see above
+    EXPECT_LE(m.mean_position_error_m, 0.155);  // the target's worst, see above
   } else {
     EXPECT_LE(m.steady_state_position_error_m, 0.010);
     EXPECT_LE(m.settling_time_s, 3.5);
