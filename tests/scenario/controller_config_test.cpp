@@ -87,6 +87,24 @@ TEST(ControllerConfig, MpcBasicPlansWithoutGuidance) {
   EXPECT_TRUE(guided.fallback.motion_primitives);
 }
 
+TEST(ControllerConfig, PathGuideKeysAreReadAndChecked) {
+  const PathGuideOptions defaults = load({}).controller.mpc.guidance.path;
+  EXPECT_TRUE(defaults.enabled);
+  EXPECT_EQ(defaults.window.block_slots, 10);
+  const PathGuideOptions set =
+      load({"controller.mpc.path.enabled=false", "controller.mpc.path.lead_s=0.8",
+            "controller.mpc.path.block_slots=4", "controller.mpc.path.near_m=0.3"})
+          .controller.mpc.guidance.path;
+  EXPECT_FALSE(set.enabled);
+  EXPECT_EQ(set.lead_s, 0.8);
+  EXPECT_EQ(set.window.block_slots, 4);
+  EXPECT_EQ(set.window.near_m, 0.3);
+  EXPECT_EQ(rejectedKey({"controller.mpc.path.block_slots=0"}), "controller.mpc.path.block_slots");
+  EXPECT_EQ(rejectedKey({"controller.mpc.path.replan_deviation_m=-0.1"}), "controller.mpc.path.replan_deviation_m");
+  EXPECT_EQ(rejectedKey({"controller.mpc.path.enabled=sometimes"}), "controller.mpc.path.enabled");
+  EXPECT_EQ(rejectedKey({"controller.mpc.path.lookahead_s=3"}), "controller.mpc.path.lookahead_s");
+}
+
 TEST(ControllerConfig, BaselineEstimatorChoice) {
   EXPECT_EQ(load({}).controller.baseline_estimator, BaselineEstimator::kRaw);
   EXPECT_EQ(load({"controller.baseline_estimator=ekf"}).controller.baseline_estimator, BaselineEstimator::kEkf);
