@@ -1,8 +1,9 @@
 // The paper's MPC as a per-slot planner: returns the whole optimal input
 // sequence U*_k for the current estimate, reference and obstacles. One slot
 // is five stages, composed in plan() in this order:
-//   1. target shaping (guidance/target_shaper.hpp): the route planner, then
-//      the detour guide, move the node targets;
+//   1. target shaping (guidance/target_shaper.hpp): the route planner, the
+//      detour guide, then the path guide move the node targets (the path
+//      guide's rollout is a copy of this planner without it: rollOutGuided);
 //   2. problem building (problem_builder.hpp): reference at the nodes,
 //      obstacle constraints with pruning and the inside-margin retreat;
 //   3. warm start (warm_start.hpp): the best-scoring candidate seeds SQP;

@@ -6,8 +6,11 @@
 // before the problem is built, so the solver sees an ordinary tracking cost.
 // The planner applies its shapers in a fixed order, each on the targets the
 // previous one left: the route planner (route_planner.hpp: when to be where
-// as things move), then the detour guide (detour_guide.hpp: the way round an
-// obstacle still in the way). Each has an `enabled` switch in its options;
+// as things move), the detour guide (detour_guide.hpp: the way round an
+// obstacle still in the way), then the path guide (path_guide.hpp: the
+// unicycle's optimised way past the next obstacle, where it has one; it is
+// brought up to the slot before the others shape, by the planner, which
+// owns the rollout it needs). Each has an `enabled` switch in its options;
 // a disabled shaper leaves the targets as they are.
 #pragma once
 
