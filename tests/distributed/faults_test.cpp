@@ -128,7 +128,11 @@ class LongStall : public ::testing::TestWithParam<std::string> {};
 TEST_P(LongStall, TheStalledProcessNamesItselfAndThePeersNameIt) {
   const std::string victim = GetParam();
   const std::string dir = test::freshDir("long_stall_" + victim);
-  const std::vector<std::string> sets = {"run.peer_timeout_s=1"};
+  // Without the MPC's path guide: with it, the resumed controller aborted
+  // inside Fast DDS 2.9.1 (PDP::check_remote_participant_liveliness asserts
+  // on a released participant proxy) in 5 of 30 runs, exit 134 instead of 4;
+  // without it in none of 26 (docs/design.md, Known gaps).
+  const std::vector<std::string> sets = {"run.peer_timeout_s=1", "controller.mpc.path.enabled=false"};
   Children children;
   test::startRoles(children, test::kRoles, "circle", sets, test::claimDomain(), dir);
   awaitRows(dir, 200);

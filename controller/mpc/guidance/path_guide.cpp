@@ -44,7 +44,8 @@ void PathGuide::update(Slot k, const Pose& robot, const std::vector<Obstacle>& o
         here && std::hypot(here->x - robot.x, here->y - robot.y) > options_.replan_deviation_m;
     const bool moved = obstaclesMoved(k, obstacles_now);
     if (k >= last || strayed || moved) {
-      spdlog::debug("slot {}: path {}", k, k >= last ? "ended" : strayed ? "left: the estimate strayed" : "left: the obstacles moved");
+      spdlog::debug("slot {}: path {}", k,
+                    k >= last ? "ended" : strayed ? "left: the estimate strayed" : "left: the obstacles moved");
       path_.reset();
       next_check_ = k;
     }
