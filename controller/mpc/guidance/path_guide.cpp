@@ -101,9 +101,8 @@ void PathGuide::plan(Slot k, const Pose& robot, const std::vector<Obstacle>& obs
   }
   const PathWindowResult solved = solvePathWindow(problem, options_.window);
   if (!solved.feasible || !(solved.cost_m <= solved.initial_cost_m)) {
-    ++dropped_;
     spdlog::info("slot {}: path window {}..{} dropped (worst violation {:.3g} m, cost {:.4f} against {:.4f})", k,
-                  k + first, k + last, solved.worst_violation, solved.cost_m, solved.initial_cost_m);
+                 k + first, k + last, solved.worst_violation, solved.cost_m, solved.initial_cost_m);
     return;
   }
   Path path;

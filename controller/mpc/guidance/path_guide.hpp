@@ -69,10 +69,8 @@ struct PathGuideOptions {
   double replan_deviation_m = 0.1;
   /// ... or an obstacle's predicted centre or disc radius moves this much (m).
   double obstacle_change_m = 0.02;
-  /// The window's solver: inputs held over 10 slots (0.1 s), constraints
-  /// posted within 0.2 m of a disc. Over 5 slots and 0.5 m, a window's
-  /// solve took 3-12 s instead of tenths (seed 21, circle).
-  PathWindowOptions window{10, 300, 0.2};
+  /// The window's solver.
+  PathWindowOptions window;
 };
 
 /// The guided MPC's noise-free rollout from slot k: the state after each
@@ -105,9 +103,8 @@ class PathGuide final : public TargetShaper {
   /// The path's position at slot j, if j is inside the window in force.
   std::optional<Pose> at(Slot j) const;
 
-  /// Windows planned and adopted so far, and those dropped as infeasible.
+  /// Windows planned and adopted so far.
   long planned() const { return planned_; }
-  long dropped() const { return dropped_; }
   bool active() const { return path_.has_value(); }
 
  private:
@@ -130,7 +127,6 @@ class PathGuide final : public TargetShaper {
   std::optional<Path> path_;
   Slot next_check_ = 0;
   long planned_ = 0;
-  long dropped_ = 0;
 };
 
 }  // namespace ugv

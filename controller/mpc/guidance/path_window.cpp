@@ -139,13 +139,15 @@ class WindowProblem {
     std::copy_n(&jtheta_[static_cast<size_t>(last) * n], n, jac + 2 * n);
   }
 
-  /// Adds a constraint for every unconstrained pair within `near` of its disc
-  /// along the path (x, y per step); returns how many.
-  int constrainNear(const std::vector<double>& x, const std::vector<double>& y, double near) {
+  /// Adds a constraint for every unconstrained pair within `near` of its
+  /// disc along a path (`at(m)`: its position after step m); returns how many.
+  template <class PositionAt>
+  int constrainNear(const PositionAt& at, double near) {
     int added = 0;
     for (int m = 0; m < steps_; ++m) {
+      const Pose p = at(m);
       for (const GuideDisc& d : p_.discs[m]) {
-        if (std::hypot(x[m] - d.x, y[m] - d.y) - d.radius >= near) continue;
+        if (std::hypot(p.x - d.x, p.y - d.y) - d.radius >= near) continue;
         const bool known = std::any_of(pairs_.begin(), pairs_.end(),
                                        [&](const Pair& q) { return q.step == m && q.disc.id == d.id; });
         if (known) continue;
@@ -154,6 +156,12 @@ class WindowProblem {
       }
     }
     return added;
+  }
+
+  /// As above, along the path at z.
+  int constrainNearPathAt(const double* z, double near) {
+    rollout(z);
+    return constrainNear([this](int m) { return Pose{x_[m], y_[m], theta_[m]}; }, near);
   }
 
   /// The largest breach of any disc at any step, or of the end state.
@@ -170,8 +178,6 @@ class WindowProblem {
   }
 
   int pairs() const { return static_cast<int>(pairs_.size()); }
-  const std::vector<double>& x() const { return x_; }
-  const std::vector<double>& y() const { return y_; }
 
  private:
   const PathWindowProblem& p_;
@@ -213,26 +219,16 @@ PathWindowResult solvePathWindow(const PathWindowProblem& problem, const PathWin
   const int n = window.variables();
   std::vector<double> z = window.initialZ();
   result.initial_cost_m = window.cost(z.data(), nullptr);
-  {
-    std::vector<double> rx, ry;
-    for (const Pose& s : rollOut(problem.start, problem.initial, problem.ts_s)) {
-      rx.push_back(s.x);
-      ry.push_back(s.y);
-    }
-    window.constrainNear(rx, ry, options.near_m);
-    std::vector<double> refx, refy;
-    for (const Pose& r : problem.reference) {
-      refx.push_back(r.x);
-      refy.push_back(r.y);
-    }
-    window.constrainNear(refx, refy, options.near_m);
-  }
+  const std::vector<Pose> start_path = rollOut(problem.start, problem.initial, problem.ts_s);
+  window.constrainNear([&](int m) { return start_path[m]; }, options.near_m);
+  window.constrainNear([&](int m) { return problem.reference[m]; }, options.near_m);
   std::vector<double> lower(n), upper(n);
   for (int j = 0; j < n; ++j) {
     const double limit = j < n / 2 ? problem.limits.max_speed : problem.limits.max_yaw_rate;
     lower[j] = -limit;
     upper[j] = limit;
   }
+  const auto finite = [&z] { return std::all_of(z.begin(), z.end(), [](double v) { return std::isfinite(v); }); };
   Counted counted{&window};
   for (int round = 0; round < options.constraint_rounds; ++round) {
     nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(n));
@@ -251,13 +247,10 @@ PathWindowResult solvePathWindow(const PathWindowProblem& problem, const PathWin
     } catch (const std::exception&) {
       // z holds the last iterate; the feasibility check below judges it.
     }
-    if (!std::all_of(z.begin(), z.end(), [](double v) { return std::isfinite(v); })) break;
-    window.rollout(z.data());
-    if (window.constrainNear(window.x(), window.y(), options.near_m / 2) == 0) break;
+    if (!finite() || window.constrainNearPathAt(z.data(), options.near_m / 2) == 0) break;
   }
   result.evaluations = counted.evaluations;
-  const bool finite = std::all_of(z.begin(), z.end(), [](double v) { return std::isfinite(v); });
-  if (!finite) {
+  if (!finite()) {
     result.worst_violation = HUGE_VAL;
     return result;
   }

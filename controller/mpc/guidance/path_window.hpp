@@ -29,12 +29,14 @@ namespace ugv {
 
 struct PathWindowOptions {
   /// Slots each input is held: the problem has 2 ceil(steps / block_slots)
-  /// variables, and SLSQP's work grows with their cube.
-  int block_slots = 5;
+  /// variables, and SLSQP's work grows with their cube. With 5 slots and
+  /// near_m = 0.5 (unicycle_path.py's), a window's plan in the path guide
+  /// took 3-12 s instead of tenths (circle seed 21).
+  int block_slots = 10;
   /// SLSQP evaluations per round.
   int max_evaluations = 300;
   /// Pairs within this distance (m) of a disc get a constraint.
-  double near_m = 0.5;
+  double near_m = 0.2;
   /// Solves at most, each adding the pairs the last result came near.
   int constraint_rounds = 3;
   /// Smooths |error| at zero (m), so that the cost has a gradient on the reference.

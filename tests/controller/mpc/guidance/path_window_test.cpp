@@ -93,7 +93,9 @@ TEST(PathWindow, GoesRoundADiscOnItsStartingSideAndCostsLess) {
       EXPECT_EQ(r.inputs[m].omega, r.inputs[m - 1].omega);
     }
     // Over the disc, on the side it started on.
-    if (std::abs(r.states[m].x - disc.x) < 0.05) EXPECT_GT(r.states[m].y, 0.19);
+    if (std::abs(r.states[m].x - disc.x) < 0.05) {
+      EXPECT_GT(r.states[m].y, 0.19);
+    }
   }
   EXPECT_NEAR(r.states.back().x, p.end.x, 1e-5);
   EXPECT_NEAR(r.states.back().y, p.end.y, 1e-5);
