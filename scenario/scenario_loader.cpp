@@ -138,6 +138,7 @@ void readPathGuide(const YamlSection& s, PathGuideOptions& path) {
   path.check_every_slots = static_cast<int>(s.integer("check_every_slots", path.check_every_slots, 1, 100000));
   path.replan_deviation_m = s.number("replan_deviation_m", path.replan_deviation_m, Range::positive());
   path.obstacle_change_m = s.number("obstacle_change_m", path.obstacle_change_m, Range::positive());
+  path.feed_forward = s.boolean("feed_forward", path.feed_forward);
   PathWindowOptions& window = path.window;
   window.block_slots = static_cast<int>(s.integer("block_slots", window.block_slots, 1, 1000));
   window.max_evaluations = static_cast<int>(s.integer("max_evaluations", window.max_evaluations, 1, 100000));

@@ -61,6 +61,7 @@ MpcProblemData MpcPlanner::buildProblem(Slot k, const Pose& estimate, const std:
   route_.shape(shaping, data.reference_states);
   detour_.shape(shaping, data.reference_states);
   path_.shape(shaping, data.reference_states);
+  path_.feedForward(shaping, data.reference_inputs);
   alignForParking(data.initial, data);
   data.obstacles = obstacleConstraints(estimate, obstacles_now, node_offsets_, problem, options_.limits);
   return data;

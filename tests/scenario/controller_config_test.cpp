@@ -91,11 +91,14 @@ TEST(ControllerConfig, PathGuideKeysAreReadAndChecked) {
   const PathGuideOptions defaults = load({}).controller.mpc.guidance.path;
   EXPECT_TRUE(defaults.enabled);
   EXPECT_EQ(defaults.window.block_slots, 10);
+  EXPECT_TRUE(defaults.feed_forward);
   const PathGuideOptions set =
       load({"controller.mpc.path.enabled=false", "controller.mpc.path.lead_s=0.8",
+            "controller.mpc.path.feed_forward=false",
             "controller.mpc.path.block_slots=4", "controller.mpc.path.near_m=0.3"})
           .controller.mpc.guidance.path;
   EXPECT_FALSE(set.enabled);
+  EXPECT_FALSE(set.feed_forward);
   EXPECT_EQ(set.lead_s, 0.8);
   EXPECT_EQ(set.window.block_slots, 4);
   EXPECT_EQ(set.window.near_m, 0.3);

@@ -5,6 +5,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "common/angles.hpp"
 #include "common/obstacle_motion.hpp"
 
 namespace ugv {
@@ -67,19 +68,29 @@ void PathGuide::plan(Slot k, const Pose& robot, const std::vector<Obstacle>& obs
   // rollout stops once it has been back for trail_s.
   int leaves = off(0, robot) ? 0 : -1;
   int last_off = leaves;
+  bool back = false;  // the rollout came back to its reference and stayed trail_s
   const Rollout r = rollout(k, robot, obstacles_now, horizon, [&](int j, const Pose& s) {
     if (off(j + 1, s)) {
       if (leaves < 0) leaves = j + 1;
       last_off = j + 1;
     }
-    return leaves >= 0 && j + 1 - last_off >= trail;
+    back = leaves >= 0 && j + 1 - last_off >= trail;
+    return back;
   });
   if (leaves < 0) return;  // on its reference all the way: nothing to plan
+  const int first = std::max(0, leaves - lead);
+  if (!back && first > 0) {
+    // The look-ahead ends before the rollout is back: a window cut there
+    // would have to end where the unguided rollout is mid-detour. Look
+    // again from the window's start, with the whole look-ahead for it.
+    next_check_ = k + first;
+    spdlog::debug("slot {}: path window from {} runs past the look-ahead; looking again then", k, k + first);
+    return;
+  }
   const int slots = static_cast<int>(r.states.size());
   // positions[j]: the rollout at slot k + j, j = 0 .. slots.
   std::vector<Pose> positions{robot};
   positions.insert(positions.end(), r.states.begin(), r.states.end());
-  const int first = std::max(0, leaves - lead);
   const int last = std::min(slots, last_off + trail);
   if (last - first < 2) return;
 
@@ -111,6 +122,7 @@ void PathGuide::plan(Slot k, const Pose& robot, const std::vector<Obstacle>& obs
   path.obstacles = obstacles_now;
   path.states.push_back(problem.start);
   path.states.insert(path.states.end(), solved.states.begin(), solved.states.end());
+  path.inputs = solved.inputs;
   path_ = std::move(path);
   ++planned_;
   spdlog::debug("slot {}: path window {}..{}: {:.4f} -> {:.4f} m summed ({} evaluations)", k, k + first, k + last,
@@ -124,6 +136,29 @@ void PathGuide::shape(const ShapingContext& context, std::vector<Pose>& node_tar
     if (!p) continue;
     node_targets[i].x = p->x;
     node_targets[i].y = p->y;
+    // The nearest turn to the path's heading keeps the targets unwrapped.
+    if (options_.feed_forward) node_targets[i].theta += wrapAngle(p->theta - node_targets[i].theta);
+  }
+}
+
+void PathGuide::feedForward(const ShapingContext& context, std::vector<Input>& interval_inputs) const {
+  if (!path_ || !options_.feed_forward) return;
+  for (int i = 0; i + 1 < context.nodes(); ++i) {
+    Input sum{};
+    int n = 0;
+    for (int o = context.node_offsets[i]; o < context.node_offsets[i + 1]; ++o) {
+      const Slot j = context.k + o;
+      if (j < path_->first || j >= path_->first + static_cast<Slot>(path_->inputs.size())) continue;
+      const Input& u = path_->inputs[static_cast<size_t>(j - path_->first)];
+      sum.v += u.v;
+      sum.omega += u.omega;
+      ++n;
+    }
+    // Only intervals wholly inside the window: one that straddles its end
+    // would blend the path's inputs with the reference's.
+    if (n > 0 && n == context.node_offsets[i + 1] - context.node_offsets[i]) {
+      interval_inputs[i] = Input{sum.v / n, sum.omega / n};
+    }
   }
 }
 

@@ -12,7 +12,14 @@
 // path over that window with the rollout's inputs as the start and its
 // state at the window's end as the end (path_window.hpp). While the window
 // lasts, the MPC's node targets inside it are the optimised path's
-// positions; elsewhere they are what the other shapers left.
+// positions and (feed_forward) headings, and the intervals inside it take
+// the path's inputs as their reference inputs; elsewhere the targets are
+// what the other shapers left.
+//
+// A rollout that the look-ahead cuts off before it is back on its
+// reference is not planned from: its window would have to end where the
+// unguided MPC is mid-detour. Unless that window starts now, the guide looks
+// again at the window's start, with the whole look-ahead in front of it.
 //
 // When: only while the route planner has a route in force (the caller says
 // so), at most every check_every_slots while no window is ahead; again as
@@ -69,6 +76,14 @@ struct PathGuideOptions {
   double replan_deviation_m = 0.1;
   /// ... or an obstacle's predicted centre or disc radius moves this much (m).
   double obstacle_change_m = 0.02;
+  /// Inside the window, hand the MPC the path's headings and inputs too, not
+  /// only its positions: the path is a unicycle's, so from a state on it the
+  /// MPC's cheapest plan is the path itself. With positions alone the MPC
+  /// weighed them against the reference's headings and feed-forward, and
+  /// drove each window 3-13 % above the path's planned cost (eight seed 21).
+  /// Seeds 21-28, median (worst) mean error, circle / eight: 8.57 (8.77) /
+  /// 14.62 (14.71) cm, against 8.76 (8.92) / 14.95 (15.05) with positions only.
+  bool feed_forward = true;
   /// The window's solver.
   PathWindowOptions window;
 };
@@ -99,6 +114,10 @@ class PathGuide final : public TargetShaper {
               const RolloutFn& rollout);
 
   void shape(const ShapingContext& context, std::vector<Pose>& node_targets) override;
+  /// With feed_forward, sets the reference input of each interval wholly
+  /// inside the window to the path's mean input over it; otherwise, or
+  /// outside the window, leaves them.
+  void feedForward(const ShapingContext& context, std::vector<Input>& interval_inputs) const;
 
   /// The path's position at slot j, if j is inside the window in force.
   std::optional<Pose> at(Slot j) const;
@@ -111,6 +130,7 @@ class PathGuide final : public TargetShaper {
   struct Path {
     Slot first = 0;            ///< states[0] is the state at slot first
     std::vector<Pose> states;  ///< slots first .. first + size - 1
+    std::vector<Input> inputs;  ///< inputs[j] drives slot first + j to first + j + 1
     Slot planned_at = 0;
     std::vector<Obstacle> obstacles;  ///< as at planned_at
   };

@@ -2,8 +2,10 @@
 //
 // The MPC tracks its reference within a 1 s horizon, which cannot see past
 // an obstacle that stands in the way or a moving one that will close a gap.
-// A target shaper moves the node targets' positions (never their headings)
-// before the problem is built, so the solver sees an ordinary tracking cost.
+// A target shaper moves the node targets' positions before the problem is
+// built, so the solver sees an ordinary tracking cost; only the path guide,
+// whose targets are a unicycle's own path, also sets their headings (and,
+// apart from shape(), the intervals' reference inputs).
 // The planner applies its shapers in a fixed order, each on the targets the
 // previous one left: the route planner (route_planner.hpp: when to be where
 // as things move), the detour guide (detour_guide.hpp: the way round an

@@ -2,12 +2,16 @@
 // is tested alone): when it looks (only when wanted, then every
 // check_every_slots), the window it cuts from the rollout, the path it
 // puts on the node targets inside that window and nowhere else, and when it
-// plans again (the estimate strays, an obstacle leaves its predicted track).
+// plans again (the estimate strays, an obstacle leaves its predicted track),
+// the headings and inputs it hands the MPC inside the window, and its wait
+// when the look-ahead ends mid-detour.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "common/angles.hpp"
 #include "common/obstacle_motion.hpp"
+#include "common/unicycle.hpp"
 #include "controller/mpc/guidance/path_guide.hpp"
 
 namespace ugv {
@@ -107,8 +111,70 @@ TEST(PathGuide, CutsTheWindowFromTheRolloutAndShapesOnlyTheNodesInside) {
   guide.shape(context, targets);
   EXPECT_EQ(targets[0].x, guide.at(120)->x);
   EXPECT_EQ(targets[1].y, guide.at(220)->y);
-  EXPECT_EQ(targets[1].theta, kCircle.poseAt(2.2).theta);  // headings are never moved
+  // Inside the window the heading is the path's, turned to the nearest
+  // multiple of 2 pi of the reference's (the targets stay unwrapped).
+  EXPECT_NEAR(wrapAngle(targets[1].theta - guide.at(220)->theta), 0.0, 1e-12);
+  EXPECT_LT(std::abs(targets[1].theta - kCircle.poseAt(2.2).theta), 3.141592653589793);
   EXPECT_EQ(targets[2].x, kCircle.poseAt(4.2).x);
+  EXPECT_EQ(targets[2].theta, kCircle.poseAt(4.2).theta);
+}
+
+TEST(PathGuide, HandsTheMpcThePathsInputsOnlyForIntervalsWhollyInsideTheWindow) {
+  FakeRollout rollout;
+  PathGuide guide(enabled(), kCircle, kTs, kSafetyRadius, InputLimits{});
+  guide.update(0, onCircle(0, 0.0), {}, true, rollout.fn());
+  ASSERT_TRUE(guide.active());
+  // The window runs from slot 113 to 337 in blocks of block_slots (10) from
+  // 113: from k = 123 the first interval is the block 123..133, the second
+  // (133..333) lies inside too, the third (333..343) straddles the end.
+  ASSERT_EQ(PathGuideOptions{}.window.block_slots, 10);
+  const std::vector<int> offsets{0, 10, 210, 220};
+  const Input outside{0.123, 0.456};
+  std::vector<Input> inputs(3, outside);
+  const Pose robot = *guide.at(123);
+  const std::vector<Obstacle> none;
+  guide.feedForward(ShapingContext{123, kTs, robot, none, offsets}, inputs);
+  // A block's input held for its 10 slots drives the path from 123 to 133.
+  Pose s = *guide.at(123);
+  for (int j = 0; j < 10; ++j) s = stepUnicycle(s, inputs[0], kTs);
+  EXPECT_NEAR(s.x, guide.at(133)->x, 1e-12);
+  EXPECT_NEAR(s.y, guide.at(133)->y, 1e-12);
+  EXPECT_NEAR(s.theta, guide.at(133)->theta, 1e-12);
+  EXPECT_NE(inputs[1].v, outside.v);
+  EXPECT_EQ(inputs[2].v, outside.v);
+  EXPECT_EQ(inputs[2].omega, outside.omega);
+
+  PathGuideOptions positions_only = enabled();
+  positions_only.feed_forward = false;
+  PathGuide plain(positions_only, kCircle, kTs, kSafetyRadius, InputLimits{});
+  plain.update(0, onCircle(0, 0.0), {}, true, rollout.fn());
+  ASSERT_TRUE(plain.active());
+  std::vector<Input> untouched(3, outside);
+  plain.feedForward(ShapingContext{123, kTs, robot, none, offsets}, untouched);
+  EXPECT_EQ(untouched[0].v, outside.v);
+  std::vector<Pose> targets{kCircle.poseAt(1.23), kCircle.poseAt(1.33), kCircle.poseAt(3.33), kCircle.poseAt(3.43)};
+  plain.shape(ShapingContext{123, kTs, robot, none, offsets}, targets);
+  EXPECT_EQ(targets[1].theta, kCircle.poseAt(1.33).theta);  // positions only
+  EXPECT_EQ(targets[1].x, plain.at(133)->x);
+}
+
+TEST(PathGuide, ALookAheadThatEndsMidDetourWaitsForTheWindowsStart) {
+  // 2.5 s of look-ahead from slot 0 ends at 250, before the bump is back
+  // (237) for trail_s (to 337): the window 113..337 is not cut at 250.
+  PathGuideOptions options = enabled();
+  options.look_ahead_s = 2.5;
+  FakeRollout rollout;
+  PathGuide guide(options, kCircle, kTs, kSafetyRadius, InputLimits{});
+  for (Slot k = 0; k < 113; ++k) guide.update(k, onCircle(k, 0.0), {}, true, rollout.fn());
+  EXPECT_EQ(rollout.calls, 1);
+  EXPECT_FALSE(guide.active());
+  // From the window's start the look-ahead reaches 363: the whole window.
+  guide.update(113, onCircle(113, 0.0), {}, true, rollout.fn());
+  EXPECT_EQ(rollout.calls, 2);
+  ASSERT_TRUE(guide.active());
+  EXPECT_TRUE(guide.at(113).has_value());
+  EXPECT_TRUE(guide.at(337).has_value());
+  EXPECT_FALSE(guide.at(338).has_value());
 }
 
 TEST(PathGuide, PlansAgainWhenTheEstimateStraysNotBefore) {
