@@ -1,5 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+# The checks written in Python read YAML (and the experiments plot).
+set(UGV_SYSTEM_PYTHON /usr/bin/python3 CACHE FILEPATH "Python 3 with python3-matplotlib, -yaml and -pil")
 
 # Tests mirror the sources: tests/<dir>/.../<name>_test.cpp tests <dir>/.../<name>.
 # One test executable per area, test_<area>, built from every .cpp below
@@ -9,9 +11,10 @@ include(GoogleTest)
 # nothing else beside them (RUN_SERIAL): they measure wall-clock deadlines.
 # Tests whose names match SLOW get the label slow (ctest -LE slow skips them).
 # PREFIX goes before every test's ctest name (e.g. "foreign.": ctest -R foreign).
-#   ugv_test_area(area dir [EXCLUDE subdir...] [SERIAL filter] [SLOW filter] [PREFIX p] DEPS lib...)
+# FIXTURE makes every test of the area require that ctest fixture.
+#   ugv_test_area(area dir [EXCLUDE subdir...] [SERIAL filter] [SLOW filter] [PREFIX p] [FIXTURE f] DEPS lib...)
 function(ugv_test_area area dir)
-  cmake_parse_arguments(arg "" "SERIAL;SLOW;PREFIX" "EXCLUDE;DEPS" ${ARGN})
+  cmake_parse_arguments(arg "" "SERIAL;SLOW;PREFIX;FIXTURE" "EXCLUDE;DEPS" ${ARGN})
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   foreach(sub ${arg_EXCLUDE})
     list(FILTER sources EXCLUDE REGEX "^${CMAKE_CURRENT_SOURCE_DIR}/${dir}/${sub}/")
@@ -24,15 +27,19 @@ function(ugv_test_area area dir)
   target_compile_definitions(test_${area} PRIVATE
     UGV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" UGV_BINARY_DIR="${PROJECT_BINARY_DIR}")
   set(discover DISCOVERY_TIMEOUT 60 TEST_PREFIX "${arg_PREFIX}")
+  set(fixture "")
+  if(arg_FIXTURE)
+    set(fixture FIXTURES_REQUIRED ${arg_FIXTURE})
+  endif()
   if(arg_SERIAL)
-    gtest_discover_tests(test_${area} ${discover} TEST_FILTER "-${arg_SERIAL}")
+    gtest_discover_tests(test_${area} ${discover} TEST_FILTER "-${arg_SERIAL}" PROPERTIES ${fixture})
     gtest_discover_tests(test_${area} ${discover} TEST_FILTER "${arg_SERIAL}"
-                         PROPERTIES RUN_SERIAL TRUE LABELS serial)
+                         PROPERTIES RUN_SERIAL TRUE LABELS serial ${fixture})
   elseif(arg_SLOW)
-    gtest_discover_tests(test_${area} ${discover} TEST_FILTER "-${arg_SLOW}")
-    gtest_discover_tests(test_${area} ${discover} TEST_FILTER "${arg_SLOW}" PROPERTIES LABELS slow)
+    gtest_discover_tests(test_${area} ${discover} TEST_FILTER "-${arg_SLOW}" PROPERTIES ${fixture})
+    gtest_discover_tests(test_${area} ${discover} TEST_FILTER "${arg_SLOW}" PROPERTIES LABELS slow ${fixture})
   else()
-    gtest_discover_tests(test_${area} ${discover})
+    gtest_discover_tests(test_${area} ${discover} PROPERTIES ${fixture})
   endif()
 endfunction()
 
@@ -43,8 +50,18 @@ ugv_test_area(controller controller DEPS ugv_controller)
 ugv_test_area(actuator actuator DEPS ugv_actuator)
 ugv_test_area(scenario scenario DEPS ugv_scenario)
 ugv_test_area(sim sim DEPS ugv_simcore)
-# Seeds 6-20 of the nominal scenarios: about 50 runs of 5-15 s each.
-ugv_test_area(acceptance acceptance SLOW "UntunedSeeds/*" DEPS ugv_simcore)
+# Seeds 6-20 of the nominal scenarios: about 50 runs of 5-15 s each. Each
+# run records its error in acceptance_runs/; after them all, the medians over
+# seeds 1-20 are checked (skipped unless all 20 ran).
+set(acceptance_runs ${PROJECT_BINARY_DIR}/acceptance_runs)
+ugv_test_area(acceptance acceptance SLOW "UntunedSeeds/*" FIXTURE acceptance_runs DEPS ugv_simcore)
+target_compile_definitions(test_acceptance PRIVATE UGV_ACCEPTANCE_RUNS_DIR="${acceptance_runs}")
+add_test(NAME acceptance.clear_recorded_runs COMMAND ${CMAKE_COMMAND} -E rm -rf ${acceptance_runs})
+set_tests_properties(acceptance.clear_recorded_runs PROPERTIES FIXTURES_SETUP acceptance_runs)
+add_test(NAME acceptance.medians_over_seeds_1_to_20
+         COMMAND ${UGV_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/acceptance/check_medians.py ${acceptance_runs})
+set_tests_properties(acceptance.medians_over_seeds_1_to_20 PROPERTIES
+                     FIXTURES_CLEANUP acceptance_runs SKIP_RETURN_CODE 77 LABELS slow)
 if(TARGET ugv_dds)
   ugv_test_area(dds common/dds DEPS ugv_dds)
   add_subdirectory(netns)

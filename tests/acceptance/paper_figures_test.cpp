@@ -5,8 +5,9 @@
 // least 0.15 m (the safety band is 0.20 m; docs/design.md, "Uncertainty
 // margin"). Further:
 //   circle (Experiment 1): mean Euclidean error <= the paper's 22.38 cm, and
-//   <= 9.5 cm, the target's worst (seeds 1-20 give 8.64 cm median, 9.23
-//   worst: the median's 9.0 is met too, docs/results.md);
+//   <= 9.5 cm, the target's worst (seeds 1-20 give 8.47 cm median, 9.00
+//   worst: the median's 9.0 is met too, and check_medians.py holds it after
+//   the suite, docs/results.md);
 //   point stabilisation (Experiment 3): steady-state error <= 1.0 cm and
 //   within 5 cm of the goal for good by 3.5 s, the targets (seeds 1-20:
 //   docs/results.md), heading at rest within 20 deg as a regression guard
@@ -17,7 +18,8 @@
 //   the worst channel of its table (5 dB, 50 ms) no collision and a mean
 //   steady-state error <= 1.89 cm;
 //   eight (Experiment 2): <= 15.5 cm, the target's worst (seeds 1-20 give
-//   14.98 cm median, 15.39 worst; the median's 14.5 is not reached). Its
+//   14.56 cm median, 14.78 worst; the median's 14.5 is not reached, and
+//   check_medians.py holds it to 14.7 as a regression guard). Its
 //   13.48 cm is NOT reached with all eight obstacles: moving obstacle 4
 //   (from (6.5, 3) heading -180 deg at 0.5 m/s) closes the way over static
 //   obstacle 1 just when the reference runs there, and even a holonomic point
@@ -28,6 +30,8 @@
 //   suite checks.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <tuple>
 
@@ -42,6 +46,17 @@ const char* const kEightWithoutFourthMovingObstacle =
     "{x: 4.0, y: 0.0, heading_deg: 90, speed_mps: 0.5, radius_m: 0.15},"
     "{x: -1.5, y: 6.0, heading_deg: -90, speed_mps: 0.2, radius_m: 0.1}]";
 
+// Each run's error, for the medians over seeds 1-20 that ctest checks after
+// the whole suite (check_medians.py; tests/CMakeLists.txt).
+void recordRun(const std::string& name, int seed, const RunMetrics& m) {
+  const std::filesystem::path dir(UGV_ACCEPTANCE_RUNS_DIR);
+  std::filesystem::create_directories(dir);
+  std::ofstream out(dir / (name + "_seed" + std::to_string(seed) + ".yaml"));
+  out.precision(17);
+  out << "mean_position_error_m: " << m.mean_position_error_m << "\n";
+  ASSERT_TRUE(out.good()) << "cannot record the run in " << dir;
+}
+
 class PaperFigures : public ::testing::TestWithParam<std::tuple<std::string, int>> {};
 
 TEST_P(PaperFigures, ReachedWithoutCollision) {
@@ -50,6 +65,7 @@ TEST_P(PaperFigures, ReachedWithoutCollision) {
   RecordProperty("mean_position_error_m", std::to_string(m.mean_position_error_m));
   RecordProperty("steady_state_position_error_m", std::to_string(m.steady_state_position_error_m));
   RecordProperty("min_clearance_m", std::to_string(m.min_clearance_m));
+  recordRun(name, seed, m);
   EXPECT_EQ(m.collisions, 0);
   EXPECT_GE(m.min_clearance_m, 0.15);
   if (name == "circle") {

@@ -1,9 +1,8 @@
 # The experiment scripts of deploy/experiments/ with --quick (about 1 min
 # each on two cores), outputs in <build>/experiments/<name>/: their tables and
 # plots, and a few results they must show (check_experiment.py). They run the
-# Debian interpreter, which has matplotlib, yaml and PIL, and use both cores,
+# Debian interpreter (UGV_SYSTEM_PYTHON), which has matplotlib, yaml and PIL, and use both cores,
 # so CTest runs them one at a time (PROCESSORS 2).
-set(UGV_SYSTEM_PYTHON /usr/bin/python3 CACHE FILEPATH "Python 3 with python3-matplotlib, -yaml and -pil")
 foreach(name compare_methods horizon_sweep channel_sweep margin_sweep plot_run)
   add_test(NAME experiments.${name}
            COMMAND ${UGV_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_experiment.py ${name}

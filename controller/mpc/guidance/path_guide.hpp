@@ -82,7 +82,9 @@ struct PathGuideOptions {
   /// weighed them against the reference's headings and feed-forward, and
   /// drove each window 3-13 % above the path's planned cost (eight seed 21).
   /// Seeds 21-28, median (worst) mean error, circle / eight: 8.57 (8.77) /
-  /// 14.62 (14.71) cm, against 8.76 (8.92) / 14.95 (15.05) with positions only.
+  /// 14.62 (14.71) cm, against 8.71 (8.89) / 14.95 (15.05) with positions
+  /// only. Leaving the path's own input steps out of the MPC's rate term as
+  /// well was no better there: 8.60 (8.86) / 14.58 (14.77).
   bool feed_forward = true;
   /// The window's solver.
   PathWindowOptions window;
