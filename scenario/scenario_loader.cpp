@@ -139,6 +139,8 @@ void readPathGuide(const YamlSection& s, PathGuideOptions& path) {
   path.replan_deviation_m = s.number("replan_deviation_m", path.replan_deviation_m, Range::positive());
   path.obstacle_change_m = s.number("obstacle_change_m", path.obstacle_change_m, Range::positive());
   path.feed_forward = s.boolean("feed_forward", path.feed_forward);
+  path.max_interval_slots =
+      static_cast<int>(s.integer("max_interval_slots", path.max_interval_slots, 0, 100000));
   PathWindowOptions& window = path.window;
   window.block_slots = static_cast<int>(s.integer("block_slots", window.block_slots, 1, 1000));
   window.max_evaluations = static_cast<int>(s.integer("max_evaluations", window.max_evaluations, 1, 100000));

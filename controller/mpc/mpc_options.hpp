@@ -89,4 +89,9 @@ struct MpcOptions {
 /// shortened to end exactly at horizon_slots.
 std::vector<int> defaultShootingGrid(int horizon_slots);
 
+/// `grid` with every interval longer than max_slots cut into pieces of
+/// max_slots (the last piece shorter where it does not divide); max_slots
+/// <= 0 leaves it.
+std::vector<int> splitShootingGrid(const std::vector<int>& grid, int max_slots);
+
 }  // namespace ugv

@@ -27,11 +27,32 @@ std::vector<int> defaultShootingGrid(int horizon_slots) {
   return grid;
 }
 
+std::vector<int> splitShootingGrid(const std::vector<int>& grid, int max_slots) {
+  if (max_slots <= 0) return grid;
+  std::vector<int> split;
+  for (int m : grid) {
+    for (; m > max_slots; m -= max_slots) split.push_back(max_slots);
+    split.push_back(m);
+  }
+  return split;
+}
+
+namespace {
+
+std::vector<int> shootingGrid(const MpcOptions& options) {
+  const std::vector<int> grid = options.problem.interval_slots.empty()
+                                    ? defaultShootingGrid(options.problem.horizon_slots)
+                                    : options.problem.interval_slots;
+  const PathGuideOptions& path = options.guidance.path;
+  return path.enabled ? splitShootingGrid(grid, path.max_interval_slots) : grid;
+}
+
+}  // namespace
+
 MpcPlanner::MpcPlanner(const MpcOptions& options, const ReferenceTrajectory& reference)
     : options_(options),
       reference_(reference),
-      grid_(options.problem.interval_slots.empty() ? defaultShootingGrid(options.problem.horizon_slots)
-                                                   : options.problem.interval_slots),
+      grid_(shootingGrid(options)),
       route_(options.guidance.route, reference, options.problem.safety_radius, options.limits),
       detour_(options.guidance.detour, options.problem.safety_radius),
       path_(options.guidance.path, reference, options.problem.ts_s, options.problem.safety_radius, options.limits) {

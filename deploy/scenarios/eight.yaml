@@ -51,3 +51,7 @@ controller:
   mpc:
     horizon_slots: 100
     interval_slots: [5, 5, 10, 20, 20, 20, 20]   # move blocking: fine near, coarse far
+    # Lock-step only (the path guide is off in real time): while the guide
+    # is on, intervals are cut to 10 slots so the MPC can follow the
+    # guide's turns (docs/configuration.md).
+    path: {max_interval_slots: 10}

@@ -6,9 +6,8 @@ suite recorded (paper_figures_test.cpp writes one file per run).
 
 Each file RUNS_DIR/<scenario>_seed<N>.yaml holds that run's
 mean_position_error_m. The per-run tests hold every run to the targets'
-worst; this holds the median: circle <= 9.0 cm, issue 13's target, and
-eight <= 14.7 cm, a regression guard: the eight's target of 14.5 cm is not
-met (seeds 1-20 give 14.56 cm; docs/results.md). ctest runs
+worst; this holds the median to issue 13's targets: circle <= 9.0 cm,
+eight <= 14.5 cm (docs/results.md). ctest runs
 it after every acceptance test (a fixture's cleanup), on the runs of that
 ctest invocation only (the fixture's setup clears RUNS_DIR first).
 
@@ -23,7 +22,7 @@ from pathlib import Path
 import yaml
 
 SEEDS = range(1, 21)
-MEDIAN_TARGETS_M = {"circle": 0.090, "eight": 0.147}
+MEDIAN_TARGETS_M = {"circle": 0.090, "eight": 0.145}
 SKIPPED = 77
 
 
@@ -47,7 +46,7 @@ def main():
         median = statistics.median(errors)
         verdict = "met" if median <= target else "MISSED"
         failed |= median > target
-        print("%s: median %.2f cm, worst %.2f cm over seeds 1-20 (median held to %.1f cm: %s)" % (
+        print("%s: median %.2f cm, worst %.2f cm over seeds 1-20 (median target %.1f cm: %s)" % (
             scenario, 100 * median, 100 * max(errors), 100 * target, verdict))
     if missing:
         print("check_medians.py: %d runs not recorded (%s ...): the medians are checked when all of seeds 1-20 "

@@ -18,8 +18,8 @@
 //   the worst channel of its table (5 dB, 50 ms) no collision and a mean
 //   steady-state error <= 1.89 cm;
 //   eight (Experiment 2): <= 15.5 cm, the target's worst (seeds 1-20 give
-//   14.56 cm median, 14.78 worst; the median's 14.5 is not reached, and
-//   check_medians.py holds it to 14.7 as a regression guard). Its
+//   14.47 cm median, 14.91 worst: the median's 14.5 is met too, and
+//   check_medians.py holds it after the suite). Its
 //   13.48 cm is NOT reached with all eight obstacles: moving obstacle 4
 //   (from (6.5, 3) heading -180 deg at 0.5 m/s) closes the way over static
 //   obstacle 1 just when the reference runs there, and even a holonomic point

@@ -92,6 +92,7 @@ TEST(ControllerConfig, PathGuideKeysAreReadAndChecked) {
   EXPECT_TRUE(defaults.enabled);
   EXPECT_EQ(defaults.window.block_slots, 10);
   EXPECT_TRUE(defaults.feed_forward);
+  EXPECT_EQ(defaults.max_interval_slots, 10);  // the scenario's, not the code's 0
   const PathGuideOptions set =
       load({"controller.mpc.path.enabled=false", "controller.mpc.path.lead_s=0.8",
             "controller.mpc.path.feed_forward=false",
@@ -103,6 +104,7 @@ TEST(ControllerConfig, PathGuideKeysAreReadAndChecked) {
   EXPECT_EQ(set.window.block_slots, 4);
   EXPECT_EQ(set.window.near_m, 0.3);
   EXPECT_EQ(rejectedKey({"controller.mpc.path.block_slots=0"}), "controller.mpc.path.block_slots");
+  EXPECT_EQ(rejectedKey({"controller.mpc.path.max_interval_slots=-1"}), "controller.mpc.path.max_interval_slots");
   EXPECT_EQ(rejectedKey({"controller.mpc.path.replan_deviation_m=-0.1"}), "controller.mpc.path.replan_deviation_m");
   EXPECT_EQ(rejectedKey({"controller.mpc.path.enabled=sometimes"}), "controller.mpc.path.enabled");
   EXPECT_EQ(rejectedKey({"controller.mpc.path.lookahead_s=3"}), "controller.mpc.path.lookahead_s");

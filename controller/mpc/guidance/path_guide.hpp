@@ -86,6 +86,19 @@ struct PathGuideOptions {
   /// only. Leaving the path's own input steps out of the MPC's rate term as
   /// well was no better there: 8.60 (8.86) / 14.58 (14.77).
   bool feed_forward = true;
+  /// While the guide is on, the MPC's shooting intervals longer than this
+  /// are cut into pieces of this many slots (0 keeps the grid; the circle
+  /// and the eight set 10, the point run, which plans no route, keeps its
+  /// grid): the path turns at the input limits within 0.1 s blocks, which
+  /// 0.2 s intervals cannot follow. Seeds 29-44, median (worst) mean error,
+  /// circle / eight: [5, 5, 10, 20 x 4] 8.58 (8.76) / 14.59 (14.85) cm, cut
+  /// at 10 ([5, 5, 10 x 9]) 8.49 (8.73) / 14.53 (14.71), [5, 5, 10 x 7, 20]
+  /// 8.47 (8.96) / 14.51 (14.68). It costs 2.5 times the solve per slot
+  /// (eight, guide off, [5, 5, 10 x 7, 20]: median 1.51 against 0.60 ms,
+  /// p99 3.14 against 1.40), past real time's budget; the guide is for
+  /// lock-step only, and the controller process, which turns it off in real
+  /// time, keeps the grid.
+  int max_interval_slots = 0;
   /// The window's solver.
   PathWindowOptions window;
 };

@@ -58,6 +58,24 @@ TEST(MpcPlanner, DefaultGridEndsExactlyAtTheHorizon) {
   EXPECT_EQ(defaultShootingGrid(50), (std::vector<int>{5, 5, 10, 20, 10}));
 }
 
+TEST(MpcPlanner, SplitGridCutsOnlyTheLongIntervals) {
+  EXPECT_EQ(splitShootingGrid({5, 5, 10, 20, 20, 20, 20}, 10),
+            (std::vector<int>{5, 5, 10, 10, 10, 10, 10, 10, 10, 10, 10}));
+  EXPECT_EQ(splitShootingGrid({5, 25}, 10), (std::vector<int>{5, 10, 10, 5}));
+  EXPECT_EQ(splitShootingGrid({5, 25}, 0), (std::vector<int>{5, 25}));
+}
+
+TEST(MpcPlanner, TheGuidesFinerGridHoldsOnlyWhileTheGuideIsOn) {
+  const ReferenceTrajectory circle({ReferenceKind::kCircle, 5.0, 50.0, {}});
+  MpcOptions options;
+  options.guidance.path.max_interval_slots = 10;
+  MpcPlanner guided(options, circle);
+  EXPECT_EQ(guided.plan(0, Pose{5.0, 0.0, kPi / 2}, {}).node_states.size(), 12u);  // 11 intervals
+  options.guidance.path.enabled = false;  // as the controller process sets it in real time
+  MpcPlanner unguided(options, circle);
+  EXPECT_EQ(unguided.plan(0, Pose{5.0, 0.0, kPi / 2}, {}).node_states.size(), 8u);  // the default 7
+}
+
 // Closed loop with a perfect model from the paper's point-stabilisation start:
 // the obstacle sits on the start-goal line and the start is 1.7 cm outside the
 // inflated disc. The robot must leave the start and reach the goal without
