@@ -45,22 +45,25 @@ TEST(UgvSimCli, PredictionsHoldTheMpcNodesOfEveryPlannedSlot) {
   std::string line;
   ASSERT_TRUE(std::getline(in, line));
   EXPECT_EQ(line, "slot,node,x,y");
-  // circle.yaml: 7 shooting intervals, so 8 nodes per slot; node 0 is the
-  // estimate the decision started from: near the start pose (5, 0), within
-  // 0.3 m plus what the robot can have driven by then (1 m/s).
+  // circle.yaml: 7 shooting intervals [5, 5, 10, 20 x 4], cut to 10 slots
+  // while the path guide is on (path.max_interval_slots), so 11 intervals
+  // and 12 nodes per slot; node 0 is the estimate the decision started
+  // from: near the start pose (5, 0), within 0.3 m plus what the robot can
+  // have driven by then (1 m/s).
+  constexpr int kNodes = 12;
   int rows = 0;
   while (std::getline(in, line)) {
     int slot = -1, node = -1;
     double x = 0, y = 0;
     ASSERT_EQ(std::sscanf(line.c_str(), "%d,%d,%lf,%lf", &slot, &node, &x, &y), 4) << line;
-    EXPECT_EQ(slot, held + rows / 8) << line;
-    EXPECT_EQ(node, rows % 8) << line;
+    EXPECT_EQ(slot, held + rows / kNodes) << line;
+    EXPECT_EQ(node, rows % kNodes) << line;
     if (node == 0) {
       EXPECT_LT(std::hypot(x - 5.0, y), 0.3 + 1.0 * 0.01 * slot) << line;
     }
     ++rows;
   }
-  EXPECT_EQ(rows, (50 - held) * 8);
+  EXPECT_EQ(rows, (50 - held) * kNodes);
 }
 
 TEST(UgvSimCli, WritesMetricsWithTheDocumentedKeys) {
