@@ -143,22 +143,19 @@ void PathGuide::shape(const ShapingContext& context, std::vector<Pose>& node_tar
 
 void PathGuide::feedForward(const ShapingContext& context, std::vector<Input>& interval_inputs) const {
   if (!path_ || !options_.feed_forward) return;
+  const Slot end = path_->first + static_cast<Slot>(path_->inputs.size());
   for (int i = 0; i + 1 < context.nodes(); ++i) {
-    Input sum{};
-    int n = 0;
-    for (int o = context.node_offsets[i]; o < context.node_offsets[i + 1]; ++o) {
-      const Slot j = context.k + o;
-      if (j < path_->first || j >= path_->first + static_cast<Slot>(path_->inputs.size())) continue;
-      const Input& u = path_->inputs[static_cast<size_t>(j - path_->first)];
-      sum.v += u.v;
-      sum.omega += u.omega;
-      ++n;
-    }
+    const Slot from = context.k + context.node_offsets[i], to = context.k + context.node_offsets[i + 1];
     // Only intervals wholly inside the window: one that straddles its end
     // would blend the path's inputs with the reference's.
-    if (n > 0 && n == context.node_offsets[i + 1] - context.node_offsets[i]) {
-      interval_inputs[i] = Input{sum.v / n, sum.omega / n};
+    if (from < path_->first || to > end) continue;
+    Input sum{};
+    for (Slot j = from; j < to; ++j) {
+      sum.v += path_->inputs[static_cast<size_t>(j - path_->first)].v;
+      sum.omega += path_->inputs[static_cast<size_t>(j - path_->first)].omega;
     }
+    const int n = static_cast<int>(to - from);
+    interval_inputs[i] = Input{sum.v / n, sum.omega / n};
   }
 }
 
