@@ -5,7 +5,7 @@
 // least 0.15 m (the safety band is 0.20 m; docs/design.md, "Uncertainty
 // margin"). Further:
 //   circle (Experiment 1): mean Euclidean error <= the paper's 22.38 cm, and
-//   <= 9.5 cm, the target's worst (seeds 1-20 give 8.47 cm median, 9.00
+//   <= 9.5 cm, the target's worst (seeds 1-20 give 8.45 cm median, 8.76
 //   worst: the median's 9.0 is met too, and check_medians.py holds it after
 //   the suite, docs/results.md);
 //   point stabilisation (Experiment 3): steady-state error <= 1.0 cm and
