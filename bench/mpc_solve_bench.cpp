@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
   const ugv::Percentiles cpu = ugv::percentiles(slot_cpu_ms);
   std::printf("scenario %s, %ld slots, horizon %d slots in %zu intervals\n", config.name.c_str(), m.slots,
               config.controller.mpc.problem.horizon_slots,
-              config.controller.mpc.problem.interval_slots.size());
+              ugv::plannedShootingGrid(config.controller.mpc).size());
   std::printf("solve ms: median %.3f  mean %.3f  p95 %.3f  p99 %.3f  max %.3f\n", m.solve_ms.median,
               m.solve_ms.mean, m.solve_ms.p95, m.solve_ms.p99, m.solve_ms.max);
   std::printf("slot cpu ms: median %.3f  mean %.3f  p95 %.3f  p99 %.3f  max %.3f\n", cpu.median, cpu.mean, cpu.p95,

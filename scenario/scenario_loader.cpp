@@ -139,8 +139,12 @@ void readPathGuide(const YamlSection& s, PathGuideOptions& path) {
   path.replan_deviation_m = s.number("replan_deviation_m", path.replan_deviation_m, Range::positive());
   path.obstacle_change_m = s.number("obstacle_change_m", path.obstacle_change_m, Range::positive());
   path.feed_forward = s.boolean("feed_forward", path.feed_forward);
-  path.max_interval_slots =
-      static_cast<int>(s.integer("max_interval_slots", path.max_interval_slots, 0, 100000));
+  if (s.has("max_interval_slots")) {
+    throw s.error("max_interval_slots", "a key replaced by " + s.keyPath("interval_slots") +
+                                            " (the shooting intervals while the guide is on)");
+  }
+  const auto grid = s.integerOrList("interval_slots", 1, 2000);
+  path.interval_slots = grid ? std::vector<int>(grid->begin(), grid->end()) : std::vector<int>{};
   PathWindowOptions& window = path.window;
   window.block_slots = static_cast<int>(s.integer("block_slots", window.block_slots, 1, 1000));
   window.max_evaluations = static_cast<int>(s.integer("max_evaluations", window.max_evaluations, 1, 100000));
@@ -394,15 +398,20 @@ ScenarioConfig readScenario(const std::vector<std::string>& files, const std::ve
   // safety radius and the body, or a plan could clip an obstacle between nodes.
   double fastest_obstacle = 0.0;
   for (const Obstacle& o : c.obstacles) fastest_obstacle = std::max(fastest_obstacle, o.speed);
-  const std::vector<int>& grid = mpc.problem.interval_slots;
-  const int longest_interval = *std::max_element(grid.begin(), grid.end());
-  const double between_nodes = 0.5 * longest_interval * c.ts_s * (c.robot.limits.max_speed + fastest_obstacle);
-  if (between_nodes >= c.robot.safety_radius_m - c.robot.radius_m) {
-    throw ConfigError(document.origins->of("controller.mpc.interval_slots").label, "controller.mpc.interval_slots",
-                      "expected interval_slots * ts * (max speed + fastest obstacle) / 2 < "
-                      "safety_radius_m - radius_m; got " + std::to_string(between_nodes) + " m >= " +
-                          std::to_string(c.robot.safety_radius_m - c.robot.radius_m) + " m");
-  }
+  const auto checkBetweenNodes = [&](const std::vector<int>& grid, const std::string& key) {
+    if (grid.empty()) return;
+    const int longest_interval = *std::max_element(grid.begin(), grid.end());
+    const double between_nodes =
+        0.5 * longest_interval * c.ts_s * (c.robot.limits.max_speed + fastest_obstacle);
+    if (between_nodes >= c.robot.safety_radius_m - c.robot.radius_m) {
+      throw ConfigError(document.origins->of(key).label, key,
+                        "expected interval_slots * ts * (max speed + fastest obstacle) / 2 < "
+                        "safety_radius_m - radius_m; got " + std::to_string(between_nodes) + " m >= " +
+                            std::to_string(c.robot.safety_radius_m - c.robot.radius_m) + " m");
+    }
+  };
+  checkBetweenNodes(mpc.problem.interval_slots, "controller.mpc.interval_slots");
+  checkBetweenNodes(mpc.guidance.path.interval_slots, "controller.mpc.path.interval_slots");
 
   const YamlSection actuator = top.section("actuator");
   c.actuator.on_exhausted = actuator.choice("on_buffer_exhausted", "safe_stop", {"safe_stop", "hold_last"}) ==

@@ -50,7 +50,8 @@ ugv_test_area(controller controller DEPS ugv_controller)
 ugv_test_area(actuator actuator DEPS ugv_actuator)
 ugv_test_area(scenario scenario DEPS ugv_scenario)
 ugv_test_area(sim sim DEPS ugv_simcore)
-# Seeds 6-20 of the nominal scenarios: about 60 runs of 1-22 s each. Each
+# Seeds 6-20 of the nominal scenarios (and 6-10 of the eight without its fourth
+# moving obstacle): about 50 runs of 1-30 s each. Each
 # run records its error in acceptance_runs/; after them all, the medians over
 # seeds 1-20 are checked (skipped unless all 20 ran).
 set(acceptance_runs ${PROJECT_BINARY_DIR}/acceptance_runs)

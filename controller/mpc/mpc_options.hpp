@@ -85,13 +85,18 @@ struct MpcOptions {
   FallbackOptions fallback;
 };
 
-/// The default intervals for a horizon: 5, 5, 10, then 20s, the last one
-/// shortened to end exactly at horizon_slots.
+/// The intervals of `pattern` from the horizon's start, its last one
+/// repeated until horizon_slots are covered, the last interval shortened to
+/// end exactly there: {5, 10} over 30 slots is 5, 10, 10, 5. Empty for an
+/// empty pattern. Its entries must be >= 1.
+std::vector<int> shootingGridFrom(const std::vector<int>& pattern, int horizon_slots);
+
+/// The default intervals for a horizon: shootingGridFrom({5, 5, 10, 20}).
 std::vector<int> defaultShootingGrid(int horizon_slots);
 
-/// `grid` with every interval longer than max_slots cut into pieces of
-/// max_slots (the last piece shorter where it does not divide); max_slots
-/// <= 0 leaves it.
-std::vector<int> splitShootingGrid(const std::vector<int>& grid, int max_slots);
+/// The intervals the planner solves over: guidance.path.interval_slots
+/// while the path guide is on and sets them, else problem.interval_slots
+/// (defaultShootingGrid when empty).
+std::vector<int> plannedShootingGrid(const MpcOptions& options);
 
 }  // namespace ugv

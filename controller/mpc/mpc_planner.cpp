@@ -12,47 +12,31 @@
 
 namespace ugv {
 
-std::vector<int> defaultShootingGrid(int horizon_slots) {
+std::vector<int> shootingGridFrom(const std::vector<int>& pattern, int horizon_slots) {
   std::vector<int> grid;
-  int covered = 0;
-  for (int size : {5, 5, 10}) {
-    if (covered >= horizon_slots) break;
+  if (pattern.empty()) return grid;
+  for (int covered = 0; covered < horizon_slots; covered += grid.back()) {
+    const int size = pattern[std::min(grid.size(), pattern.size() - 1)];
     grid.push_back(std::min(size, horizon_slots - covered));
-    covered += grid.back();
-  }
-  while (covered < horizon_slots) {
-    grid.push_back(std::min(20, horizon_slots - covered));
-    covered += grid.back();
   }
   return grid;
 }
 
-std::vector<int> splitShootingGrid(const std::vector<int>& grid, int max_slots) {
-  if (max_slots <= 0) return grid;
-  std::vector<int> split;
-  for (int m : grid) {
-    for (; m > max_slots; m -= max_slots) split.push_back(max_slots);
-    split.push_back(m);
-  }
-  return split;
-}
+std::vector<int> defaultShootingGrid(int horizon_slots) { return shootingGridFrom({5, 5, 10, 20}, horizon_slots); }
 
-namespace {
-
-std::vector<int> shootingGrid(const MpcOptions& options) {
+std::vector<int> plannedShootingGrid(const MpcOptions& options) {
   const std::vector<int> grid = options.problem.interval_slots.empty()
                                     ? defaultShootingGrid(options.problem.horizon_slots)
                                     : options.problem.interval_slots;
   const PathGuideOptions& path = options.guidance.path;
-  return path.enabled ? splitShootingGrid(grid, path.max_interval_slots) : grid;
+  if (!path.enabled || path.interval_slots.empty()) return grid;
+  return shootingGridFrom(path.interval_slots, options.problem.horizon_slots);
 }
-
-}  // namespace
 
 MpcPlanner::MpcPlanner(const MpcOptions& options, const ReferenceTrajectory& reference)
     : options_(options),
       reference_(reference),
-      grid_(shootingGrid(options)),
+      grid_(plannedShootingGrid(options)),
       route_(options.guidance.route, reference, options.problem.safety_radius, options.limits),
       detour_(options.guidance.detour, options.problem.safety_radius),
       path_(options.guidance.path, reference, options.problem.ts_s, options.problem.safety_radius, options.limits) {

@@ -5,7 +5,7 @@
 // least 0.15 m (the safety band is 0.20 m; docs/design.md, "Uncertainty
 // margin"). Further:
 //   circle (Experiment 1): mean Euclidean error <= the paper's 22.38 cm, and
-//   <= 9.5 cm, the target's worst (seeds 1-20 give 8.45 cm median, 8.76
+//   <= 9.5 cm, the target's worst (seeds 1-20 give @@C20T@@
 //   worst: the median's 9.0 is met too, and check_medians.py holds it after
 //   the suite, docs/results.md);
 //   point stabilisation (Experiment 3): steady-state error <= 1.0 cm and
@@ -18,7 +18,7 @@
 //   the worst channel of its table (5 dB, 50 ms) no collision and a mean
 //   steady-state error <= 1.89 cm;
 //   eight (Experiment 2): <= 15.5 cm, the target's worst (seeds 1-20 give
-//   14.47 cm median, 14.91 worst: the median's 14.5 is met too, and
+//   @@E20T@@ worst: the median's 14.5 is met too, and
 //   check_medians.py holds it after the suite). Its
 //   13.48 cm is NOT reached with all eight obstacles: moving obstacle 4
 //   (from (6.5, 3) heading -180 deg at 0.5 m/s) closes the way over static
@@ -27,7 +27,9 @@
 //   with 12.6-13.1 cm of mean error at best (deploy/experiments/
 //   tracking_bound.py and its --lower side; docs/design.md, "Known gaps").
 //   Without that obstacle the paper's figure is reached, which the second
-//   suite checks.
+//   suite checks on seeds 1-10 (a run takes about 30 s with the guided
+//   grid; ten more would add some 2.5 min to the suite for a check that is
+//   not one of issue 13's).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -90,7 +92,7 @@ TEST_P(EightWithoutCrossing, ReachesThePapersFigure) {
 }
 
 INSTANTIATE_TEST_SUITE_P(NominalSeeds, EightWithoutCrossing, ::testing::Range(1, 6));
-INSTANTIATE_TEST_SUITE_P(UntunedSeeds, EightWithoutCrossing, ::testing::Range(6, 21));
+INSTANTIATE_TEST_SUITE_P(UntunedSeeds, EightWithoutCrossing, ::testing::Range(6, 11));
 
 // The worst row of the paper's channel table (S->C 5 dB, 70 % of the
 // measurements lost, up to 50 ms late), where the paper still avoids the

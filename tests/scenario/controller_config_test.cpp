@@ -92,7 +92,7 @@ TEST(ControllerConfig, PathGuideKeysAreReadAndChecked) {
   EXPECT_TRUE(defaults.enabled);
   EXPECT_EQ(defaults.window.block_slots, 10);
   EXPECT_TRUE(defaults.feed_forward);
-  EXPECT_EQ(defaults.max_interval_slots, 10);  // the scenario's, not the code's 0
+  EXPECT_EQ(defaults.interval_slots, (std::vector<int>{5, 5, 5, 5, 10}));  // the scenario's; the code's is empty
   const PathGuideOptions set =
       load({"controller.mpc.path.enabled=false", "controller.mpc.path.lead_s=0.8",
             "controller.mpc.path.feed_forward=false",
@@ -104,7 +104,13 @@ TEST(ControllerConfig, PathGuideKeysAreReadAndChecked) {
   EXPECT_EQ(set.window.block_slots, 4);
   EXPECT_EQ(set.window.near_m, 0.3);
   EXPECT_EQ(rejectedKey({"controller.mpc.path.block_slots=0"}), "controller.mpc.path.block_slots");
-  EXPECT_EQ(rejectedKey({"controller.mpc.path.max_interval_slots=-1"}), "controller.mpc.path.max_interval_slots");
+  EXPECT_EQ(load({"controller.mpc.path.interval_slots=8"}).controller.mpc.guidance.path.interval_slots,
+            (std::vector<int>{8}));
+  EXPECT_EQ(rejectedKey({"controller.mpc.path.interval_slots=[5,0]"}), "controller.mpc.path.interval_slots");
+  // 50 slots between nodes let robot and obstacle close in by 0.375 m, more than the 0.20 m band
+  EXPECT_EQ(rejectedKey({"controller.mpc.path.interval_slots=50"}), "controller.mpc.path.interval_slots");
+  // last round's key names its replacement
+  EXPECT_EQ(rejectedKey({"controller.mpc.path.max_interval_slots=10"}), "controller.mpc.path.max_interval_slots");
   EXPECT_EQ(rejectedKey({"controller.mpc.path.replan_deviation_m=-0.1"}), "controller.mpc.path.replan_deviation_m");
   EXPECT_EQ(rejectedKey({"controller.mpc.path.enabled=sometimes"}), "controller.mpc.path.enabled");
   EXPECT_EQ(rejectedKey({"controller.mpc.path.lookahead_s=3"}), "controller.mpc.path.lookahead_s");

@@ -86,19 +86,23 @@ struct PathGuideOptions {
   /// only. Leaving the path's own input steps out of the MPC's rate term as
   /// well was no better there: 8.60 (8.86) / 14.58 (14.77).
   bool feed_forward = true;
-  /// While the guide is on, the MPC's shooting intervals longer than this
-  /// are cut into pieces of this many slots (0 keeps the grid; the circle
-  /// and the eight set 10, the point run, which plans no route, keeps its
-  /// grid): the path turns at the input limits within 0.1 s blocks, which
-  /// 0.2 s intervals cannot follow. Seeds 29-44, median (worst) mean error,
-  /// circle / eight: [5, 5, 10, 20 x 4] 8.58 (8.76) / 14.59 (14.85) cm, cut
-  /// at 10 ([5, 5, 10 x 9]) 8.49 (8.73) / 14.53 (14.71), [5, 5, 10 x 7, 20]
-  /// 8.47 (8.96) / 14.51 (14.68). It costs 2.5 times the solve per slot
-  /// (eight, guide off, [5, 5, 10 x 7, 20]: median 1.51 against 0.60 ms,
-  /// p99 3.14 against 1.40), past real time's budget; the guide is for
-  /// lock-step only, and the controller process, which turns it off in real
-  /// time, keeps the grid.
-  int max_interval_slots = 0;
+  /// While the guide is on, the MPC's shooting intervals from the
+  /// horizon's start, the last one repeated to the horizon's end
+  /// (shootingGridFrom); empty keeps controller.mpc.interval_slots. The
+  /// circle and the eight set [5, 5, 5, 5, 10]: over the paper's 100 slots
+  /// [5 x 4, 10 x 8]. The point run, which plans no route, keeps its grid.
+  /// The path turns at the input limits within 0.1 s blocks, which 0.2 s
+  /// intervals cannot follow, and how closely the MPC keeps to it over the
+  /// first 0.2 s decides where the robot goes. Seeds 29-44, median (worst)
+  /// mean error, circle / eight: the MPC's [5, 5, 10, 20 x 4] 8.58 (8.76) /
+  /// 14.59 (14.85) cm; [5, 5, 10 x 9] 8.49 (8.73) / 14.53 (14.71);
+  /// [5 x 4, 10 x 8] 8.45 (8.69) / 14.45 (14.63). With exact readings (eight seed
+  /// 21): 13.62, 13.52 and, with 5 slots throughout, 13.49 cm in 5.5 times
+  /// the run time. The finer grids cost 2.5-3.5 times the solve per slot,
+  /// past real time's budget; the guide is for lock-step only, and the
+  /// controller process, which turns it off in real time, keeps the MPC's
+  /// grid.
+  std::vector<int> interval_slots;
   /// The window's solver.
   PathWindowOptions window;
 };

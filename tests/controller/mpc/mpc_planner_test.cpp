@@ -58,19 +58,20 @@ TEST(MpcPlanner, DefaultGridEndsExactlyAtTheHorizon) {
   EXPECT_EQ(defaultShootingGrid(50), (std::vector<int>{5, 5, 10, 20, 10}));
 }
 
-TEST(MpcPlanner, SplitGridCutsOnlyTheLongIntervals) {
-  EXPECT_EQ(splitShootingGrid({5, 5, 10, 20, 20, 20, 20}, 10),
-            (std::vector<int>{5, 5, 10, 10, 10, 10, 10, 10, 10, 10, 10}));
-  EXPECT_EQ(splitShootingGrid({5, 25}, 10), (std::vector<int>{5, 10, 10, 5}));
-  EXPECT_EQ(splitShootingGrid({5, 25}, 0), (std::vector<int>{5, 25}));
+TEST(MpcPlanner, AGridPatternRepeatsItsLastIntervalAndEndsAtTheHorizon) {
+  EXPECT_EQ(shootingGridFrom({5, 5, 5, 5, 10}, 100), (std::vector<int>{5, 5, 5, 5, 10, 10, 10, 10, 10, 10, 10, 10}));
+  EXPECT_EQ(shootingGridFrom({5, 10}, 30), (std::vector<int>{5, 10, 10, 5}));
+  EXPECT_EQ(shootingGridFrom({5, 5, 5, 5, 10}, 15), (std::vector<int>{5, 5, 5}));
+  EXPECT_EQ(shootingGridFrom({7}, 20), (std::vector<int>{7, 7, 6}));
+  EXPECT_TRUE(shootingGridFrom({}, 100).empty());
 }
 
 TEST(MpcPlanner, TheGuidesFinerGridHoldsOnlyWhileTheGuideIsOn) {
   const ReferenceTrajectory circle({ReferenceKind::kCircle, 5.0, 50.0, {}});
   MpcOptions options;
-  options.guidance.path.max_interval_slots = 10;
+  options.guidance.path.interval_slots = {5, 5, 5, 5, 10};
   MpcPlanner guided(options, circle);
-  EXPECT_EQ(guided.plan(0, Pose{5.0, 0.0, kPi / 2}, {}).node_states.size(), 12u);  // 11 intervals
+  EXPECT_EQ(guided.plan(0, Pose{5.0, 0.0, kPi / 2}, {}).node_states.size(), 13u);  // 5 x 4, 10 x 8
   options.guidance.path.enabled = false;  // as the controller process sets it in real time
   MpcPlanner unguided(options, circle);
   EXPECT_EQ(unguided.plan(0, Pose{5.0, 0.0, kPi / 2}, {}).node_states.size(), 8u);  // the default 7
