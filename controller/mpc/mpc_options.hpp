@@ -88,7 +88,7 @@ struct MpcOptions {
 /// The intervals of `pattern` from the horizon's start, its last one
 /// repeated until horizon_slots are covered, the last interval shortened to
 /// end exactly there: {5, 10} over 30 slots is 5, 10, 10, 5. Empty for an
-/// empty pattern. Its entries must be >= 1.
+/// empty pattern. Throws std::invalid_argument for an entry below 1.
 std::vector<int> shootingGridFrom(const std::vector<int>& pattern, int horizon_slots);
 
 /// The default intervals for a horizon: shootingGridFrom({5, 5, 10, 20}).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include <spdlog/spdlog.h>
 
@@ -15,6 +16,9 @@ namespace ugv {
 std::vector<int> shootingGridFrom(const std::vector<int>& pattern, int horizon_slots) {
   std::vector<int> grid;
   if (pattern.empty()) return grid;
+  if (*std::min_element(pattern.begin(), pattern.end()) < 1) {
+    throw std::invalid_argument("shootingGridFrom: every interval must be at least 1 slot");
+  }
   for (int covered = 0; covered < horizon_slots; covered += grid.back()) {
     const int size = pattern[std::min(grid.size(), pattern.size() - 1)];
     grid.push_back(std::min(size, horizon_slots - covered));

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <stdexcept>
 #include <cmath>
 
 #include "common/angles.hpp"
@@ -64,6 +65,7 @@ TEST(MpcPlanner, AGridPatternRepeatsItsLastIntervalAndEndsAtTheHorizon) {
   EXPECT_EQ(shootingGridFrom({5, 5, 5, 5, 10}, 15), (std::vector<int>{5, 5, 5}));
   EXPECT_EQ(shootingGridFrom({7}, 20), (std::vector<int>{7, 7, 6}));
   EXPECT_TRUE(shootingGridFrom({}, 100).empty());
+  EXPECT_THROW(shootingGridFrom({5, 0}, 100), std::invalid_argument);  // would never reach the horizon
 }
 
 TEST(MpcPlanner, TheGuidesFinerGridHoldsOnlyWhileTheGuideIsOn) {
