@@ -47,9 +47,9 @@ TEST(UgvSimCli, PredictionsHoldTheMpcNodesOfEveryPlannedSlot) {
   EXPECT_EQ(line, "slot,node,x,y");
   // circle.yaml: while the path guide is on, its shooting intervals are
   // path.interval_slots [5, 5, 5, 5, 10] repeated to the 100-slot horizon,
-  // [5 x 4, 10 x 8], so 12 intervals and 13 nodes per slot; node 0 is the estimate the decision started
-  // from: near the start pose (5, 0), within 0.3 m plus what the robot can
-  // have driven by then (1 m/s).
+  // [5 x 4, 10 x 8], so 12 intervals and 13 nodes per slot; node 0 is the
+  // estimate the decision started from: near the start pose (5, 0), within
+  // 0.3 m plus what the robot can have driven by then (1 m/s).
   constexpr int kNodes = 13;
   int rows = 0;
   while (std::getline(in, line)) {

@@ -96,10 +96,11 @@ struct PathGuideOptions {
   /// first 0.2 s decides where the robot goes. Seeds 29-44, median (worst)
   /// mean error, circle / eight: the MPC's [5, 5, 10, 20 x 4] 8.58 (8.76) /
   /// 14.59 (14.85) cm; [5, 5, 10 x 9] 8.49 (8.73) / 14.53 (14.71);
-  /// [5 x 4, 10 x 8] 8.45 (8.69) / 14.45 (14.63). With exact readings (eight seed
-  /// 21): 13.62, 13.52 and, with 5 slots throughout, 13.49 cm in 5.5 times
-  /// the run time. The finer grids cost 2.5-3.5 times the solve per slot,
-  /// past real time's budget; the guide is for lock-step only, and the
+  /// [5 x 4, 10 x 8] 8.45 (8.69) / 14.45 (14.63). With exact readings
+  /// (eight seed 21): 13.62, 13.52 and, with 5 slots throughout, 13.49 cm
+  /// in 5.5 times the run time. [5, 5, 10 x 9] and [5 x 4, 10 x 8] cost 3.2
+  /// and 4.6 times the solve per slot of the MPC's grid (eight, guide off,
+  /// median 1.83 and 2.68 against 0.58 ms), past real time's budget; the guide is for lock-step only, and the
   /// controller process, which turns it off in real time, keeps the MPC's
   /// grid.
   std::vector<int> interval_slots;
