@@ -24,6 +24,7 @@ endif()
 find_package(spdlog REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
 
 # One library per directory: every .cpp below it, sub-folders included, so a
 # new sub-folder can never drop out of its target. Folders that are libraries
@@ -55,7 +56,7 @@ endfunction()
 ugv_library(ugv_common common EXCLUDE dds DEPS Eigen3::Eigen spdlog::spdlog)
 ugv_library(ugv_sensor sensor DEPS ugv_common)
 ugv_library(ugv_channel channel DEPS ugv_common)
-ugv_library(ugv_controller controller DEPS ugv_common ${UGV_NLOPT_TARGET})
+ugv_library(ugv_controller controller DEPS ugv_common ${UGV_NLOPT_TARGET} Threads::Threads)
 ugv_library(ugv_actuator actuator DEPS ugv_common)
 # Scenario YAML -> every component's Options; shared by all executables.
 ugv_library(ugv_scenario scenario DEPS ugv_sensor ugv_channel ugv_controller ugv_actuator yaml-cpp CLI11::CLI11)

@@ -65,7 +65,9 @@ struct ControllerRecord {
   int iterations = 0;
   bool fallback = false;
   int route = 0;            ///< as ControlDecision::route
+  int guide = 0;            ///< as ControlDecision::guide
   double compute_ms = 0.0;  ///< wall clock (timing.csv, never trajectory.csv)
+  double guide_ms = 0.0;    ///< wall clock, as ControlDecision::guide_ms (timing.csv)
 
   template <typename Self, typename F>
   static void fields(Self& p, F&& f) {
@@ -83,7 +85,9 @@ struct ControllerRecord {
     f("controller_iterations", p.iterations);
     f("controller_fallback", p.fallback);
     f("controller_route", p.route);
+    f("controller_guide", p.guide);
     f("compute_ms", p.compute_ms);
+    f("guide_ms", p.guide_ms);
   }
 };
 

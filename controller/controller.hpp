@@ -28,6 +28,11 @@ struct ControlDecision {
   /// Route guidance (MPC only): 0 none, 1 following a route planned
   /// earlier, 2 route planned at this slot.
   int route = 0;
+  /// Path guidance (MPC only): the GuideEvent bits of this slot
+  /// (controller/mpc/guidance/path_guide.hpp), 0 when it did nothing.
+  int guide = 0;
+  /// Wall time (ms) the planner thread spent on the plan this slot took; 0 if none.
+  double guide_ms = 0.0;
 };
 
 class Controller {

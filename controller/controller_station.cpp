@@ -62,6 +62,8 @@ ControllerRecord controllerRecord(Slot k, const StationDecision& station, int re
   r.iterations = station.decision.iterations;
   r.fallback = station.decision.fallback;
   r.route = station.decision.route;
+  r.guide = station.decision.guide;
+  r.guide_ms = station.decision.guide_ms;
   r.compute_ms = station.compute_ms;
   return r;
 }

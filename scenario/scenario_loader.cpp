@@ -139,6 +139,11 @@ void readPathGuide(const YamlSection& s, PathGuideOptions& path) {
   path.replan_deviation_m = s.number("replan_deviation_m", path.replan_deviation_m, Range::positive());
   path.obstacle_change_m = s.number("obstacle_change_m", path.obstacle_change_m, Range::positive());
   path.feed_forward = s.boolean("feed_forward", path.feed_forward);
+  path.rollout_stride_slots =
+      static_cast<int>(s.integer("rollout_stride_slots", path.rollout_stride_slots, 1, 100));
+  path.rollout_fine_grid = s.boolean("rollout_fine_grid", path.rollout_fine_grid);
+  path.planner.latency_slots =
+      static_cast<int>(s.integer("latency_slots", path.planner.latency_slots, 0, 100000));
   if (s.has("max_interval_slots")) {
     throw s.error("max_interval_slots", "a key replaced by " + s.keyPath("interval_slots") +
                                             " (the shooting intervals while the guide is on)");

@@ -41,18 +41,15 @@ std::vector<ugv_msgs::SensorFrame> framesAt(Node& node, FrameInbox& frames, Slot
   return out;
 }
 
-/// The scenario's controller; in real time the MPC gets its wall-clock cap
-/// and no path guidance, and starts at the slot this process joins the run.
+/// The scenario's controller; in real time the MPC gets its wall-clock cap,
+/// its path guide adopts a window late rather than wait for it (counted in
+/// metrics.yaml), and it starts at the slot this process joins the run.
 std::unique_ptr<Controller> controllerFor(const Node& node) {
   ScenarioConfig c = node.config();
   if (node.realtime() && c.controller.mpc.solver.max_time_ms == 0.0) {
     c.controller.mpc.solver.max_time_ms = kSolveBudget * c.ts_s * 1e3;
   }
-  if (node.realtime() && c.controller.mpc.guidance.path.enabled) {
-    // A window's rollout and solve take tenths of a second, many slots.
-    spdlog::warn("controller.mpc.path: path guidance needs lock-step (a plan takes many slots); off in real time");
-    c.controller.mpc.guidance.path.enabled = false;
-  }
+  if (node.realtime()) c.controller.mpc.guidance.path.planner.wait_for_plans = false;
   if (node.firstSlot() > 0 && c.controller.algorithm != ControllerAlgorithm::kMpc) {
     throw std::runtime_error(std::string("joining a run under way needs controller.algorithm mpc, not ") +
                              toString(c.controller.algorithm));

@@ -13,6 +13,8 @@ ControlDecision decisionFromPlan(Slot k, const Pose& estimate, MpcPlan plan) {
   decision.status = toString(plan.status);
   decision.iterations = plan.evaluations;
   decision.route = plan.route;
+  decision.guide = plan.guide_events;
+  decision.guide_ms = plan.guide_work_ms;
   decision.time_capped = plan.solver_status == SlsqpStatus::kTimeCap;
   decision.fallback = plan.status == MpcStatus::kFallbackShifted || plan.status == MpcStatus::kFallbackStop ||
                       plan.status == MpcStatus::kFallbackWarmStart;

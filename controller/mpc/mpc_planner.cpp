@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 
 #include <spdlog/spdlog.h>
@@ -63,9 +64,7 @@ MpcProblemData MpcPlanner::buildProblem(Slot k, const Pose& estimate, const std:
   // round what still blocks the route's targets), then the path guide (the
   // unicycle's own way, where it has one). The path guide looks at the route
   // of the slot before, so that its rollout starts where this slot does.
-  path_.update(k, data.initial, obstacles_now, route_.active(),
-               [this](Slot j, const Pose& start, const std::vector<Obstacle>& obstacles, int slots,
-                      const PathGuide::EnoughFn& enough) { return rollOutGuided(j, start, obstacles, slots, enough); });
+  path_.update(k, data.initial, obstacles_now, route_.active(), [this] { return guideRollout(); });
   const ShapingContext shaping{k, problem.ts_s, data.initial, obstacles_now, node_offsets_};
   route_.shape(shaping, data.reference_states);
   detour_.shape(shaping, data.reference_states);
@@ -76,24 +75,47 @@ MpcProblemData MpcPlanner::buildProblem(Slot k, const Pose& estimate, const std:
   return data;
 }
 
-Rollout MpcPlanner::rollOutGuided(Slot k, const Pose& start, const std::vector<Obstacle>& obstacles_now,
-                                  int slots, const PathGuide::EnoughFn& enough) const {
-  MpcPlanner shadow(*this);
-  shadow.options_.guidance.path.enabled = false;
-  shadow.path_ = PathGuide(shadow.options_.guidance.path, reference_, options_.problem.ts_s,
-                           options_.problem.safety_radius, options_.limits);
+PathGuide::RolloutFn MpcPlanner::guideRollout() const {
+  auto shadow = std::make_shared<MpcPlanner>(*this);
+  const PathGuideOptions& path = options_.guidance.path;
+  shadow->options_.guidance.path.enabled = false;
+  shadow->path_ = PathGuide(shadow->options_.guidance.path, reference_, options_.problem.ts_s,
+                            options_.problem.safety_radius, options_.limits);
+  if (!path.rollout_fine_grid) {
+    shadow->grid_ = plannedShootingGrid(shadow->options_);
+    shadow->node_offsets_ = {0};
+    for (int m : shadow->grid_) shadow->node_offsets_.push_back(shadow->node_offsets_.back() + m);
+  }
+  return [shadow, stride = path.rollout_stride_slots](Slot k, const Pose& start,
+                                                      const std::vector<Obstacle>& obstacles_now, int slots,
+                                                      const PathGuide::EnoughFn& enough) {
+    return shadow->rollOut(k, start, obstacles_now, slots, stride, enough);
+  };
+}
+
+Rollout MpcPlanner::rollOut(Slot k, const Pose& start, const std::vector<Obstacle>& obstacles_now, int slots,
+                            int stride, const PathGuide::EnoughFn& enough) {
   Rollout rollout;
   Pose s = start;
   std::vector<Obstacle> obstacles(obstacles_now.size());
-  for (int j = 0; j < slots; ++j) {
+  for (int j = 0; j < slots;) {
     const double dt = static_cast<double>(j) * options_.problem.ts_s;
     for (size_t i = 0; i < obstacles.size(); ++i) obstacles[i] = predictObstacle(obstacles_now[i], dt);
-    const MpcPlan plan = shadow.plan(k + j, s, obstacles, Deadline());
-    const Input u = plan.slot_inputs.empty() ? Input{} : plan.slot_inputs.front();
-    s = stepUnicycle(s, u, options_.problem.ts_s);
-    rollout.inputs.push_back(u);
-    rollout.states.push_back(s);
-    if (enough(j, s)) break;
+    const MpcPlan plan = this->plan(k + j, s, obstacles, Deadline());
+    // The plan's first `stride` inputs, open loop (noise-free, so the plan
+    // made at k + j is what it predicts), then the next plan from there.
+    const int applied = std::min({stride, slots - j, std::max(1, static_cast<int>(plan.slot_inputs.size()))});
+    for (int a = 0; a < applied; ++a, ++j) {
+      const Input u = a < static_cast<int>(plan.slot_inputs.size()) ? plan.slot_inputs[a] : Input{};
+      s = stepUnicycle(s, u, options_.problem.ts_s);
+      rollout.inputs.push_back(u);
+      rollout.states.push_back(s);
+      if (enough(j, s)) return rollout;
+    }
+    // The next plan's warm start and rate term shift from the last slot applied.
+    const size_t drop = std::min(last_slot_inputs_.size() - std::min<size_t>(last_slot_inputs_.size(), 1),
+                                 static_cast<size_t>(applied - 1));
+    last_slot_inputs_.erase(last_slot_inputs_.begin(), last_slot_inputs_.begin() + drop);
   }
   return rollout;
 }
@@ -159,6 +181,8 @@ MpcPlan MpcPlanner::plan(Slot k, const Pose& estimate, const std::vector<Obstacl
   result.evaluations = solved.evaluations;
   result.obstacle_constraints = problem.numObstacleConstraints();
   result.max_violation = solved.max_violation;
+  result.guide_events = path_.slotEvents();
+  result.guide_work_ms = path_.slotWorkMs();
   result.cost = selected.cost;
   result.slot_inputs = std::move(selected.slot_inputs);
   if (selected.fallback()) {

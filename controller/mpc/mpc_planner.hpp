@@ -3,7 +3,8 @@
 // is five stages, composed in plan() in this order:
 //   1. target shaping (guidance/target_shaper.hpp): the route planner, the
 //      detour guide, then the path guide move the node targets (the path
-//      guide's rollout is a copy of this planner without it: rollOutGuided);
+//      guide's rollout is a copy of this planner without it, run on a planner
+//      thread and adopted at a slot fixed by rule: guideRollout);
 //   2. problem building (problem_builder.hpp): reference at the nodes,
 //      obstacle constraints with pruning and the inside-margin retreat;
 //   3. warm start (warm_start.hpp): the best-scoring candidate seeds SQP;
@@ -47,6 +48,8 @@ struct MpcPlan {
   double cost = 0.0;
   double max_violation = 0.0;
   int route = 0;                   ///< as ControlDecision::route
+  int guide_events = 0;            ///< as ControlDecision::guide
+  double guide_work_ms = 0.0;      ///< as ControlDecision::guide_ms
 };
 
 class MpcPlanner {
@@ -72,15 +75,20 @@ class MpcPlanner {
   MpcProblemData buildProblem(Slot k, const Pose& estimate, const std::vector<Obstacle>& obstacles_now);
 
   long fallbacks() const { return fallbacks_; }
+  /// What the path guide did so far.
+  const GuideCounts& guideCounts() const { return path_.counts(); }
   const MpcOptions& options() const { return options_; }
 
  private:
   /// Parking alignment (MpcProblemOptions::park_align_on_m) on the node targets.
   void alignForParking(const Pose& estimate, MpcProblemData& data);
-  /// The path guide's rollout: a copy of this planner without it, run
-  /// noise-free from `start`.
-  Rollout rollOutGuided(Slot k, const Pose& start, const std::vector<Obstacle>& obstacles_now, int slots,
-                        const PathGuide::EnoughFn& enough) const;
+  /// The path guide's rollout from this slot's state: a copy of this
+  /// planner without the guide, which the planner thread runs (rollOut).
+  PathGuide::RolloutFn guideRollout() const;
+  /// Rolls this planner out noise-free from `start` at slot k, planning
+  /// every `stride` slots.
+  Rollout rollOut(Slot k, const Pose& start, const std::vector<Obstacle>& obstacles_now, int slots, int stride,
+                  const PathGuide::EnoughFn& enough);
 
   MpcOptions options_;
   ReferenceTrajectory reference_;

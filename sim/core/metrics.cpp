@@ -8,6 +8,7 @@
 
 #include "channel/link_emulator.hpp"
 #include "common/angles.hpp"
+#include "controller/mpc/guidance/path_guide.hpp"
 #include "sensor/obstacle_field.hpp"
 
 namespace ugv {
@@ -59,7 +60,7 @@ RunMetrics computeMetrics(const std::vector<TrajectoryRow>& rows, const Scenario
   double est_position_sq = 0, est_heading_sq = 0;
   long steady_count = 0;
   std::size_t settled_from = 0;  // first row of the final run of rows within the settling band
-  std::vector<double> iterations, compute_ms;
+  std::vector<double> iterations, compute_ms, guide_ms;
   LinkTally s2c, c2a;
   m.min_clearance_m = std::numeric_limits<double>::infinity();
 
@@ -97,6 +98,13 @@ RunMetrics computeMetrics(const std::vector<TrajectoryRow>& rows, const Scenario
     m.solver_fallbacks += r.controller.fallback ? 1 : 0;
     m.route_slots += r.controller.route > 0 ? 1 : 0;
     m.route_replans += r.controller.route == 2 ? 1 : 0;
+    const int guide = r.controller.guide;
+    m.guide.asked += (guide & kGuideAsked) ? 1 : 0;
+    m.guide.adopted += (guide & kGuideAdopted) ? 1 : 0;
+    m.guide.adopted_late += (guide & kGuideLate) ? 1 : 0;
+    m.guide.dropped += (guide & kGuideDropped) ? 1 : 0;
+    m.guide.infeasible += (guide & kGuideInfeasible) ? 1 : 0;
+    if (r.controller.guide_ms > 0.0) guide_ms.push_back(r.controller.guide_ms);
     m.safe_stop_slots += r.actuator.buffer_exhausted ? 1 : 0;
     s2c.packets++;
     s2c.dropped += r.s2c.dropped;
@@ -117,6 +125,7 @@ RunMetrics computeMetrics(const std::vector<TrajectoryRow>& rows, const Scenario
   if (config.obstacles.empty()) m.min_clearance_m = 0.0;
   m.solve_ms = percentiles(compute_ms);
   m.iterations = percentiles(iterations);
+  m.guide.planner_ms = percentiles(guide_ms);
   m.sensor_to_controller = s2c.finish(config.sensor_to_controller);
   m.controller_to_actuator = c2a.finish(config.controller_to_actuator);
   return m;
@@ -178,6 +187,14 @@ std::string metricsYaml(const RunMetrics& m, const ScenarioConfig& config) {
   out << YAML::Key << "solver_fallbacks" << YAML::Value << m.solver_fallbacks;
   out << YAML::Key << "route_slots" << YAML::Value << m.route_slots;
   out << YAML::Key << "route_replans" << YAML::Value << m.route_replans;
+  out << YAML::Key << "path_guide" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "windows_asked" << YAML::Value << m.guide.asked;
+  out << YAML::Key << "windows_adopted" << YAML::Value << m.guide.adopted;
+  out << YAML::Key << "windows_adopted_late" << YAML::Value << m.guide.adopted_late;
+  out << YAML::Key << "windows_dropped" << YAML::Value << m.guide.dropped;
+  out << YAML::Key << "windows_infeasible" << YAML::Value << m.guide.infeasible;
+  emitPercentiles(out, "planner_ms", m.guide.planner_ms);
+  out << YAML::EndMap;
   out << YAML::EndMap;
   out << YAML::Key << "channel" << YAML::Value << YAML::BeginMap;
   emitLink(out, "sensor_to_controller", m.sensor_to_controller);

@@ -46,6 +46,17 @@ struct LinkMetrics {
   std::optional<long> network_late_slots;
 };
 
+/// What the path guide did (controller_guide's GuideEvent bits, summed).
+struct GuideMetrics {
+  long asked = 0;         ///< looks handed to the planner thread
+  long adopted = 0;       ///< windows adopted, late ones included
+  long adopted_late = 0;  ///< ... after their due slot (real time only)
+  long dropped = 0;       ///< windows no longer valid when taken
+  long infeasible = 0;    ///< window solves infeasible or no better
+  /// The planner thread's wall time per plan taken (guide_ms), ms.
+  Percentiles planner_ms;
+};
+
 struct RunMetrics {
   double mean_position_error_m = 0.0;
   double mean_heading_error_deg = 0.0;
@@ -64,6 +75,7 @@ struct RunMetrics {
   long solver_fallbacks = 0;
   long route_slots = 0;    ///< slots whose MPC targets followed a route
   long route_replans = 0;  ///< routes planned
+  GuideMetrics guide;
   LinkMetrics sensor_to_controller;
   LinkMetrics controller_to_actuator;
   long safe_stop_slots = 0;

@@ -50,7 +50,8 @@ const std::vector<std::string>& trajectoryColumns() {
       "slot", "t_s", "x", "y", "theta", "ref_x", "ref_y", "ref_theta", "est_x", "est_y", "est_theta",
       "v", "omega", "meas_slot", "meas_range", "meas_bearing", "aoi_sc", "aoi_ca", "s2c_dropped",
       "s2c_delay", "c2a_dropped", "c2a_delay", "controller_status", "controller_status_name",
-      "controller_iterations", "controller_fallback", "controller_route", "buffer_exhausted",
+      "controller_iterations", "controller_fallback", "controller_route", "controller_guide",
+      "buffer_exhausted",
       "plant_input_missing"};
   return columns;
 }

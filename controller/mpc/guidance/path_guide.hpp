@@ -30,22 +30,35 @@
 // that is not feasible (a disc or the end state breached) is dropped, and the
 // targets stay the other shapers'.
 //
-// Cost: a rollout is one MPC solve per slot of the look-ahead, and a window's
-// solve is a dense SLSQP over 2 ceil(window / block_slots) variables,
-// together tenths of a second: this is for lock-step runs, where the slot
-// waits for the controller (the controller process turns it off in real
-// time, with a warning).
+// Where: on a planner thread beside the slot loop (planner_thread.hpp). The
+// rollout and the window solve of a look at slot k work on a snapshot of
+// slot k (the planner's copy, the estimate, the obstacles) and the window is
+// adopted at slot k + latency_slots by the thread's rule: in lock-step at
+// exactly that slot, in real time there or, late, at the first slot after
+// it is ready. The window then starts no sooner than its adoption slot. A
+// window whose obstacles have moved by then (as above), that has ended, or
+// from which the estimate has strayed, is dropped at once and the guide
+// looks again. Cost: a rollout is one MPC solve per slot of the look-ahead
+// and a window's solve a dense SLSQP over 2 ceil(window / block_slots)
+// variables, together tenths of a second, off the slot's critical path.
 //
-// Deterministic: no clock, no random draws. Owns its path; copyable.
+// Counts (GuideCounts) and per-slot events (GuideEvent) say what it did.
+//
+// Deterministic: no clock, no random draws; the adoption slot follows the
+// rule alone except for a late plan in real time, which is counted. Owns its
+// path and its outstanding plan; copyable (a copy shares the outstanding
+// plan, whose result is immutable, and adopts it by the same rule).
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <vector>
 
 #include "common/reference.hpp"
 #include "common/types.hpp"
 #include "controller/mpc/guidance/path_window.hpp"
+#include "controller/mpc/guidance/planner_thread.hpp"
 #include "controller/mpc/guidance/target_shaper.hpp"
 
 namespace ugv {
@@ -100,12 +113,40 @@ struct PathGuideOptions {
   /// (eight seed 21): 13.62, 13.52 and, with 5 slots throughout, 13.49 cm
   /// in 5.5 times the run time. [5, 5, 10 x 9] and [5 x 4, 10 x 8] cost 3.2
   /// and 4.6 times the solve per slot of the MPC's grid (eight, guide off,
-  /// median 1.83 and 2.68 against 0.58 ms), past real time's budget; the guide is for lock-step only, and the
-  /// controller process, which turns it off in real time, keeps the MPC's
-  /// grid.
+  /// median 1.83 and 2.68 against 0.58 ms).
   std::vector<int> interval_slots;
+  /// The rollout's MPC plans every this many slots and applies its plan's
+  /// inputs open loop in between (the rollout is noise-free, so between
+  /// plans the robot goes where the plan predicts). 1 plans every slot.
+  int rollout_stride_slots = 1;
+  /// The rollout's MPC solves over interval_slots (the guided grid), as the
+  /// MPC it predicts; false: over controller.mpc.interval_slots.
+  bool rollout_fine_grid = true;
   /// The window's solver.
   PathWindowOptions window;
+  /// Slots from the look that asks for a window to the slot that adopts it
+  /// (PlannerThreadOptions::latency_slots); wait_for_plans is set by the
+  /// run's mode (the controller process clears it in real time).
+  PlannerThreadOptions planner{kDefaultLatencySlots, true};
+  static constexpr int kDefaultLatencySlots = 0;
+};
+
+/// What the path guide did in one slot: a bit set of these.
+enum GuideEvent : int {
+  kGuideAsked = 1,        ///< a look was handed to the planner thread
+  kGuideAdopted = 2,      ///< a window was adopted
+  kGuideLate = 4,         ///< ... after its due slot (real time only)
+  kGuideDropped = 8,      ///< a window came back no longer valid: dropped
+  kGuideInfeasible = 16,  ///< a window's solve came back infeasible or no better
+};
+
+/// What the path guide did over a run so far.
+struct GuideCounts {
+  long asked = 0;         ///< looks handed to the planner thread
+  long adopted = 0;       ///< windows adopted (late ones included)
+  long adopted_late = 0;
+  long dropped = 0;
+  long infeasible = 0;
 };
 
 /// The guided MPC's noise-free rollout from slot k: the state after each
@@ -120,18 +161,23 @@ class PathGuide final : public TargetShaper {
   /// Says after the rollout's slot k + j, at state `s`, whether it has seen enough.
   using EnoughFn = std::function<bool(int j, const Pose& s)>;
   /// Rolls the guided MPC out from `start` at slot k for at most `slots`
-  /// slots, the obstacles at their states at slot k, until `enough`.
+  /// slots, the obstacles at their states at slot k, until `enough`. Runs on
+  /// the planner thread: it must own what it reads.
   using RolloutFn = std::function<Rollout(Slot k, const Pose& start, const std::vector<Obstacle>& obstacles_now,
                                           int slots, const EnoughFn& enough)>;
+  /// Makes a RolloutFn from the caller's state now (called only when the
+  /// guide looks, on the slot loop's thread).
+  using RolloutSnapshotFn = std::function<RolloutFn()>;
 
   PathGuide(const PathGuideOptions& options, const ReferenceTrajectory& reference, double ts_s,
             double safety_radius, const InputLimits& limits);
 
-  /// Brings the path up to slot k: drops one that has ended or no longer
-  /// holds, and plans one when `wanted` (a route is in force) and it is time
-  /// to look. `obstacles_now` are as the planner gets them (inflated).
+  /// Brings the path up to slot k: adopts a window the planner thread's
+  /// rule says is due, drops one that has ended or no longer holds, and asks
+  /// for one when `wanted` (a route is in force), none is outstanding and it
+  /// is time to look. `obstacles_now` are as the planner gets them (inflated).
   void update(Slot k, const Pose& robot, const std::vector<Obstacle>& obstacles_now, bool wanted,
-              const RolloutFn& rollout);
+              const RolloutSnapshotFn& snapshot);
 
   void shape(const ShapingContext& context, std::vector<Pose>& node_targets) override;
   /// With feed_forward, sets the reference input of each interval wholly
@@ -142,8 +188,12 @@ class PathGuide final : public TargetShaper {
   /// The path's position at slot j, if j is inside the window in force.
   std::optional<Pose> at(Slot j) const;
 
-  /// Windows planned and adopted so far.
-  long planned() const { return planned_; }
+  const GuideCounts& counts() const { return counts_; }
+  /// GuideEvent bits of the last update's slot.
+  int slotEvents() const { return slot_events_; }
+  /// The planner thread's wall time (ms) on the plan taken at the last
+  /// update's slot; 0 when none was.
+  double slotWorkMs() const { return slot_work_ms_; }
   bool active() const { return path_.has_value(); }
 
  private:
@@ -154,19 +204,44 @@ class PathGuide final : public TargetShaper {
     Slot planned_at = 0;
     std::vector<Obstacle> obstacles;  ///< as at planned_at
   };
+  /// What a look hands back from the planner thread.
+  struct Look {
+    enum class Outcome { kNothing, kLookAgain, kInfeasible, kWindow };
+    Outcome outcome = Outcome::kNothing;
+    std::optional<Path> path;  ///< kWindow
+    int look_again_in = 0;     ///< kLookAgain: slots from the look
+  };
+  /// What a look needs that does not change over a run, shared with the thread.
+  struct Context {
+    PathGuideOptions options;
+    ReferenceTrajectory reference;
+    double ts_s;
+    double safety_radius;
+    InputLimits limits;
+  };
 
-  /// The obstacles differ from those the path was planned with.
-  bool obstaclesMoved(Slot k, const std::vector<Obstacle>& obstacles_now) const;
-  void plan(Slot k, const Pose& robot, const std::vector<Obstacle>& obstacles_now, const RolloutFn& rollout);
+  /// The look of slot k (on the planner thread).
+  static Look look(const Context& context, Slot k, const Pose& robot, const std::vector<Obstacle>& obstacles_now,
+                   const RolloutFn& rollout);
+  /// Why `path` no longer holds at slot k for the robot at `robot`, or nullptr if it does.
+  const char* invalid(const Path& path, Slot k, const Pose& robot, const std::vector<Obstacle>& obstacles_now) const;
+  /// The obstacles differ from those `path` was planned with.
+  bool obstaclesMoved(const Path& path, Slot k, const std::vector<Obstacle>& obstacles_now) const;
+  /// Adopts or drops the plan taken at slot k.
+  void settle(Slot k, const Pose& robot, const std::vector<Obstacle>& obstacles_now,
+              PlannerThread<Look>::Taken taken);
+  /// Takes the outstanding plan if it is due at slot k, and settles it.
+  void takeDue(Slot k, const Pose& robot, const std::vector<Obstacle>& obstacles_now);
 
-  PathGuideOptions options_;
-  ReferenceTrajectory reference_;
-  double ts_s_;
-  double safety_radius_;
-  InputLimits limits_;
+  const PathGuideOptions& options() const { return context_->options; }
+
+  std::shared_ptr<const Context> context_;
   std::optional<Path> path_;
+  PlannerThread<Look> thread_;
   Slot next_check_ = 0;
-  long planned_ = 0;
+  GuideCounts counts_;
+  int slot_events_ = 0;
+  double slot_work_ms_ = 0.0;
 };
 
 }  // namespace ugv

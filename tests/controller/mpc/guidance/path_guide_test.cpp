@@ -50,6 +50,9 @@ struct FakeRollout {
       return r;
     };
   }
+  PathGuide::RolloutSnapshotFn snapshot() {
+    return [this] { return fn(); };
+  }
 };
 
 PathGuideOptions enabled() {
@@ -63,9 +66,9 @@ TEST(PathGuide, DisabledOrUnwantedItNeverLooks) {
   PathGuideOptions disabled;
   disabled.enabled = false;
   PathGuide off(disabled, kCircle, kTs, kSafetyRadius, InputLimits{});
-  off.update(0, onCircle(0, 0.0), {}, true, rollout.fn());
+  off.update(0, onCircle(0, 0.0), {}, true, rollout.snapshot());
   PathGuide unwanted(enabled(), kCircle, kTs, kSafetyRadius, InputLimits{});
-  unwanted.update(0, onCircle(0, 0.0), {}, false, rollout.fn());
+  unwanted.update(0, onCircle(0, 0.0), {}, false, rollout.snapshot());
   EXPECT_EQ(rollout.calls, 0);
   EXPECT_FALSE(off.active());
   EXPECT_FALSE(unwanted.active());
@@ -76,18 +79,18 @@ TEST(PathGuide, OnItsReferenceAllTheWayItLooksAgainOnlyAfterCheckEverySlots) {
   rollout.bumped = false;
   PathGuide guide(enabled(), kCircle, kTs, kSafetyRadius, InputLimits{});
   const int every = PathGuideOptions{}.check_every_slots;
-  for (Slot k = 0; k <= every; ++k) guide.update(k, onCircle(k, 0.0), {}, true, rollout.fn());
+  for (Slot k = 0; k <= every; ++k) guide.update(k, onCircle(k, 0.0), {}, true, rollout.snapshot());
   EXPECT_EQ(rollout.calls, 2);  // at 0 and at check_every_slots
   EXPECT_FALSE(guide.active());
-  EXPECT_EQ(guide.planned(), 0);
+  EXPECT_EQ(guide.counts().adopted, 0);
 }
 
 TEST(PathGuide, CutsTheWindowFromTheRolloutAndShapesOnlyTheNodesInside) {
   FakeRollout rollout;
   PathGuide guide(enabled(), kCircle, kTs, kSafetyRadius, InputLimits{});
-  guide.update(0, onCircle(0, 0.0), {}, true, rollout.fn());
+  guide.update(0, onCircle(0, 0.0), {}, true, rollout.snapshot());
   ASSERT_TRUE(guide.active());
-  EXPECT_EQ(guide.planned(), 1);
+  EXPECT_EQ(guide.counts().adopted, 1);
   // The bump passes off_reference_m (3 cm) after slot 150 + 100 asin(sqrt(0.15)) / pi
   // = 162.7 and is last above it at 237; the window is lead_s (50 slots)
   // before and trail_s (100 slots) after.
@@ -122,7 +125,7 @@ TEST(PathGuide, CutsTheWindowFromTheRolloutAndShapesOnlyTheNodesInside) {
 TEST(PathGuide, HandsTheMpcThePathsInputsOnlyForIntervalsWhollyInsideTheWindow) {
   FakeRollout rollout;
   PathGuide guide(enabled(), kCircle, kTs, kSafetyRadius, InputLimits{});
-  guide.update(0, onCircle(0, 0.0), {}, true, rollout.fn());
+  guide.update(0, onCircle(0, 0.0), {}, true, rollout.snapshot());
   ASSERT_TRUE(guide.active());
   // The window runs from slot 113 to 337 in blocks of block_slots (10) from
   // 113: from k = 123 the first interval is the block 123..133, the second
@@ -147,7 +150,7 @@ TEST(PathGuide, HandsTheMpcThePathsInputsOnlyForIntervalsWhollyInsideTheWindow) 
   PathGuideOptions positions_only = enabled();
   positions_only.feed_forward = false;
   PathGuide plain(positions_only, kCircle, kTs, kSafetyRadius, InputLimits{});
-  plain.update(0, onCircle(0, 0.0), {}, true, rollout.fn());
+  plain.update(0, onCircle(0, 0.0), {}, true, rollout.snapshot());
   ASSERT_TRUE(plain.active());
   std::vector<Input> untouched(3, outside);
   plain.feedForward(ShapingContext{123, kTs, robot, none, offsets}, untouched);
@@ -165,11 +168,11 @@ TEST(PathGuide, ALookAheadThatEndsMidDetourWaitsForTheWindowsStart) {
   options.look_ahead_s = 2.5;
   FakeRollout rollout;
   PathGuide guide(options, kCircle, kTs, kSafetyRadius, InputLimits{});
-  for (Slot k = 0; k < 113; ++k) guide.update(k, onCircle(k, 0.0), {}, true, rollout.fn());
+  for (Slot k = 0; k < 113; ++k) guide.update(k, onCircle(k, 0.0), {}, true, rollout.snapshot());
   EXPECT_EQ(rollout.calls, 1);
   EXPECT_FALSE(guide.active());
   // From the window's start the look-ahead reaches 363: the whole window.
-  guide.update(113, onCircle(113, 0.0), {}, true, rollout.fn());
+  guide.update(113, onCircle(113, 0.0), {}, true, rollout.snapshot());
   EXPECT_EQ(rollout.calls, 2);
   ASSERT_TRUE(guide.active());
   EXPECT_TRUE(guide.at(113).has_value());
@@ -180,14 +183,14 @@ TEST(PathGuide, ALookAheadThatEndsMidDetourWaitsForTheWindowsStart) {
 TEST(PathGuide, PlansAgainWhenTheEstimateStraysNotBefore) {
   FakeRollout rollout;
   PathGuide guide(enabled(), kCircle, kTs, kSafetyRadius, InputLimits{});
-  guide.update(120, onCircle(120, 0.0), {}, true, rollout.fn());
+  guide.update(120, onCircle(120, 0.0), {}, true, rollout.snapshot());
   ASSERT_TRUE(guide.active());
   const double limit = PathGuideOptions{}.replan_deviation_m;
   const Pose on_path = *guide.at(121);
-  guide.update(121, Pose{on_path.x + 0.9 * limit, on_path.y, on_path.theta}, {}, true, rollout.fn());
+  guide.update(121, Pose{on_path.x + 0.9 * limit, on_path.y, on_path.theta}, {}, true, rollout.snapshot());
   EXPECT_EQ(rollout.calls, 1);
   const Pose later = *guide.at(122);
-  guide.update(122, Pose{later.x + 1.1 * limit, later.y, later.theta}, {}, true, rollout.fn());
+  guide.update(122, Pose{later.x + 1.1 * limit, later.y, later.theta}, {}, true, rollout.snapshot());
   EXPECT_EQ(rollout.calls, 2);
   EXPECT_TRUE(guide.active());
 }
@@ -197,17 +200,17 @@ TEST(PathGuide, PlansAgainWhenAnObstacleLeavesItsPredictedTrack) {
   const Obstacle far{4, 20.0, 20.0, 0.5, 0.5, 0.15};
   FakeRollout rollout;
   PathGuide guide(enabled(), kCircle, kTs, kSafetyRadius, InputLimits{});
-  guide.update(120, onCircle(120, 0.0), {far}, true, rollout.fn());
+  guide.update(120, onCircle(120, 0.0), {far}, true, rollout.snapshot());
   ASSERT_TRUE(guide.active());
-  guide.update(121, *guide.at(121), {predictObstacle(far, kTs)}, true, rollout.fn());
+  guide.update(121, *guide.at(121), {predictObstacle(far, kTs)}, true, rollout.snapshot());
   EXPECT_EQ(rollout.calls, 1);
   Obstacle swerved = predictObstacle(far, 2 * kTs);
   swerved.y += 0.1;
-  guide.update(122, *guide.at(122), {swerved}, true, rollout.fn());
+  guide.update(122, *guide.at(122), {swerved}, true, rollout.snapshot());
   EXPECT_EQ(rollout.calls, 2);
   Obstacle another = far;
   another.id = 5;
-  guide.update(123, *guide.at(123), {predictObstacle(swerved, kTs), another}, true, rollout.fn());
+  guide.update(123, *guide.at(123), {predictObstacle(swerved, kTs), another}, true, rollout.snapshot());
   EXPECT_EQ(rollout.calls, 3);  // one appeared
 }
 
