@@ -6,7 +6,10 @@
 // host it includes the time the process waited for a core. The second line,
 // the CPU time the thread spent on each whole slot (plant and channel
 // included, a few microseconds), leaves that wait out: where the two differ,
-// the host was busy.
+// the host was busy. The path guide's rollouts and window solves run on its
+// planner thread: the solve time of a slot that waits for one (lock-step, at
+// its due slot) includes the wait, the slot's CPU time does not; the guide's
+// line gives the planner thread's own time per plan.
 //   mpc_solve_bench SCENARIO.yaml [MORE.yaml ...] [key=value ...]
 #include <time.h>
 
@@ -60,5 +63,9 @@ int main(int argc, char** argv) {
               cpu.p99, cpu.max);
   std::printf("evaluations: median %.0f  p99 %.0f  max %.0f;  fallbacks %ld\n", m.iterations.median,
               m.iterations.p99, m.iterations.max, m.solver_fallbacks);
+  const ugv::GuideMetrics& g = m.guide;
+  std::printf("path guide: %ld looks, %ld windows adopted, %ld dropped, %ld infeasible; planner thread ms per "
+              "plan: median %.0f  p99 %.0f  max %.0f\n",
+              g.asked, g.adopted, g.dropped, g.infeasible, g.planner_ms.median, g.planner_ms.p99, g.planner_ms.max);
   return 0;
 }

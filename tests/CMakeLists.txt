@@ -89,6 +89,13 @@ if(TARGET ugv_node)
   set_tests_properties(distributed.realtime_circle_50s PROPERTIES
                        ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
                        RUN_SERIAL TRUE LABELS "serial;slow" TIMEOUT 240)
+  # The guided controller in real time: byte for byte ugv_sim's when nothing was late.
+  add_test(NAME distributed.realtime_guided_identity
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/distributed/realtime_guided_test.sh
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(distributed.realtime_guided_identity PROPERTIES
+                       ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR} SKIP_RETURN_CODE 77
+                       RUN_SERIAL TRUE LABELS "full;serial" TIMEOUT 300)
 endif()
 # The paper's experiments (deploy/experiments/ with --quick).
 add_subdirectory(experiments)

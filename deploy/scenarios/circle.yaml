@@ -51,8 +51,7 @@ controller:
   mpc:
     horizon_slots: 100
     interval_slots: [5, 5, 10, 20, 20, 20, 20]   # move blocking: fine near, coarse far
-    # Lock-step only (the path guide is off in real time): while the guide
-    # is on, the intervals are 5 slots for 0.2 s, then 10 (the last repeated
-    # to the horizon), so that the MPC can follow the guide's turns
-    # (docs/configuration.md).
+    # While the path guide is on, the intervals are 5 slots for 0.2 s, then
+    # 10 (the last repeated to the horizon), so that the MPC can follow the
+    # guide's turns (docs/configuration.md).
     path: {interval_slots: [5, 5, 5, 5, 10]}

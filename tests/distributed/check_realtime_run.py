@@ -4,6 +4,7 @@ and seed, and that its trajectory.csv tells the truth.
 
   check_realtime_run.py --run DIR --sim DIR --scenario FILE
       [--max-miss ROLE=FRACTION]... [--max-error-ratio R] [--expect-network-loss]
+      [--expect-guide-windows] [--skip-unless-clean]
 
 Fails (exit 1, one line per failed check) unless: the run is complete; each
 named process missed at most FRACTION of its deadlines; no collision; the
@@ -11,8 +12,12 @@ mean position error is at most R times ugv_sim's; the network figures of both
 links are reported (and, with --expect-network-loss, some packets were lost);
 and the applied speeds integrate to the distance travelled; and, when the run
 was clean (no deadline missed, no packet lost or late on any hop, no plan cut
-short by the controller's time cap), its trajectory.csv is byte for byte
-ugv_sim's: real time then made the same decisions from the same inputs.
+short by the controller's time cap, no path-guide window adopted late), its
+trajectory.csv is byte for byte ugv_sim's: real time then made the same
+decisions from the same inputs. With --expect-guide-windows it also fails
+unless the path guide adopted a window; with --skip-unless-clean a run that
+is not clean (so the identity cannot be checked) exits 77 (skipped) after
+the other checks pass.
 
 That last check: the plant steps p_{k+1} = p_k + Ts (v_k + d_k) (cos, sin)
 theta_k with d_k ~ N(0, sigma_v^2) (sensor/plant.hpp), so the path length
@@ -49,6 +54,9 @@ def unclean_events(run):
         for key in ("network_dropped", "late"):
             if figures.get(key, 0):
                 events.append(f"{figures[key]} {key} on {hop}")
+    late = run.get("controller", {}).get("path_guide", {}).get("windows_adopted_late", 0)
+    if late:
+        events.append(f"{late} path-guide windows adopted late")
     for name, process in run["dds"]["processes"].items():
         capped = process.get("counters", {}).get("time_capped_plans", 0)
         if capped:
@@ -64,6 +72,8 @@ def main():
     parser.add_argument("--max-miss", action="append", default=[], metavar="ROLE=FRACTION")
     parser.add_argument("--max-error-ratio", type=float, default=1.15)
     parser.add_argument("--expect-network-loss", action="store_true")
+    parser.add_argument("--expect-guide-windows", action="store_true")
+    parser.add_argument("--skip-unless-clean", action="store_true")
     args = parser.parse_args()
 
     failures = []
@@ -116,9 +126,18 @@ def main():
     if abs(path - applied) > bound:
         failures.append(f"applied speeds integrate to {applied:.4f} m, the robot travelled {path:.4f} m "
                         f"(allowed difference {bound:.4f} m)")
+    guide = run["controller"].get("path_guide", {})
+    print(f"path guide: {guide.get('windows_asked', 0)} looks, {guide.get('windows_adopted', 0)} windows adopted "
+          f"({guide.get('windows_adopted_late', 0)} late), {guide.get('windows_dropped', 0)} dropped, "
+          f"{guide.get('windows_infeasible', 0)} infeasible; planner thread max "
+          f"{guide.get('planner_ms', {}).get('max', 0):.0f} ms")
+    if args.expect_guide_windows and guide.get("windows_adopted", 0) == 0:
+        failures.append("the path guide adopted no window")
     unclean = unclean_events(run)
+    skipped = False
     if unclean:
         print(f"not a clean run ({', '.join(unclean)}): identity with ugv_sim not expected")
+        skipped = args.skip_unless_clean
     elif open(f"{args.run}/trajectory.csv", "rb").read() != open(f"{args.sim}/trajectory.csv", "rb").read():
         failures.append("a clean run (no miss, no late or lost packet, no time-capped plan) "
                         "whose trajectory.csv differs from ugv_sim's")
@@ -126,7 +145,12 @@ def main():
         print("a clean run: trajectory.csv is byte for byte ugv_sim's")
     for failure in failures:
         print(f"FAILED: {failure}", file=sys.stderr)
-    return 1 if failures else 0
+    if failures:
+        return 1
+    if skipped:
+        print("SKIPPED: the identity with ugv_sim was not checked (not a clean run)")
+        return 77
+    return 0
 
 
 if __name__ == "__main__":

@@ -21,9 +21,8 @@ domain=$(( 220 + $$ % 12 ))
 rc=0
 "$repo/deploy/run_scenario.sh" "$scenario" --mode realtime --domain "$domain" --out "$work/run" || rc=$?
 (( rc == 0 || rc == 6 )) || { echo "FAILED: run_scenario.sh exited $rc" >&2; tail -n 5 "$work"/run/logs/*.log >&2; exit 1; }
-# Real time steers without the path guide (the controller turns it off), so
-# the reference run does too.
-"$build/ugv_sim" --config "$scenario" --set controller.mpc.path.enabled=false --out "$work/sim" --log-level warn
+# Real time steers with the path guide, as ugv_sim.
+"$build/ugv_sim" --config "$scenario" --out "$work/sim" --log-level warn
 sed -n '/^realtime:/,/^  hop_latency_ms:/p' "$work/run/metrics.yaml"
 python3 "$repo/tests/distributed/check_realtime_run.py" --run "$work/run" --sim "$work/sim" --scenario "$scenario" \
   --max-miss sensor=0.05 --max-miss channel=0.05 --max-miss controller=0.05 --max-miss actuator=0.05 \

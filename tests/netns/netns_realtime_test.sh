@@ -67,8 +67,8 @@ for role in "${roles[@]}"; do cp "$work/parts/$role"/* "$work/merged/"; done
 merged=0
 "$NETNS_REPO/deploy/merge_run.sh" "$scenario" "$work/merged" --mode realtime --log-level warn || merged=$?
 (( merged == 0 || merged == 6 )) || { echo "FAILED: merge_run.sh exited $merged" >&2; exit 1; }
-# Real time steers without the path guide (the controller turns it off).
-"$NETNS_BUILD/ugv_sim" --config "$scenario" --set controller.mpc.path.enabled=false --out "$work/sim" --log-level warn
+# Real time steers with the path guide, as ugv_sim.
+"$NETNS_BUILD/ugv_sim" --config "$scenario" --out "$work/sim" --log-level warn
 sed -n '/^realtime:/,$p' "$work/merged/metrics.yaml"
 grep -A9 -E '^  (sensor_to_controller|controller_to_actuator):' "$work/merged/metrics.yaml"
 python3 "$NETNS_REPO/tests/distributed/check_realtime_run.py" --run "$work/merged" --sim "$work/sim" \

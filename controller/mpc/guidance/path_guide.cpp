@@ -155,7 +155,10 @@ PathGuide::Look PathGuide::look(const Context& context, Slot k, const Pose& robo
   std::vector<Pose> positions{robot};
   positions.insert(positions.end(), r.states.begin(), r.states.end());
   const int last = std::min(slots, last_off + trail);
-  if (last - first < 2) return result;
+  // At least two of the window's input blocks: one block has 2 variables
+  // for the end state's 3 equalities (a window so short only comes from
+  // one cut at its adoption slot).
+  if (last - first <= options.window.block_slots) return result;
 
   PathWindowProblem problem;
   problem.ts_s = ts_s;

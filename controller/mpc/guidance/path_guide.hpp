@@ -118,17 +118,28 @@ struct PathGuideOptions {
   /// The rollout's MPC plans every this many slots and applies its plan's
   /// inputs open loop in between (the rollout is noise-free, so between
   /// plans the robot goes where the plan predicts). 1 plans every slot.
-  int rollout_stride_slots = 1;
+  /// Seeds 21-22, latency 100, circle / eight: every slot 8.57, 8.49 /
+  /// 14.38, 14.58 cm, slowest look of a run 13-25 s (loaded 2-core host);
+  /// 5: 8.58, 8.53 / 14.34, 14.47 cm, 4.5-12 s; 5 on the MPC's own grid
+  /// (rollout_fine_grid false): 8.52, 8.55 / 14.35, 14.64 cm, 1.6-8 s.
+  int rollout_stride_slots = 5;
   /// The rollout's MPC solves over interval_slots (the guided grid), as the
-  /// MPC it predicts; false: over controller.mpc.interval_slots.
+  /// MPC it predicts; false: over controller.mpc.interval_slots (a solve
+  /// 4.6 times cheaper).
   bool rollout_fine_grid = true;
   /// The window's solver.
   PathWindowOptions window;
   /// Slots from the look that asks for a window to the slot that adopts it
   /// (PlannerThreadOptions::latency_slots); wait_for_plans is set by the
-  /// run's mode (the controller process clears it in real time).
-  PlannerThreadOptions planner{kDefaultLatencySlots, true};
-  static constexpr int kDefaultLatencySlots = 0;
+  /// run's mode (the controller process clears it in real time). 100 slots
+  /// (1 s) is about the slowest look on a quiet 2-core host, so real time
+  /// adopts most windows at the slot lock-step does, and lock-step's figures
+  /// are what real time can do. Seeds 21-22, circle / eight, planning every
+  /// slot on the guided grid: 0 (adopted at the slot that looked, which
+  /// waits for the whole look) 8.57, 8.57 / 14.41, 14.44 cm; 100: 8.57,
+  /// 8.49 / 14.38, 14.58; 200: 8.76, 8.71 / 14.79, 14.82 (a window starts
+  /// no sooner than its adoption, and the next look waits for it).
+  PlannerThreadOptions planner{100, true};
 };
 
 /// What the path guide did in one slot: a bit set of these.
@@ -195,6 +206,8 @@ class PathGuide final : public TargetShaper {
   /// update's slot; 0 when none was.
   double slotWorkMs() const { return slot_work_ms_; }
   bool active() const { return path_.has_value(); }
+  /// A look is outstanding and its planner thread has finished it.
+  bool lookReady() const { return thread_.ready(); }
 
  private:
   struct Path {

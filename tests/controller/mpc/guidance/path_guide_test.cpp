@@ -4,10 +4,15 @@
 // puts on the node targets inside that window and nowhere else, and when it
 // plans again (the estimate strays, an obstacle leaves its predicted track),
 // the headings and inputs it hands the MPC inside the window, and its wait
-// when the look-ahead ends mid-detour.
+// when the look-ahead ends mid-detour; and the planner thread's rule: a
+// window asked for at slot k is adopted at k + latency_slots, never sooner
+// (lock-step waits for it), late and counted in real time when it is not
+// ready, and dropped when the obstacles it was planned for have moved.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <future>
+#include <thread>
 
 #include "common/angles.hpp"
 #include "common/obstacle_motion.hpp"
@@ -55,9 +60,12 @@ struct FakeRollout {
   }
 };
 
+// Latency 0: the window is adopted at the slot that looked (the tests of
+// what the window is); the Latency tests below take the default.
 PathGuideOptions enabled() {
   PathGuideOptions o;
   o.enabled = true;
+  o.planner.latency_slots = 0;
   return o;
 }
 
@@ -212,6 +220,117 @@ TEST(PathGuide, PlansAgainWhenAnObstacleLeavesItsPredictedTrack) {
   another.id = 5;
   guide.update(123, *guide.at(123), {predictObstacle(swerved, kTs), another}, true, rollout.snapshot());
   EXPECT_EQ(rollout.calls, 3);  // one appeared
+}
+
+TEST(PathGuideLatency, AWindowIsAdoptedExactlyLatencySlotsAfterTheLookNeverSooner) {
+  FakeRollout rollout;
+  PathGuideOptions options = enabled();
+  options.planner.latency_slots = 40;
+  PathGuide guide(options, kCircle, kTs, kSafetyRadius, InputLimits{});
+  guide.update(0, onCircle(0, 0.0), {}, true, rollout.snapshot());
+  EXPECT_EQ(guide.slotEvents(), kGuideAsked);
+  for (Slot k = 1; k < 40; ++k) {
+    guide.update(k, onCircle(k, 0.0), {}, true, rollout.snapshot());
+    EXPECT_FALSE(guide.active()) << "slot " << k;
+    EXPECT_EQ(guide.slotEvents(), 0) << "slot " << k;
+  }
+  guide.update(40, onCircle(40, 0.0), {}, true, rollout.snapshot());
+  ASSERT_TRUE(guide.active());
+  EXPECT_EQ(guide.slotEvents(), kGuideAdopted);
+  EXPECT_GT(guide.slotWorkMs(), 0.0);
+  EXPECT_EQ(rollout.calls, 1);
+  EXPECT_EQ(guide.counts().asked, 1);
+  EXPECT_EQ(guide.counts().adopted, 1);
+  EXPECT_EQ(guide.counts().adopted_late, 0);
+  // The same window as with latency 0 (it starts at 113, after slot 40).
+  PathGuide at_once(enabled(), kCircle, kTs, kSafetyRadius, InputLimits{});
+  at_once.update(0, onCircle(0, 0.0), {}, true, rollout.snapshot());
+  for (Slot j = 100; j < 340; ++j) {
+    ASSERT_EQ(guide.at(j).has_value(), at_once.at(j).has_value()) << j;
+    if (guide.at(j)) {
+      EXPECT_EQ(guide.at(j)->x, at_once.at(j)->x) << j;
+    }
+  }
+}
+
+TEST(PathGuideLatency, AWindowStartsNoSoonerThanTheSlotThatAdoptsIt) {
+  // The rollout leaves at 163; with lead_s the window would start at 113,
+  // before slot 130 adopts it: it starts there.
+  FakeRollout rollout;
+  PathGuideOptions options = enabled();
+  options.planner.latency_slots = 130;
+  PathGuide guide(options, kCircle, kTs, kSafetyRadius, InputLimits{});
+  for (Slot k = 0; k <= 130; ++k) guide.update(k, onCircle(k, 0.0), {}, true, rollout.snapshot());
+  ASSERT_TRUE(guide.active());
+  EXPECT_FALSE(guide.at(129).has_value());
+  EXPECT_EQ(guide.at(130)->x, onCircle(130, 0.0).x);  // from the rollout's state there
+  EXPECT_TRUE(guide.at(337).has_value());
+}
+
+TEST(PathGuideLatency, AWindowCutToLessThanTwoBlocksByItsAdoptionSlotIsNotPlanned) {
+  // The window 113..337 cut at slot 330: 7 slots, under two 10-slot blocks
+  // (2 variables for the end state's 3 equalities).
+  FakeRollout rollout;
+  PathGuideOptions options = enabled();
+  options.planner.latency_slots = 330;
+  PathGuide guide(options, kCircle, kTs, kSafetyRadius, InputLimits{});
+  for (Slot k = 0; k <= 330; ++k) guide.update(k, onCircle(k, 0.0), {}, true, rollout.snapshot());
+  EXPECT_FALSE(guide.active());
+  EXPECT_EQ(guide.counts().asked, 2);  // the second at 330: the next check (50) is past
+  EXPECT_EQ(guide.counts().adopted + guide.counts().infeasible + guide.counts().dropped, 0);
+}
+
+TEST(PathGuideLatency, AWindowPlannedForObstaclesThatHaveSinceMovedIsDropped) {
+  const Obstacle far{4, 20.0, 20.0, 0.5, 0.5, 0.15};
+  FakeRollout rollout;
+  PathGuideOptions options = enabled();
+  options.planner.latency_slots = 10;
+  PathGuide guide(options, kCircle, kTs, kSafetyRadius, InputLimits{});
+  guide.update(0, onCircle(0, 0.0), {far}, true, rollout.snapshot());
+  for (Slot k = 1; k < 10; ++k) guide.update(k, onCircle(k, 0.0), {predictObstacle(far, k * kTs)}, true, rollout.snapshot());
+  Obstacle swerved = predictObstacle(far, 10 * kTs);
+  swerved.x += 0.1;
+  guide.update(10, onCircle(10, 0.0), {swerved}, true, rollout.snapshot());
+  EXPECT_FALSE(guide.active());
+  // Dropped, and a new look asked for at once, from the obstacles as they are now.
+  EXPECT_EQ(guide.slotEvents(), kGuideDropped | kGuideAsked);
+  EXPECT_EQ(guide.counts().dropped, 1);
+  EXPECT_EQ(guide.counts().adopted, 0);
+  EXPECT_EQ(guide.counts().asked, 2);
+  for (Slot k = 11; k <= 20; ++k) {
+    guide.update(k, onCircle(k, 0.0), {predictObstacle(swerved, (k - 10) * kTs)}, true, rollout.snapshot());
+  }
+  EXPECT_TRUE(guide.active());
+  EXPECT_EQ(guide.counts().adopted, 1);
+}
+
+TEST(PathGuideLatency, RealTimeAdoptsAWindowNotReadyAtItsSlotAtTheFirstSlotItIsAndCountsItLate) {
+  FakeRollout rollout;
+  std::promise<void> open;
+  std::shared_future<void> opened = open.get_future().share();
+  PathGuide::RolloutSnapshotFn held = [&] {
+    PathGuide::RolloutFn inner = rollout.fn();
+    return PathGuide::RolloutFn([inner, opened](Slot k, const Pose& start, const std::vector<Obstacle>& obstacles,
+                                                int slots, const PathGuide::EnoughFn& enough) {
+      opened.wait();
+      return inner(k, start, obstacles, slots, enough);
+    });
+  };
+  PathGuideOptions options = enabled();
+  options.planner = PlannerThreadOptions{5, false};
+  PathGuide guide(options, kCircle, kTs, kSafetyRadius, InputLimits{});
+  for (Slot k = 0; k <= 8; ++k) {
+    guide.update(k, onCircle(k, 0.0), {}, true, held);
+    EXPECT_FALSE(guide.active()) << "slot " << k;
+  }
+  open.set_value();
+  // The look finishes on its thread; the first slot that finds it ready adopts it.
+  while (!guide.lookReady()) std::this_thread::yield();
+  guide.update(9, onCircle(9, 0.0), {}, true, held);
+  ASSERT_TRUE(guide.active());
+  EXPECT_EQ(guide.slotEvents(), kGuideAdopted | kGuideLate);
+  EXPECT_EQ(guide.counts().adopted, 1);
+  EXPECT_EQ(guide.counts().adopted_late, 1);
 }
 
 }  // namespace
