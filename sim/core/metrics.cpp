@@ -101,7 +101,8 @@ RunMetrics computeMetrics(const std::vector<TrajectoryRow>& rows, const Scenario
     const int guide = r.controller.guide;
     m.guide.asked += (guide & kGuideAsked) ? 1 : 0;
     m.guide.adopted += (guide & kGuideAdopted) ? 1 : 0;
-    m.guide.adopted_late += (guide & kGuideLate) ? 1 : 0;
+    m.guide.adopted_late += (guide & kGuideAdopted) && (guide & kGuideLate) ? 1 : 0;
+    m.guide.late += (guide & kGuideLate) ? 1 : 0;
     m.guide.dropped += (guide & kGuideDropped) ? 1 : 0;
     m.guide.infeasible += (guide & kGuideInfeasible) ? 1 : 0;
     if (r.controller.guide_ms > 0.0) guide_ms.push_back(r.controller.guide_ms);
@@ -191,6 +192,7 @@ std::string metricsYaml(const RunMetrics& m, const ScenarioConfig& config) {
   out << YAML::Key << "windows_asked" << YAML::Value << m.guide.asked;
   out << YAML::Key << "windows_adopted" << YAML::Value << m.guide.adopted;
   out << YAML::Key << "windows_adopted_late" << YAML::Value << m.guide.adopted_late;
+  out << YAML::Key << "looks_late" << YAML::Value << m.guide.late;
   out << YAML::Key << "windows_dropped" << YAML::Value << m.guide.dropped;
   out << YAML::Key << "windows_infeasible" << YAML::Value << m.guide.infeasible;
   emitPercentiles(out, "planner_ms", m.guide.planner_ms);

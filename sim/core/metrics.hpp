@@ -51,6 +51,7 @@ struct GuideMetrics {
   long asked = 0;         ///< looks handed to the planner thread
   long adopted = 0;       ///< windows adopted, late ones included
   long adopted_late = 0;  ///< ... after their due slot (real time only)
+  long late = 0;          ///< looks taken after their due slot, whatever they held
   long dropped = 0;       ///< windows no longer valid when taken
   long infeasible = 0;    ///< window solves infeasible or no better
   /// The planner thread's wall time per plan taken (guide_ms), ms.

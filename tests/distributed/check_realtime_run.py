@@ -12,7 +12,7 @@ mean position error is at most R times ugv_sim's; the network figures of both
 links are reported (and, with --expect-network-loss, some packets were lost);
 and the applied speeds integrate to the distance travelled; and, when the run
 was clean (no deadline missed, no packet lost or late on any hop, no plan cut
-short by the controller's time cap, no path-guide window adopted late), its
+short by the controller's time cap, no path-guide look taken late), its
 trajectory.csv is byte for byte ugv_sim's: real time then made the same
 decisions from the same inputs. With --expect-guide-windows it also fails
 unless the path guide adopted a window; with --skip-unless-clean a run that
@@ -54,9 +54,9 @@ def unclean_events(run):
         for key in ("network_dropped", "late"):
             if figures.get(key, 0):
                 events.append(f"{figures[key]} {key} on {hop}")
-    late = run.get("controller", {}).get("path_guide", {}).get("windows_adopted_late", 0)
+    late = run.get("controller", {}).get("path_guide", {}).get("looks_late", 0)
     if late:
-        events.append(f"{late} path-guide windows adopted late")
+        events.append(f"{late} path-guide looks taken late")
     for name, process in run["dds"]["processes"].items():
         capped = process.get("counters", {}).get("time_capped_plans", 0)
         if capped:
@@ -128,7 +128,7 @@ def main():
                         f"(allowed difference {bound:.4f} m)")
     guide = run["controller"].get("path_guide", {})
     print(f"path guide: {guide.get('windows_asked', 0)} looks, {guide.get('windows_adopted', 0)} windows adopted "
-          f"({guide.get('windows_adopted_late', 0)} late), {guide.get('windows_dropped', 0)} dropped, "
+          f"({guide.get('windows_adopted_late', 0)} late; {guide.get('looks_late', 0)} looks late), {guide.get('windows_dropped', 0)} dropped, "
           f"{guide.get('windows_infeasible', 0)} infeasible; planner thread max "
           f"{guide.get('planner_ms', {}).get('max', 0):.0f} ms")
     if args.expect_guide_windows and guide.get("windows_adopted", 0) == 0:

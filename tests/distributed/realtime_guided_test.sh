@@ -1,8 +1,14 @@
 #!/usr/bin/env bash
-# The guided controller in real time: the first 12 s of the circle on
+# The guided controller in real time: the first 20 s of the circle on
 # loopback through deploy/run_scenario.sh, the path guide on (its planner
 # thread beside the slot loop, windows adopted at their due slot), against
-# ugv_sim's guided run of the same seed. check_realtime_run.py fails unless
+# ugv_sim's guided run of the same seed. The MPC keeps its own grid while
+# the guide is on (path.interval_slots as controller.mpc.interval_slots):
+# the guide's finer grid takes more than the 4 ms cap per solve at its p99
+# (docs/design.md, Known gaps), and a capped plan makes a run unclean. Its
+# windows are adopted 3 s after the look (latency_slots 300, not 100): a
+# look took up to 3.7 s on the loaded 2-core host, and one taken late makes
+# the run unclean too. check_realtime_run.py fails unless
 # the guide adopted a window in real time and, when the run was clean (no
 # deadline missed, no packet late or lost, no plan capped, no window adopted
 # late), trajectory.csv is byte for byte ugv_sim's. A run the host's load made
@@ -14,10 +20,12 @@ repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 build=${UGV_BUILD_DIR:-$repo/build}
 scenario=$repo/deploy/scenarios/circle.yaml
 work=$(mktemp -d /tmp/ugv_realtime_guided.XXXXXX)
-trap 'rm -rf "$work"' EXIT
-# A domain of its own, away from the gtest ones (20..219) and realtime_circle_test.sh's (220..231).
-domain=$(( 232 + $$ % 12 ))
-short=(--set duration_s=12)
+trap '[[ -n ${KEEP_WORK:-} ]] || rm -rf "$work"' EXIT
+# A domain away from the gtest ones (20..219); realtime_circle_test.sh's
+# range, which it shares: both run serially.
+domain=$(( 220 + $$ % 12 ))
+short=(--set duration_s=20 --set "controller.mpc.path.interval_slots=[5, 5, 10, 20]"
+       --set controller.mpc.path.latency_slots=300)
 
 "$build/ugv_sim" --config "$scenario" "${short[@]}" --out "$work/sim" --log-level warn
 for attempt in 1 2; do

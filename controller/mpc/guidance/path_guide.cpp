@@ -75,6 +75,12 @@ void PathGuide::takeDue(Slot k, const Pose& robot, const std::vector<Obstacle>& 
   std::optional<PlannerThread<Look>::Taken> taken = thread_.take(k);
   if (!taken) return;
   slot_work_ms_ = taken->work_ms;
+  if (taken->late) {
+    // Whatever it holds: a late look also moves the guide's next one.
+    spdlog::debug("slot {}: path look of slot {} taken {} slots late", k, taken->asked_at, k - taken->due);
+    ++counts_.late;
+    slot_events_ |= kGuideLate;
+  }
   settle(k, robot, obstacles_now, std::move(*taken));
 }
 
@@ -101,11 +107,7 @@ void PathGuide::settle(Slot k, const Pose& robot, const std::vector<Obstacle>& o
     next_check_ = k;
     return;
   }
-  if (taken.late) {
-    spdlog::debug("slot {}: path window of slot {} adopted {} slots late", k, taken.asked_at, k - taken.due);
-    ++counts_.adopted_late;
-    slot_events_ |= kGuideLate;
-  }
+  counts_.adopted_late += taken.late ? 1 : 0;
   ++counts_.adopted;
   slot_events_ |= kGuideAdopted;
   path_ = std::move(look.path);

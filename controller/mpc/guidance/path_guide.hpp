@@ -146,7 +146,7 @@ struct PathGuideOptions {
 enum GuideEvent : int {
   kGuideAsked = 1,        ///< a look was handed to the planner thread
   kGuideAdopted = 2,      ///< a window was adopted
-  kGuideLate = 4,         ///< ... after its due slot (real time only)
+  kGuideLate = 4,         ///< a look was taken after its due slot (real time only)
   kGuideDropped = 8,      ///< a window came back no longer valid: dropped
   kGuideInfeasible = 16,  ///< a window's solve came back infeasible or no better
 };
@@ -155,7 +155,8 @@ enum GuideEvent : int {
 struct GuideCounts {
   long asked = 0;         ///< looks handed to the planner thread
   long adopted = 0;       ///< windows adopted (late ones included)
-  long adopted_late = 0;
+  long adopted_late = 0;  ///< windows adopted after their due slot
+  long late = 0;          ///< looks taken after their due slot, whatever they held
   long dropped = 0;
   long infeasible = 0;
 };

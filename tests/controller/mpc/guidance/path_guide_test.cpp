@@ -222,6 +222,18 @@ TEST(PathGuide, PlansAgainWhenAnObstacleLeavesItsPredictedTrack) {
   EXPECT_EQ(rollout.calls, 3);  // one appeared
 }
 
+// `rollout`, which each look runs only once `opened` is ready.
+PathGuide::RolloutSnapshotFn heldUntil(FakeRollout& rollout, std::shared_future<void> opened) {
+  return [&rollout, opened] {
+    PathGuide::RolloutFn inner = rollout.fn();
+    return PathGuide::RolloutFn([inner, opened](Slot k, const Pose& start, const std::vector<Obstacle>& obstacles,
+                                                int slots, const PathGuide::EnoughFn& enough) {
+      opened.wait();
+      return inner(k, start, obstacles, slots, enough);
+    });
+  };
+}
+
 TEST(PathGuideLatency, AWindowIsAdoptedExactlyLatencySlotsAfterTheLookNeverSooner) {
   FakeRollout rollout;
   PathGuideOptions options = enabled();
@@ -307,15 +319,7 @@ TEST(PathGuideLatency, AWindowPlannedForObstaclesThatHaveSinceMovedIsDropped) {
 TEST(PathGuideLatency, RealTimeAdoptsAWindowNotReadyAtItsSlotAtTheFirstSlotItIsAndCountsItLate) {
   FakeRollout rollout;
   std::promise<void> open;
-  std::shared_future<void> opened = open.get_future().share();
-  PathGuide::RolloutSnapshotFn held = [&] {
-    PathGuide::RolloutFn inner = rollout.fn();
-    return PathGuide::RolloutFn([inner, opened](Slot k, const Pose& start, const std::vector<Obstacle>& obstacles,
-                                                int slots, const PathGuide::EnoughFn& enough) {
-      opened.wait();
-      return inner(k, start, obstacles, slots, enough);
-    });
-  };
+  const PathGuide::RolloutSnapshotFn held = heldUntil(rollout, open.get_future().share());
   PathGuideOptions options = enabled();
   options.planner = PlannerThreadOptions{5, false};
   PathGuide guide(options, kCircle, kTs, kSafetyRadius, InputLimits{});
@@ -331,6 +335,26 @@ TEST(PathGuideLatency, RealTimeAdoptsAWindowNotReadyAtItsSlotAtTheFirstSlotItIsA
   EXPECT_EQ(guide.slotEvents(), kGuideAdopted | kGuideLate);
   EXPECT_EQ(guide.counts().adopted, 1);
   EXPECT_EQ(guide.counts().adopted_late, 1);
+  EXPECT_EQ(guide.counts().late, 1);
+}
+
+TEST(PathGuideLatency, ALateLookThatHoldsNoWindowIsCountedLateToo) {
+  // On its reference all the way: the look holds nothing, but taking it late
+  // moves the next look, so it counts.
+  FakeRollout rollout;
+  rollout.bumped = false;
+  std::promise<void> open;
+  const PathGuide::RolloutSnapshotFn held = heldUntil(rollout, open.get_future().share());
+  PathGuideOptions options = enabled();
+  options.planner = PlannerThreadOptions{5, false};
+  PathGuide guide(options, kCircle, kTs, kSafetyRadius, InputLimits{});
+  for (Slot k = 0; k <= 6; ++k) guide.update(k, onCircle(k, 0.0), {}, true, held);
+  open.set_value();
+  while (!guide.lookReady()) std::this_thread::yield();
+  guide.update(7, onCircle(7, 0.0), {}, true, held);
+  EXPECT_EQ(guide.slotEvents(), kGuideLate);
+  EXPECT_EQ(guide.counts().late, 1);
+  EXPECT_EQ(guide.counts().adopted_late, 0);
 }
 
 }  // namespace
