@@ -5,7 +5,7 @@
 // least 0.15 m (the safety band is 0.20 m; docs/design.md, "Uncertainty
 // margin"). Further:
 //   circle (Experiment 1): mean Euclidean error <= the paper's 22.38 cm, and
-//   <= 9.5 cm, the target's worst (seeds 1-20 give 8.44 cm median, 8.81
+//   <= 9.5 cm, the target's worst (seeds 1-20 give 8.46 cm median, 8.80
 //   worst: the median's 9.0 is met too, and check_medians.py holds it after
 //   the suite, docs/results.md);
 //   point stabilisation (Experiment 3): steady-state error <= 1.0 cm and
@@ -18,7 +18,7 @@
 //   the worst channel of its table (5 dB, 50 ms) no collision and a mean
 //   steady-state error <= 1.89 cm;
 //   eight (Experiment 2): <= 15.5 cm, the target's worst (seeds 1-20 give
-//   14.45 cm median, 14.83 worst: the median's 14.5 is met too, and
+//   14.49 cm median, 14.78 worst: the median's 14.5 is met too, and
 //   check_medians.py holds it after the suite). Its
 //   13.48 cm is NOT reached with all eight obstacles: moving obstacle 4
 //   (from (6.5, 3) heading -180 deg at 0.5 m/s) closes the way over static

@@ -265,14 +265,21 @@ TEST(PathGuideLatency, AWindowIsAdoptedExactlyLatencySlotsAfterTheLookNeverSoone
   }
 }
 
+// A lock-step guide with `latency` on the circle from slot 0 until the
+// first look is due.
+PathGuide runOnCircleUntilDue(FakeRollout& rollout, int latency) {
+  PathGuideOptions options = enabled();
+  options.planner.latency_slots = latency;
+  PathGuide guide(options, kCircle, kTs, kSafetyRadius, InputLimits{});
+  for (Slot k = 0; k <= latency; ++k) guide.update(k, onCircle(k, 0.0), {}, true, rollout.snapshot());
+  return guide;
+}
+
 TEST(PathGuideLatency, AWindowStartsNoSoonerThanTheSlotThatAdoptsIt) {
   // The rollout leaves at 163; with lead_s the window would start at 113,
   // before slot 130 adopts it: it starts there.
   FakeRollout rollout;
-  PathGuideOptions options = enabled();
-  options.planner.latency_slots = 130;
-  PathGuide guide(options, kCircle, kTs, kSafetyRadius, InputLimits{});
-  for (Slot k = 0; k <= 130; ++k) guide.update(k, onCircle(k, 0.0), {}, true, rollout.snapshot());
+  const PathGuide guide = runOnCircleUntilDue(rollout, 130);
   ASSERT_TRUE(guide.active());
   EXPECT_FALSE(guide.at(129).has_value());
   EXPECT_EQ(guide.at(130)->x, onCircle(130, 0.0).x);  // from the rollout's state there
@@ -283,10 +290,7 @@ TEST(PathGuideLatency, AWindowCutToLessThanTwoBlocksByItsAdoptionSlotIsNotPlanne
   // The window 113..337 cut at slot 330: 7 slots, under two 10-slot blocks
   // (2 variables for the end state's 3 equalities).
   FakeRollout rollout;
-  PathGuideOptions options = enabled();
-  options.planner.latency_slots = 330;
-  PathGuide guide(options, kCircle, kTs, kSafetyRadius, InputLimits{});
-  for (Slot k = 0; k <= 330; ++k) guide.update(k, onCircle(k, 0.0), {}, true, rollout.snapshot());
+  const PathGuide guide = runOnCircleUntilDue(rollout, 330);
   EXPECT_FALSE(guide.active());
   EXPECT_EQ(guide.counts().asked, 2);  // the second at 330: the next check (50) is past
   EXPECT_EQ(guide.counts().adopted + guide.counts().infeasible + guide.counts().dropped, 0);
