@@ -12,6 +12,7 @@
 
 #include "scenario/command_line.hpp"
 #include "scenario/config_error.hpp"
+#include "node/config_digest.hpp"
 #include "node/incarnation.hpp"
 #include "node/node_error.hpp"
 #include "node/link_budget.hpp"
@@ -77,6 +78,22 @@ void useRealtimePriority(int priority) {
   spdlog::info("running at real-time priority {} (SCHED_FIFO)", priority);
 }
 
+/// "the actuator runs run 0123... (its top-level keys that differ: seed)", each
+/// role of another run heard, and which roles run this one.
+std::string foreignRunReport(const PeerSet& peers, const std::string& self, std::uint64_t run_id) {
+  std::string text = "processes of another configuration in this DDS domain:";
+  for (const auto& [role, foreign] : peers.foreignRuns()) {
+    std::string keys;
+    for (const std::string& key : foreign.differing_keys) keys += (keys.empty() ? "" : ", ") + key;
+    text += fmt::format(" the {} runs run {} (top-level keys that differ: {});", role, foreign.run_id,
+                        keys.empty() ? "none, so another build's run id" : keys);
+  }
+  std::string ours = self;
+  for (const std::string& role : peers.boundRoles()) ours += ", " + role;
+  return text + fmt::format(" this run, {}, is the one of: {}. Start every host with the same scenario, layers, "
+                            "--set and --seed", runIdText(run_id), ours);
+}
+
 std::chrono::nanoseconds seconds(double s) {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(s));
 }
@@ -92,8 +109,10 @@ Node::Node(const NodeOptions& options, const ScenarioConfig& config, Role role, 
       incarnation_(incarnation),
       plant_(std::find(role.duties.begin(), role.duties.end(), Duty::kSensor) != role.duties.end()),
       participant_(participant),
-      peers_(std::make_unique<PeerSet>(participant_, std::move(role), run_id, rejections_,
-                                       seconds(config.run.peer_timeout_s), realtime())) {}
+      peers_(std::make_unique<PeerSet>(
+          participant_, std::move(role), run_id, rejections_,
+          PeerSet::Options{seconds(config.run.peer_timeout_s), realtime(), incarnation,
+                           configDigests(config.effective_yaml)})) {}
 
 WriterOptions Node::writerOptions() const {
   WriterOptions options;
@@ -115,8 +134,16 @@ void Node::start(const std::vector<WriterTo>& writers, const std::vector<ReaderF
                config_.run.startup_timeout_s, join(peers_->notReady()));
   bool ready = false;
   auto next_report = begin + std::chrono::seconds(5);
+  std::optional<Clock::time_point> foreign_since;
   for (;;) {
     peers_->poll();
+    if (!peers_->foreignRuns().empty()) {
+      // Listen a little longer, so that the report names every process heard.
+      if (!foreign_since) foreign_since = Clock::now();
+      if (Clock::now() - *foreign_since >= kForeignRunWait) {
+        throw NodeAbort(kConfigErrorExitCode, foreignRunReport(*peers_, peers_->ownRoleName(), run_id_));
+      }
+    }
     const std::optional<std::string> running = ready ? std::nullopt : peers_->runningPeer();
     if (running && !realtime()) {
       throw NodeAbort(kExitStartupTimeout,

@@ -77,11 +77,18 @@ class Node {
   /// packet is written before its reader can get it, even with strangers on
   /// the topics. Throws NodeAbort(kExitStartupTimeout) naming what is
   /// missing after run.startup_timeout_s, or NodeAbort on a stop signal.
+  /// A peer of another run id that announced its configuration (another
+  /// seed or --set on one host) ends it with kConfigErrorExitCode, naming
+  /// each such role, its run id and the top-level keys that differ.
   /// In lock-step, a peer found RUNNING before this process is READY means
   /// the run is under way without it (a restart): kExitStartupTimeout at
   /// once, naming that peer; so in real time for the plant, which cannot
   /// rejoin.
   void start(const std::vector<WriterTo>& writers, const std::vector<ReaderFrom>& readers);
+  /// How long start() goes on listening once it heard a process of another
+  /// run id that announced its configuration, to name every such process,
+  /// before it ends with kConfigErrorExitCode: two heartbeat periods.
+  static constexpr std::chrono::milliseconds kForeignRunWait{400};
   /// How far ahead of the moment all peers are ready the plant puts slot 0.
   /// A peer that learns the epoch more than kMaxLateSlots after it joins as
   /// a restart (held until its estimate is trusted); 500 ms was too little

@@ -62,15 +62,18 @@ std::optional<Role> knownRole(const std::string& name) {
 }
 
 PeerSet::PeerSet(const DdsParticipant& participant, Role self, std::uint64_t run_id, RejectionLog& rejections,
-                 std::chrono::nanoseconds silence_limit, bool allow_rebind)
+                 Options options)
     : self_(std::move(self)),
       own_id_(participant.id()),
       run_id_(run_id),
       rejections_(rejections),
-      silence_limit_(silence_limit),
-      allow_rebind_(allow_rebind),
+      options_(std::move(options)),
       writer_(participant, statusTopic(self_.identity)),
-      stamper_(run_id) {
+      stamper_(run_id),
+      bound_incarnations_(std::size(kAllDuties), 0) {
+  if (options_.digests.size() > ugv_msgs::MAX_CONFIG_KEYS) {
+    throw std::length_error("more top-level configuration keys than a peer status holds");
+  }
   for (const std::string& identity : roleIdentities()) {
     readers_.push_back(std::make_unique<Reader<ugv_msgs::PeerStatus>>(participant, statusTopic(identity)));
   }
@@ -94,6 +97,14 @@ void PeerSet::publish() {
   status.role(self_.name);
   status.state(state_);
   status.start_epoch_ns(start_epoch_ns_);  // 0 in lock-step: slots are not tied to a clock
+  status.incarnation(options_.incarnation);
+  status.bound_incarnations(bound_incarnations_);
+  for (const KeyDigest& digest : options_.digests) {
+    ugv_msgs::ConfigKeyDigest entry;
+    entry.key(digest.key);
+    entry.digest(digest.digest);
+    status.config_digests().push_back(entry);
+  }
   if (!writer_.write(status)) spdlog::warn("could not publish this process's status in time");
 }
 
@@ -149,6 +160,7 @@ void PeerSet::accept(const Received<ugv_msgs::PeerStatus>& received, const std::
   const std::string role_name = status.role().to_string();
   if (status.header().run_id() != run_id_) {
     rejections_.reject(topic, {Rejection::kWrongRun, "status of a '" + role_name + "' of another run"});
+    noteForeignRun(status, role_name);
     return;
   }
   const std::optional<Role> role = knownRole(role_name);
@@ -163,12 +175,37 @@ void PeerSet::accept(const Received<ugv_msgs::PeerStatus>& received, const std::
   }
   auto peer = std::find_if(peers_.begin(), peers_.end(),
                            [&](const Peer& p) { return p.sender.sameParticipant(received.sender); });
-  const std::optional<std::size_t> replaced = peer == peers_.end() ? replaceable(*role, role_name) : std::nullopt;
-  if (replaced) {
-    spdlog::warn("a new {} takes over from the lost one", role_name);
-    peers_[*replaced] = Peer{role_name, received.sender, HeaderValidator(run_id_), ugv_msgs::STARTING, Clock::now()};
-    peer = peers_.begin() + static_cast<std::ptrdiff_t>(*replaced);
-  } else if (peer == peers_.end()) {
+  const auto now = Clock::now();
+  const std::size_t holder = peer == peers_.end() ? holderOf(*role, role_name) : peers_.size();
+  const int incarnation = status.incarnation();
+  const auto silence = [&](const Peer& p) { return std::chrono::duration<double>(now - p.last_heard).count(); };
+  if (holder < peers_.size() && peers_[holder].state != ugv_msgs::DONE) {
+    Peer& old = peers_[holder];
+    if (incarnation > old.incarnation && now - old.last_heard > kRestartSilence) {
+      rebind(holder, received, fmt::format("the {} restarted: incarnation {} takes over from incarnation {} (silent "
+                                            "for {:.1f} s)", role_name, incarnation, old.incarnation, silence(old)));
+      peer = peers_.begin() + static_cast<std::ptrdiff_t>(holder);
+    } else if (incarnation > old.incarnation && !contested_) {
+      // Heard while the bound one may still be alive: a restart if it stays
+      // silent, a second claimant if it speaks again.
+      if (!old.successor) old.successor = Peer::Successor{received.sender, incarnation, now};
+      return;
+    } else if (options_.rebind_lost && isLost(old, now)) {
+      rebind(holder, received, fmt::format("a new {} takes over from the lost one (silent for {:.1f} s)", role_name,
+                                            silence(old)));
+      peer = peers_.begin() + static_cast<std::ptrdiff_t>(holder);
+    }
+  }
+  if (peer != peers_.end() && peer->successor && now - peer->successor->first_heard > kHeartbeatPeriod / 4) {
+    // The bound peer speaks after its successor was heard: both are alive.
+    if (!contested_) {
+      contested_ = fmt::format("a second participant claims to be the {} (incarnation {}) while the one bound "
+                               "(incarnation {}) is alive", peer->role, peer->successor->incarnation, peer->incarnation);
+      spdlog::error("role contested: {}; only --secure authenticates who is who", *contested_);
+    }
+    peer->successor.reset();
+  }
+  if (peer == peers_.end()) {
     for (Duty duty : role->duties) {
       if (covers(self_, duty) || bound_.count(duty) != 0) {
         refuseClaim(topic, duty, "a second participant claims to be the " + std::string(toString(duty)));
@@ -190,19 +227,72 @@ void PeerSet::accept(const Received<ugv_msgs::PeerStatus>& received, const std::
   }
   peer->state = status.state();
   peer->start_epoch_ns = status.start_epoch_ns();
+  peer->incarnation = status.incarnation();
+  peer->bound_incarnations.assign(status.bound_incarnations().begin(), status.bound_incarnations().end());
+  updateBound();
   if (peer->one_way_ms.size() < kOneWaySamples) {
     peer->one_way_ms.push_back(static_cast<double>(received.received_ns - status.header().sender_stamp_ns()) * 1e-6);
   }
   peer->last_heard = Clock::now();
 }
 
-std::optional<std::size_t> PeerSet::replaceable(const Role& role, const std::string& role_name) const {
-  if (!allow_rebind_ || role.duties.empty()) return std::nullopt;
+std::size_t PeerSet::holderOf(const Role& role, const std::string& role_name) const {
+  if (role.duties.empty()) return peers_.size();
   const auto it = bound_.find(role.duties.front());
-  if (it == bound_.end()) return std::nullopt;
-  const Peer& old = peers_[it->second];
-  if (old.role != role_name || !isLost(old, Clock::now())) return std::nullopt;
+  if (it == bound_.end() || peers_[it->second].role != role_name) return peers_.size();
   return it->second;
+}
+
+void PeerSet::rebind(std::size_t holder, const Received<ugv_msgs::PeerStatus>& status, const std::string& why) {
+  spdlog::warn("{}", why);
+  peers_[holder] = Peer{peers_[holder].role, status.sender, HeaderValidator(run_id_), ugv_msgs::STARTING, Clock::now()};
+  for (const auto& [duty, index] : bound_) {
+    if (index == holder) rebound_.push_back(duty);
+  }
+}
+
+void PeerSet::noteForeignRun(const ugv_msgs::PeerStatus& status, const std::string& role_name) {
+  if (status.config_digests().empty() || !knownRole(role_name) || foreign_runs_.count(role_name) != 0) return;
+  ConfigDigests theirs;
+  for (const ugv_msgs::ConfigKeyDigest& entry : status.config_digests()) {
+    theirs.push_back({entry.key().to_string(), entry.digest()});
+  }
+  foreign_runs_[role_name] =
+      ForeignRun{fmt::format("{:016x}", status.header().run_id()), differingKeys(options_.digests, theirs)};
+}
+
+void PeerSet::updateBound() {
+  std::vector<std::int32_t> bound(std::size(kAllDuties), 0);
+  for (const auto& [duty, index] : bound_) bound[static_cast<std::size_t>(duty)] = peers_[index].incarnation;
+  const std::lock_guard<std::mutex> lock(publish_mutex_);
+  bound_incarnations_ = std::move(bound);
+}
+
+std::vector<std::string> PeerSet::boundRoles() const {
+  std::vector<std::string> roles;
+  for (const Peer& peer : peers_) roles.push_back(peer.role);
+  return roles;
+}
+
+bool PeerSet::boundByAll() const {
+  for (const Peer& peer : peers_) {
+    for (Duty duty : self_.duties) {
+      const auto index = static_cast<std::size_t>(duty);
+      if (index >= peer.bound_incarnations.size() || peer.bound_incarnations[index] != options_.incarnation) return false;
+    }
+  }
+  return true;
+}
+
+std::vector<Duty> PeerSet::takeRebound() {
+  std::vector<Duty> rebound;
+  rebound.swap(rebound_);
+  return rebound;
+}
+
+int PeerSet::incarnationOf(Duty duty) const {
+  const Peer* peer = peerFor(duty);
+  return peer == nullptr ? 0 : peer->incarnation;
 }
 
 std::chrono::steady_clock::duration PeerSet::takeOwnStall() {
@@ -217,7 +307,7 @@ std::int64_t PeerSet::startEpochNs() const {
 }
 
 bool PeerSet::isLost(const Peer& peer, Clock::time_point now) const {
-  return peer.state != ugv_msgs::DONE && now - peer.last_heard > silence_limit_;
+  return peer.state != ugv_msgs::DONE && now - peer.last_heard > options_.silence_limit;
 }
 
 const PeerSet::Peer* PeerSet::peerFor(Duty duty) const {

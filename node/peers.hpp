@@ -17,11 +17,23 @@
 // (or this process's own) while its holder is alive is refused as a foreign
 // sender and makes the role contested (contested()): two participants claim
 // it, so nobody can tell which is the launcher's. Statuses of another run
-// (run id) are refused too. With rebinding allowed (real-time mode), a new
-// participant of the same role takes over a duty whose bound peer is lost
-// (silent for over the silence limit, run.peer_timeout_s): a restarted
-// process rejoins the run; its claims before then, with the old holder silent
-// for over kContestWindow, are refused but contest nothing.
+// (run id) are refused too; one that carries configuration digests is a
+// process started with another configuration, and foreignRuns() names it
+// with the top-level keys that differ (node/config_digest.hpp).
+//
+// Restarts. Every status carries its sender's incarnation. A new
+// participant of the same role with a higher incarnation than the bound
+// one's is its successor: once the bound one has been silent for
+// kRestartSilence it takes over the duty (a restarted process, in either
+// mode); if the bound one speaks again after the successor was first heard,
+// both are alive and the role is contested (a hijack, or a restart of a
+// process that was not dead). A claim without a higher incarnation contests
+// as above. With rebind_lost (real time), any new participant of the role
+// also takes over a duty whose bound peer is lost (silent for over the
+// silence limit, run.peer_timeout_s), e.g. a process restarted into another
+// --out folder. Each status also says which incarnation its sender has
+// bound to each duty (boundByAll()), so a restarted process knows when its
+// peers take its packets.
 // Time in which this process was itself frozen (StallDetector) does not count
 // as its peers' silence: after a stall each peer's last status is taken as
 // that much later, and takeOwnStall() tells the owner how long it stalled.
@@ -44,6 +56,7 @@
 
 #include "common/dds/endpoints.hpp"
 #include "common/dds/packet_header.hpp"
+#include "node/config_digest.hpp"
 #include "node/rejections.hpp"
 #include "node/stall_detector.hpp"
 
@@ -87,10 +100,32 @@ class PeerSet {
   /// scheduling delays, less than any silence limit).
   static constexpr std::chrono::milliseconds kStallThreshold{500};
 
-  /// `silence_limit`: a running peer not heard from for this long is lost
-  /// (run.peer_timeout_s; at least kStallThreshold).
+  /// A successor (a higher incarnation of the bound peer's role) takes over
+  /// once the bound one has been silent this long: two heartbeat periods, so
+  /// a live holder has spoken at least once meanwhile.
+  static constexpr std::chrono::milliseconds kRestartSilence{400};
+
+  struct Options {
+    /// A running peer not heard from for this long is lost
+    /// (run.peer_timeout_s; at least kStallThreshold).
+    std::chrono::nanoseconds silence_limit{std::chrono::milliseconds(2500)};
+    /// Real time: a new participant of a lost peer's role takes over its duty.
+    bool rebind_lost = false;
+    /// This process's incarnation (node/incarnation.hpp), announced.
+    int incarnation = 1;
+    /// This run's configuration, announced (node/config_digest.hpp).
+    ConfigDigests digests;
+  };
+
+  /// A process of another run id heard in the domain.
+  struct ForeignRun {
+    std::string run_id;  ///< hex, as runIdText()
+    /// Top-level keys whose digests differ from this process's.
+    std::vector<std::string> differing_keys;
+  };
+
   PeerSet(const DdsParticipant& participant, Role self, std::uint64_t run_id, RejectionLog& rejections,
-          std::chrono::nanoseconds silence_limit, bool allow_rebind = false);
+          Options options);
   ~PeerSet();
   PeerSet(const PeerSet&) = delete;
   PeerSet& operator=(const PeerSet&) = delete;
@@ -128,6 +163,18 @@ class PeerSet {
   /// The first contested claim heard, e.g. "a second participant claims to
   /// be the controller"; nullopt if none. Once set it stays set.
   const std::optional<std::string>& contested() const { return contested_; }
+  /// Processes of another run that announced their configuration, by role
+  /// ("actuator"), the first heard of each.
+  const std::map<std::string, ForeignRun>& foreignRuns() const { return foreign_runs_; }
+  /// The roles of this run heard so far, bound or not ("sensor", ...).
+  std::vector<std::string> boundRoles() const;
+  /// True when every bound peer's last status says it has bound this
+  /// process's incarnation to each of this process's duties it has bound.
+  bool boundByAll() const;
+  /// The duties bound anew to a restarted peer since the last call.
+  std::vector<Duty> takeRebound();
+  /// The incarnation of the peer bound to `duty`; 0 if none.
+  int incarnationOf(Duty duty) const;
   /// Per duty of a bound peer: the median one-way time, ms, of its first
   /// statuses (kOneWaySamples at most: arrival stamp minus sender stamp,
   /// meaningful where the clocks are synchronised). For the link budget.
@@ -135,6 +182,7 @@ class PeerSet {
   static constexpr std::size_t kOneWaySamples = 50;
   /// The duties this process serves.
   const std::vector<Duty>& ownDuties() const { return self_.duties; }
+  const std::string& ownRoleName() const { return self_.name; }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -147,6 +195,17 @@ class PeerSet {
     std::int64_t start_epoch_ns = 0;
     bool reported_lost = false;
     std::vector<double> one_way_ms{};  ///< of its first kOneWaySamples statuses
+    int incarnation = 0;
+    /// Its last status's bound_incarnations, by duty index.
+    std::vector<int> bound_incarnations{};
+    /// A higher incarnation of its role heard while it was alive: it takes
+    /// over after kRestartSilence, unless this one speaks again first.
+    struct Successor {
+      SenderId sender;
+      int incarnation = 0;
+      Clock::time_point first_heard;
+    };
+    std::optional<Successor> successor{};
   };
 
   void publish();
@@ -158,15 +217,23 @@ class PeerSet {
   void refuseClaim(const std::string& topic, Duty duty, const std::string& claim);
   const Peer* peerFor(Duty duty) const;
   bool isLost(const Peer& peer, Clock::time_point now) const;
-  /// The peer `role` may replace: bound to one of its duties, same role, lost.
-  std::optional<std::size_t> replaceable(const Role& role, const std::string& role_name) const;
+  /// The index of the bound peer of `role_name`'s duties, if it is of that
+  /// role; peers_.size() if none.
+  std::size_t holderOf(const Role& role, const std::string& role_name) const;
+  /// Binds the holder's duties to a new participant of its role.
+  void rebind(std::size_t holder, const Received<ugv_msgs::PeerStatus>& status, const std::string& why);
+  /// Records a status of another run that announced its configuration.
+  void noteForeignRun(const ugv_msgs::PeerStatus& status, const std::string& role_name);
+  /// Publishes which incarnation is bound to each duty (bound_incarnations).
+  void updateBound();
 
   Role self_;
   SenderId own_id_;
   std::uint64_t run_id_;
   RejectionLog& rejections_;
-  std::chrono::nanoseconds silence_limit_;
-  bool allow_rebind_;
+  Options options_;
+  std::map<std::string, ForeignRun> foreign_runs_;
+  std::vector<Duty> rebound_;  ///< not yet taken
   StallDetector stall_detector_{kStallThreshold};
   Clock::duration own_stall_{0};  ///< found by poll(), not yet taken
   Writer<ugv_msgs::PeerStatus> writer_;
@@ -181,6 +248,7 @@ class PeerSet {
   ugv_msgs::PeerState state_ = ugv_msgs::STARTING;
   std::atomic<Slot> slot_{0};
   std::atomic<std::int64_t> start_epoch_ns_{0};
+  std::vector<std::int32_t> bound_incarnations_;  ///< published; under publish_mutex_
   std::mutex stop_mutex_;
   std::condition_variable stop_cv_;
   bool stopping_ = false;

@@ -103,3 +103,10 @@ add_test(NAME architecture.layering
 # refuses misuse with exit 2.
 add_test(NAME deploy.scripts_answer_help
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/help_test.sh)
+
+# The systemd unit of a role (deploy/systemd/): systemd parses it, it restarts
+# a failed process, and it runs the command line the README shows.
+add_test(NAME deploy.systemd_units
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/deploy/systemd_units_test.py
+                 ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(deploy.systemd_units PROPERTIES LABELS "quick")

@@ -1,8 +1,9 @@
 // Mistakes end fast, with exit 2 and one line naming what is wrong: every
 // executable's bad command-line arguments, a DDS profile whose whitelist
 // matches no interface of this host, an unfilled template,
-// ROS_DISCOVERY_SERVER set, an --out folder of another run, and run.* keys
-// ugv_sim would not honour. Time is bounded loosely (5 s, for a 2 s target:
+// ROS_DISCOVERY_SERVER set, an --out folder of another run, run.* keys
+// ugv_sim would not honour, and a host started with another configuration
+// than its peers (named at start-up, not a start-up timeout). Time is bounded loosely (5 s, for a 2 s target:
 // these processes share 2 cores with other tests); none of these cases gets
 // as far as creating a DDS participant.
 #include <gtest/gtest.h>
@@ -12,6 +13,7 @@
 #include <fstream>
 #include <regex>
 
+#include "node/node_options.hpp"
 #include "node/node_stats.hpp"
 #include "tests/distributed/harness.hpp"
 
@@ -129,6 +131,38 @@ TEST(Misconfig, UgvSimRefusesRunKeysItDoesNotHonour) {
   args = validArgs("ugv_sensor", dir);
   args.insert(args.end(), {"--set", "run.peer_timeout_s=0.1"});
   expectConfigError("ugv_sensor", args, "run.peer_timeout_s", dir);
+}
+
+TEST(Misconfig, AHostWithAnotherSeedIsNamedAtStartUp) {
+  // The most common multi-host mistake: one host started with another seed.
+  // Every process hears a run id not its own, with the configuration
+  // digests that say where: each ends at once with exit 2 (not the start-up
+  // timeout, 30 s, blaming silence), naming the roles, run ids and "seed".
+  const std::string dir = test::freshDir("misconfig_seed");
+  const int domain = test::claimDomain();
+  const std::string ours = runIdText(scenarioRunId(loadScenario(ScenarioArgs{{test::scenario("circle")}, {}, {}})));
+  const std::string theirs = runIdText(scenarioRunId(loadScenario(ScenarioArgs{{test::scenario("circle")}, {}, 7})));
+  test::Children children;
+  for (const std::string& role : test::kRoles) {
+    std::vector<std::string> args = test::scenarioArgs("circle", {});
+    args.insert(args.end(), {"--domain", std::to_string(domain), "--out", dir + "/" + role});
+    if (role == "actuator") args.insert(args.end(), {"--seed", "7"});
+    children.launch(role, test::binary("ugv_" + role), args, dir + "/" + role + ".log");
+  }
+  for (const std::string& role : test::kRoles) {
+    const std::string log = dir + "/" + role + ".log";
+    EXPECT_EQ(children.wait(role, 20s), 2) << role << ":\n" << test::readText(log);
+    const NodeStats stats = readNodeStats(dir + "/" + role + "/" + role + ".stats.yaml");
+    EXPECT_EQ(stats.exit_code, 2) << role;
+    EXPECT_NE(stats.outcome.find("top-level keys that differ: seed)"), std::string::npos) << role << ": " << stats.outcome;
+    if (role == "actuator") {
+      // The others may end before it heard all three: at least one is named.
+      EXPECT_NE(stats.outcome.find(" runs run " + ours), std::string::npos) << stats.outcome;
+      EXPECT_NE(stats.outcome.find("this run, " + theirs + ", is the one of: actuator"), std::string::npos) << stats.outcome;
+    } else {
+      EXPECT_NE(stats.outcome.find("the actuator runs run " + theirs), std::string::npos) << role << ": " << stats.outcome;
+    }
+  }
 }
 
 }  // namespace
