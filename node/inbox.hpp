@@ -6,8 +6,19 @@
 // lost (gaps in the sequence numbers, NetworkTally) and packets sent in time
 // for their slot's point yet arriving after it (late). Every other packet is
 // refused, counted and logged (RejectionLog), never handed out. When the
-// producer's duty is bound to a new participant (a restarted peer, real
-// time), the sequence-number check starts afresh for it.
+// producer's duty is bound to a new participant (a restarted peer), the
+// sequence-number check starts afresh for it.
+//
+// Lock-step rejoin (docs/distributed.md, "Restarts"): every input await()
+// hands out is first recorded in the topic's journal (node/input_journal.hpp),
+// and a restarted incarnation's await(k) returns its earlier incarnations'
+// record of slot k while there is one (a replayed slot, Node::noteReplayed).
+// A restarted producer publishes again from the last slot its earlier
+// incarnation finished, and a producer re-sends its last packet to a
+// restarted consumer, so after a restart on either side the first packets
+// may be for slots this inbox already has: until the one of the slot
+// expected arrives, such packets from the bound producer are re-sends,
+// dropped and counted (counter resent_<topic>), not refused.
 //
 // T is one of the packets of idl/ugv_packets.idl. Not copyable.
 #pragma once
@@ -20,6 +31,9 @@
 #include <utility>
 #include <vector>
 
+#include <spdlog/spdlog.h>
+
+#include "node/input_journal.hpp"
 #include "node/network_tally.hpp"
 #include "node/node.hpp"
 
@@ -43,7 +57,11 @@ class Inbox {
 
   Inbox(Node& node, Duty producer, ContentCheck check)
       : node_(node), producer_(producer), check_(std::move(check)),
-        reader_(node.participant(), node.readerOptions()), gate_(node.runId()) {}
+        reader_(node.participant(), node.readerOptions()), gate_(node.runId()),
+        name_(reader_.topicName().substr(reader_.topicName().rfind('/') + 1)),
+        catching_up_(node.rejoining()) {
+    if (!node.realtime()) journal_.emplace(node.outDir(), name_ + ".journal", node.incarnation());
+  }
 
   /// For Node::start: the reader and the duty that writes to it.
   ReaderFrom source() const { return {&reader_, producer_}; }
@@ -52,11 +70,18 @@ class Inbox {
   /// node.pulse() between waits (which throws NodeAbort on a stop signal or
   /// a lost peer).
   SlotInput<T> await(Slot k) {
+    if (const JournalRecord* record = journal_ ? journal_->recorded(k) : nullptr) {
+      node_.noteReplayed(k);
+      return replayed(k, *record);
+    }
     for (;;) {
       while (!pending_.empty()) {
         Received<T> received = std::move(pending_.front());
         pending_.pop_front();
-        if (std::optional<SlotInput<T>> input = admit(std::move(received), k)) return std::move(*input);
+        if (std::optional<SlotInput<T>> input = admit(std::move(received), k)) {
+          if (journal_) journal_->append(k, input->packet ? JournalRecord(toCdr(*input->packet)) : std::nullopt);
+          return std::move(*input);
+        }
       }
       take(std::chrono::milliseconds(50));
     }
@@ -107,16 +132,31 @@ class Inbox {
     }
   }
 
+  SlotInput<T> replayed(Slot k, const JournalRecord& record) const {
+    if (!record) return SlotInput<T>{k, std::nullopt};
+    std::optional<T> packet = fromCdr<T>(*record);
+    if (!packet) throw std::runtime_error(name_ + ".journal: the record of slot " + std::to_string(k) + " does not parse");
+    return SlotInput<T>{k, std::move(packet)};
+  }
+
   std::optional<SlotInput<T>> admit(Received<T> received, Slot k) {
     const InnerReport report = [this](const Finding& finding) { node_.rejections().reject(reader_.topicName(), finding); };
     if (const SenderId* producer = node_.peers().participantOf(producer_)) {
       if (!gate_sender_ || !gate_sender_->sameParticipant(*producer)) {
+        // A producer bound anew after the first is a restarted one.
+        catching_up_ = catching_up_ || (gate_sender_.has_value() && !node_.realtime());
         gate_ = PacketGate(node_.runId());
         gate_sender_ = *producer;
         network_.restart();
       }
     }
     const bool from_producer = node_.peers().isFrom(producer_, received.sender);
+    const ugv_msgs::PacketHeader& header = received.sample.header();
+    if (catching_up_ && from_producer && header.run_id() == node_.runId() && header.generation_slot() < k) {
+      node_.setCounter("resent_" + name_, ++resent_);
+      spdlog::debug("dropped a re-sent {} of slot {} while at slot {}", name_, header.generation_slot(), k);
+      return std::nullopt;
+    }
     if (std::optional<Finding> finding = gate_.check(received.sample.header(), from_producer, k)) {
       report(*finding);
       return std::nullopt;
@@ -124,6 +164,7 @@ class Inbox {
     if (const long lost = network_.arrived(received.sample.header().sequence_number())) {
       node_.figures().countNetworkDropped(hopFrom(producer_), lost);
     }
+    catching_up_ = false;
     SlotInput<T> input{k, std::move(received.sample)};
     if (std::optional<Finding> finding = check_(*input.packet, k, report)) {
       report(*finding);
@@ -140,6 +181,10 @@ class Inbox {
   std::optional<SenderId> gate_sender_;  ///< the participant gate_ checks sequence numbers of
   NetworkTally network_;                 ///< of gate_sender_'s packets
   std::deque<Received<T>> pending_;
+  std::string name_;                     ///< the topic's last component, "sensor_frames"
+  std::optional<InputJournal> journal_;  ///< lock-step only
+  bool catching_up_;                     ///< earlier slots from the producer are re-sends
+  long resent_ = 0;
 };
 
 }  // namespace ugv

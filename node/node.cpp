@@ -32,8 +32,8 @@ std::string join(const std::vector<std::string>& items) {
   return text;
 }
 
-template <typename Endpoint>
-void addUnmatched(const std::pair<const Endpoint*, Duty>& endpoint, const PeerSet& peers,
+template <typename EndpointPointer>
+void addUnmatched(const std::pair<EndpointPointer, Duty>& endpoint, const PeerSet& peers,
                   std::vector<std::string>& missing) {
   const SenderId* peer = peers.participantOf(endpoint.second);
   if (peer == nullptr || !endpoint.first->matchedWith(*peer)) {
@@ -135,6 +135,7 @@ void Node::start(const std::vector<WriterTo>& writers, const std::vector<ReaderF
   bool ready = false;
   auto next_report = begin + std::chrono::seconds(5);
   std::optional<Clock::time_point> foreign_since;
+  writers_ = writers;
   for (;;) {
     peers_->poll();
     if (!peers_->foreignRuns().empty()) {
@@ -145,12 +146,12 @@ void Node::start(const std::vector<WriterTo>& writers, const std::vector<ReaderF
       }
     }
     const std::optional<std::string> running = ready ? std::nullopt : peers_->runningPeer();
-    if (running && !realtime()) {
+    if (running && !realtime() && !rejoining()) {
       throw NodeAbort(kExitStartupTimeout,
-                      "the " + *running + " is already running: a lock-step run under way cannot take a restarted "
-                      "process in (its peers end after run.peer_timeout_s; merge the parts for the slots finished)");
+                      "the " + *running + " is already running: a lock-step run under way takes a process in only "
+                      "as the next incarnation of its role, restarted into the same --out folder");
     }
-    if (running && plant_) {
+    if (running && plant_ && realtime()) {
       throw NodeAbort(kExitStartupTimeout, "the " + *running + " is already running: the plant cannot rejoin a "
                                            "real-time run under way (its truth was lost with it)");
     }
@@ -161,6 +162,10 @@ void Node::start(const std::vector<WriterTo>& writers, const std::vector<ReaderF
       spdlog::debug("endpoints matched after {:.2f} s", std::chrono::duration<double>(Clock::now() - begin).count());
     }
     std::vector<std::string> missing = peers_->notReady();
+    if (rejoining() && missing.empty() && !peers_->boundByAll()) {
+      missing.push_back("peers that have not yet taken incarnation " + std::to_string(incarnation_) + " of the " +
+                        peers_->ownRoleName() + " in");
+    }
     checkContest();
     if (own.empty() && missing.empty()) break;
     // Own endpoints tell more only once every peer is there.
@@ -228,6 +233,33 @@ void Node::startClock(Clock::time_point deadline) {
   first_slot_ = now < kMaxLateSlots ? 0 : now + 1;
 }
 
+void Node::noteReplayed(Slot k) {
+  replayed_end_ = std::max(replayed_end_, k + 1);
+  setCounter("replayed_slots", replayed_end_);
+}
+
+void Node::resendToRestarted() {
+  for (Duty duty : peers_->takeRebound()) {
+    if (!realtime()) resend_pending_.push_back(duty);
+  }
+  for (auto it = resend_pending_.begin(); it != resend_pending_.end();) {
+    const SenderId* consumer = peers_->participantOf(*it);
+    bool matched = consumer != nullptr;
+    for (const WriterTo& w : writers_) matched = matched && (w.second != *it || w.first->matchedWith(*consumer));
+    if (!matched) {
+      ++it;
+      continue;
+    }
+    for (const WriterTo& w : writers_) {
+      if (w.second == *it && w.first->rewriteLast()) {
+        spdlog::info("re-sent the last '{}' to the restarted {} (incarnation {})", w.first->topicName(),
+                     toString(*it), peers_->incarnationOf(*it));
+      }
+    }
+    it = resend_pending_.erase(it);
+  }
+}
+
 void Node::beginSlot(Slot k) {
   slot_ = k;
   peers_->setSlot(k);
@@ -255,6 +287,7 @@ void Node::pulse() {
   if (const int signal_number = stopSignal()) throw stopped(signal_number, "at slot " + std::to_string(slot_));
   peers_->poll();
   checkContest();
+  resendToRestarted();
   const double stalled_s = std::chrono::duration<double>(peers_->takeOwnStall()).count();
   if (stalled_s > config_.run.peer_timeout_s && !realtime()) {
     throw NodeAbort(kExitPeerLost,

@@ -17,6 +17,15 @@
 // starts at epoch + k Ts (clock()); a process joining a run under way starts
 // at the next slot (firstSlot()); a lost peer is only logged, and a restarted
 // one of the same role takes its place (peers.hpp).
+//
+// Lock-step rejoin: a restarted process (incarnation n > 1 in its --out
+// folder, rejoining()) joins a run under way once every peer has taken it in
+// (PeerSet::boundByAll()), runs its slot loop from slot 0 again with the
+// inputs its earlier incarnations recorded (Inbox, input_journal.hpp) and
+// goes on live from the first slot they did not record; its peers wait for
+// it (up to run.peer_timeout_s of silence) and re-send it their last packet
+// (Writer::rewriteLast) once it has matched. What it publishes and writes
+// while it replays: ResumedPart (resumed_part.hpp).
 #pragma once
 
 #include <algorithm>
@@ -40,7 +49,7 @@
 namespace ugv {
 
 /// An endpoint of this process and the duty of the peer at its other end.
-using WriterTo = std::pair<const detail::WriterBase*, Duty>;
+using WriterTo = std::pair<detail::WriterBase*, Duty>;
 using ReaderFrom = std::pair<const detail::ReaderBase*, Duty>;
 
 class Node {
@@ -56,6 +65,12 @@ class Node {
   const DdsParticipant& participant() const { return participant_; }
   const std::string& outDir() const { return out_dir_; }
   int incarnation() const { return incarnation_; }
+  /// Lock-step, incarnation > 1: a restarted process rebuilding its state by
+  /// replay.
+  bool rejoining() const { return !realtime() && incarnation_ > 1; }
+  /// Slot k's input came from an earlier incarnation's journal (counter
+  /// replayed_slots: the slots replayed).
+  void noteReplayed(Slot k);
   PeerSet& peers() { return *peers_; }
   RejectionLog& rejections() { return rejections_; }
   bool realtime() const { return config_.run.mode == RunMode::kRealtime; }
@@ -81,9 +96,9 @@ class Node {
   /// seed or --set on one host) ends it with kConfigErrorExitCode, naming
   /// each such role, its run id and the top-level keys that differ.
   /// In lock-step, a peer found RUNNING before this process is READY means
-  /// the run is under way without it (a restart): kExitStartupTimeout at
-  /// once, naming that peer; so in real time for the plant, which cannot
-  /// rejoin.
+  /// the run is under way without it: unless it is rejoining(),
+  /// kExitStartupTimeout at once, naming that peer; so in real time for the
+  /// plant, which cannot rejoin.
   void start(const std::vector<WriterTo>& writers, const std::vector<ReaderFrom>& readers);
   /// How long start() goes on listening once it heard a process of another
   /// run id that announced its configuration, to name every such process,
@@ -152,6 +167,12 @@ class Node {
   /// logs it once.
   void checkContest();
   bool contest_reported_ = false;
+  /// Lock-step: re-sends their last packet to the peers bound anew (a
+  /// restarted consumer), each once its reader has matched.
+  void resendToRestarted();
+  std::vector<WriterTo> writers_;      ///< from start()
+  std::vector<Duty> resend_pending_;   ///< consumers bound anew, not yet re-sent to
+  Slot replayed_end_ = 0;
 
   long slots_done_ = 0;
   Slot slot_ = 0;

@@ -14,6 +14,7 @@
 #include "common/dds/converters.hpp"
 #include "node/csv_part.hpp"
 #include "node/inbox.hpp"
+#include "node/resumed_part.hpp"
 #include "node/run_parts.hpp"
 
 namespace ugv {
@@ -56,7 +57,7 @@ void runActuator(Node& node) {
   FrameInbox frames(node, Duty::kC2aLink, [&node](auto& frame, Slot k, const InnerReport& report) {
     return sanitizeFrame(frame, k, node.limits(), report);
   });
-  PartWriter<ActuatorPart> part(node.outDir(), node.incarnation());
+  ResumedPart<ActuatorPart> part(node);
 
   const WriterTo sink{&out, Duty::kSensor};
   long contested_stop_slots = 0;
@@ -71,9 +72,10 @@ void runActuator(Node& node) {
     // controller's packets may be anyone's: stop safely instead.
     const ActuationResult result = node.roleContested() ? contestedStop() : actuator.actuate(k);
     contested_stop_slots += node.roleContested() ? 1 : 0;
-    out.writeOrThrow(appliedPacket(result, stamper.next(k)), "the applied input of slot " + std::to_string(k));
+    const ugv_msgs::AppliedInputPacket packet = appliedPacket(result, stamper.next(k));
+    if (part.publishes(k)) out.writeOrThrow(packet, "the applied input of slot " + std::to_string(k));
     if (node.realtime() && systemClockNs() > node.clock().at(k + 1)) node.figures().countMiss(k, "applied_input");
-    part.write(actuatorRecord(k, result, delivered));
+    part.write(k, actuatorRecord(k, result, delivered));
     node.setReceiverCounters("sequences", actuator.invalidSequences(), actuator.receiver());
     node.setCounter("contested_stop_slots", contested_stop_slots);
   });

@@ -20,6 +20,7 @@
 #include "channel/channel_link.hpp"
 #include "node/csv_part.hpp"
 #include "node/inbox.hpp"
+#include "node/resumed_part.hpp"
 #include "node/run_parts.hpp"
 
 namespace ugv {
@@ -41,10 +42,10 @@ class LinkRelay {
         inbox_(node, producer, [&node](auto& packet, Slot, const InnerReport&) { return checkContent(packet, node.limits()); }),
         out_(node.participant(), node.writerOptions()),
         stamper_(node.runId()),
-        part_(node.outDir(), node.incarnation()) {}
+        part_(node) {}
 
   ReaderFrom source() const { return inbox_.source(); }
-  WriterTo sink() const { return {&out_, consumer_}; }
+  WriterTo sink() { return {&out_, consumer_}; }
 
   void relay(Slot k) {
     LinkRecord row;
@@ -67,9 +68,9 @@ class LinkRelay {
     if (frame.packets().size() > ugv_msgs::MAX_FRAME_PACKETS) {
       throw std::length_error("more packets due at slot " + std::to_string(k) + " than a frame holds");
     }
-    out_.writeOrThrow(frame, "the frame of slot " + std::to_string(k) + " on " + out_.topicName());
+    if (part_.publishes(k)) out_.writeOrThrow(frame, "the frame of slot " + std::to_string(k) + " on " + out_.topicName());
     row.delivered = static_cast<int>(frame.packets().size());
-    part_.write(row);
+    part_.write(k, row);
   }
 
  private:
@@ -105,7 +106,7 @@ class LinkRelay {
   Inbox<Packet> inbox_;
   Writer<Frame> out_;
   PacketStamper stamper_;
-  PartWriter<Part> part_;
+  ResumedPart<Part> part_;
 };
 
 using S2cRelay = LinkRelay<ugv_msgs::SensorPacket, ugv_msgs::SensorFrame, S2cPart>;

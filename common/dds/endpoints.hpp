@@ -22,6 +22,8 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -134,11 +136,16 @@ class WriterBase {
   /// Waits until every matched reader acknowledged every sample written so
   /// far; false on timeout. Use before tearing down so nothing is lost.
   bool waitForAcknowledgments(std::chrono::milliseconds timeout) const;
+  /// Writes the last sample written once more, e.g. for a reader that
+  /// matched after it was sent (a restarted process: VOLATILE readers get
+  /// nothing older than themselves). False if there is none or it could
+  /// not be queued.
+  virtual bool rewriteLast() = 0;
 
  protected:
   WriterBase(const DdsParticipant& participant, std::string topic_name,
              fdds::TopicDataType* (*new_type)(), const WriterOptions& options);
-  ~WriterBase();
+  virtual ~WriterBase();
   bool writeSample(const void* sample);
 
  private:
@@ -200,13 +207,32 @@ class Writer : public detail::WriterBase {
   /// full for max_blocking_time. Fast DDS 2.9 does not enforce the IDL
   /// sequence bounds (with dynamic sample memory a longer sequence is sent
   /// as is); build samples with the converters, which do.
-  bool write(const T& sample) { return writeSample(&sample); }
+  bool write(const T& sample) {
+    {
+      const std::lock_guard<std::mutex> lock(last_mutex_);
+      last_ = sample;
+    }
+    return writeSample(&sample);
+  }
+
+  bool rewriteLast() override {
+    std::optional<T> last;
+    {
+      const std::lock_guard<std::mutex> lock(last_mutex_);
+      last = last_;
+    }
+    return last && writeSample(&*last);
+  }
 
   /// write(), throwing std::runtime_error("could not publish <what>") if the
   /// sample could not be queued: a slot loop cannot go on without its packet.
   void writeOrThrow(const T& sample, const std::string& what) {
     if (!write(sample)) throw std::runtime_error("could not publish " + what);
   }
+
+ private:
+  std::mutex last_mutex_;
+  std::optional<T> last_;
 };
 
 /// Receives packets of type T from one topic, in the order each writer sent

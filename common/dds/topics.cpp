@@ -1,6 +1,11 @@
 #include "common/dds/topics.hpp"
 
+#include <fastdds/dds/topic/TopicDataType.hpp>
 #include <ugv_packetsPubSubTypes.h>
+
+#include <cstring>
+#include <memory>
+#include <stdexcept>
 
 namespace ugv {
 
@@ -27,5 +32,28 @@ fdds::TopicDataType* TopicTraits<ugv_msgs::AppliedInputPacket>::newType() {
 fdds::TopicDataType* TopicTraits<ugv_msgs::PeerStatus>::newType() {
   return new ugv_msgs::PeerStatusPubSubType();
 }
+
+namespace detail {
+
+std::string serializeWith(fdds::TopicDataType* (*new_type)(), void* sample) {
+  const std::unique_ptr<fdds::TopicDataType> type(new_type());
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type->getSerializedSizeProvider(sample)());
+  if (!type->serialize(sample, &payload)) throw std::runtime_error("cannot serialize a " + std::string(type->getName()));
+  return std::string(reinterpret_cast<const char*>(payload.data), payload.length);
+}
+
+bool deserializeWith(fdds::TopicDataType* (*new_type)(), const std::string& bytes, void* sample) {
+  const std::unique_ptr<fdds::TopicDataType> type(new_type());
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
+  std::memcpy(payload.data, bytes.data(), bytes.size());
+  payload.length = static_cast<std::uint32_t>(bytes.size());
+  try {
+    return type->deserialize(&payload, sample);
+  } catch (const std::exception&) {  // fastcdr throws on bytes that run short
+    return false;
+  }
+}
+
+}  // namespace detail
 
 }  // namespace ugv

@@ -12,6 +12,9 @@
 // tests do, to keep concurrent runs apart).
 #pragma once
 
+#include <optional>
+#include <string>
+
 #include <ugv_packets.h>
 
 namespace eprosima::fastdds::dds {
@@ -64,5 +67,29 @@ struct TopicTraits<ugv_msgs::PeerStatus> {
   static constexpr const char* kDefaultTopic = "ugv/peer_status";
   static fdds::TopicDataType* newType();
 };
+
+namespace detail {
+/// The CDR bytes of `sample` as the type support `new_type()` makes puts it
+/// on the wire.
+std::string serializeWith(fdds::TopicDataType* (*new_type)(), void* sample);
+/// Fills `sample` from CDR bytes; false if they do not parse.
+bool deserializeWith(fdds::TopicDataType* (*new_type)(), const std::string& bytes, void* sample);
+}  // namespace detail
+
+/// A packet as the bytes DDS sends (its CDR encoding), and back: what a
+/// lock-step process records of the inputs it took (node/input_journal.hpp).
+template <typename T>
+std::string toCdr(const T& sample) {
+  T copy = sample;  // the type support takes a non-const sample
+  return detail::serializeWith(&TopicTraits<T>::newType, &copy);
+}
+
+/// nullopt if `bytes` are not a T's encoding.
+template <typename T>
+std::optional<T> fromCdr(const std::string& bytes) {
+  T sample;
+  if (!detail::deserializeWith(&TopicTraits<T>::newType, bytes, &sample)) return std::nullopt;
+  return sample;
+}
 
 }  // namespace ugv

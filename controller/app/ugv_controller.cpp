@@ -21,6 +21,7 @@
 #include "node/csv_part.hpp"
 #include "node/inbox.hpp"
 #include "node/part_history.hpp"
+#include "node/resumed_part.hpp"
 #include "node/run_parts.hpp"
 #include "controller/controller_station.hpp"
 
@@ -80,7 +81,7 @@ void runController(Node& node) {
   const WriterTo sink{&out, Duty::kC2aLink};
   // The part exists before start-up, so that a run that fails there (a
   // contested role) still has every part to merge, with no slot.
-  PartWriter<ControllerPart> part(node.outDir(), node.incarnation());
+  ResumedPart<ControllerPart> part(node);
   node.start({sink}, {frames.source()});
   ControllerStation station(controllerFor(node));
   long held_slots = 0;
@@ -93,10 +94,10 @@ void runController(Node& node) {
     const int delivered = static_cast<int>(readings.size());
     const StationDecision decision = station.onSlot(k, std::move(readings));
     const SolverInfo solver{decision.compute_ms, decision.decision.status_code, decision.decision.iterations};
-    out.writeOrThrow(toMsg(decision.decision.sequence, stamper.next(k), solver),
-                     "the control packet of slot " + std::to_string(k));
+    const ugv_msgs::ControlPacket packet = toMsg(decision.decision.sequence, stamper.next(k), solver);
+    if (part.publishes(k)) out.writeOrThrow(packet, "the control packet of slot " + std::to_string(k));
     if (node.realtime() && systemClockNs() > node.clock().at(k, kControlDeadline)) node.figures().countMiss(k, "control");
-    part.write(controllerRecord(k, decision, delivered));
+    part.write(k, controllerRecord(k, decision, delivered));
     held_slots += decision.decision.status_code == kHeldStatusCode ? 1 : 0;
     node.setCounter("held_slots", held_slots);
     time_capped_plans += decision.decision.time_capped ? 1 : 0;

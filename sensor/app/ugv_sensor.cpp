@@ -9,6 +9,7 @@
 #include "common/dds/converters.hpp"
 #include "node/csv_part.hpp"
 #include "node/inbox.hpp"
+#include "node/resumed_part.hpp"
 #include "node/run_parts.hpp"
 #include "common/reference.hpp"
 #include "sensor/sensor_station.hpp"
@@ -37,7 +38,7 @@ void runSensor(Node& node) {
   PacketStamper stamper(node.runId());
   AppliedInbox applied(
       node, Duty::kActuator, [&node](auto& packet, Slot, const InnerReport&) { return checkContent(packet, node.limits()); });
-  PartWriter<SensorPart> part(node.outDir(), node.incarnation());
+  ResumedPart<SensorPart> part(node);
   long invalid_inputs = 0;
 
   const WriterTo sink{&out, Duty::kS2cLink};
@@ -45,14 +46,15 @@ void runSensor(Node& node) {
   node.runSlots({sink}, [&](Slot k) {
     if (node.realtime()) SlotClock::sleepUntil(node.clock().at(k));
     SensorRecord row = station.record(reference);
-    out.writeOrThrow(toMsg(station.sense(), stamper.next(k)), "the sensor packet of slot " + std::to_string(k));
+    const ugv_msgs::SensorPacket packet = toMsg(station.sense(), stamper.next(k));
+    if (part.publishes(k)) out.writeOrThrow(packet, "the sensor packet of slot " + std::to_string(k));
     const std::optional<ugv_msgs::AppliedInputPacket> input =
         node.realtime() ? appliedInTime(node, applied, k) : applied.await(k).packet;
     // A refused (or, in real time, missing) applied input stops the vehicle
     // for the slot; never applied.
     invalid_inputs += input || node.realtime() ? 0 : 1;
     station.step(input ? std::optional<Input>(Input{input->v(), input->omega()}) : std::nullopt, row);
-    part.write(row);
+    part.write(k, row);
     node.setCounter("invalid_applied_inputs", invalid_inputs);
   });
 }
