@@ -117,6 +117,7 @@ Node::Node(const NodeOptions& options, const ScenarioConfig& config, Role role, 
 WriterOptions Node::writerOptions() const {
   WriterOptions options;
   options.delivery = realtime() ? Delivery::kLatestOnly : Delivery::kEverySample;
+  if (!realtime()) options.max_samples = kLockstepHistory;
   return options;
 }
 

@@ -79,6 +79,12 @@ class Node {
   /// network holds up none of the later ones. Peer status stays reliable.
   WriterOptions writerOptions() const;
   ReaderOptions readerOptions() const;
+  /// Lock-step writers keep this many unacknowledged samples: after a
+  /// restart the killed process's readers stay matched, holding back every
+  /// sample, until its participant's lease ends (4 s in the project's
+  /// profiles), and the ring must not block meanwhile (the default, 1000,
+  /// is a third of a second of a fast run). Memory is taken only as held.
+  static constexpr std::int32_t kLockstepHistory = 20000;
   /// Real time only, after start().
   const SlotClock& clock() const { return *clock_; }
   /// The first slot to run: 0, or in real time the next slot of a run under

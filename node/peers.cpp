@@ -110,7 +110,11 @@ void PeerSet::publish() {
 
 void PeerSet::heartbeatLoop() {
   std::unique_lock<std::mutex> lock(stop_mutex_);
-  while (!stop_cv_.wait_for(lock, kHeartbeatPeriod, [this] { return stopping_; })) {
+  const auto period = [this] {
+    const std::lock_guard<std::mutex> state_lock(publish_mutex_);
+    return state_ == ugv_msgs::STARTING || state_ == ugv_msgs::READY ? kStartupHeartbeatPeriod : kHeartbeatPeriod;
+  };
+  while (!stop_cv_.wait_for(lock, period(), [this] { return stopping_; })) {
     lock.unlock();
     stall_detector_.tick();
     publish();
@@ -142,6 +146,8 @@ void PeerSet::poll() {
       accept(status, readers_[i]->topicName(), roleIdentities()[i]);
     }
   }
+  if (answer_) publish();  // a newcomer hears this process without waiting for a heartbeat
+  answer_ = false;
 }
 
 void PeerSet::refuseClaim(const std::string& topic, Duty duty, const std::string& claim) {
@@ -215,6 +221,7 @@ void PeerSet::accept(const Received<ugv_msgs::PeerStatus>& received, const std::
     peers_.push_back(Peer{role_name, received.sender, HeaderValidator(run_id_), ugv_msgs::STARTING, Clock::now()});
     for (Duty duty : role->duties) bound_[duty] = peers_.size() - 1;
     spdlog::info("found the {}", role_name);
+    answer_ = true;
     peer = std::prev(peers_.end());
   } else if (peer->role != role_name) {
     refuseClaim(topic, role->duties.front(), "the " + peer->role + " now claims to be a " + role_name);
@@ -245,6 +252,7 @@ std::size_t PeerSet::holderOf(const Role& role, const std::string& role_name) co
 
 void PeerSet::rebind(std::size_t holder, const Received<ugv_msgs::PeerStatus>& status, const std::string& why) {
   spdlog::warn("{}", why);
+  answer_ = true;
   peers_[holder] = Peer{peers_[holder].role, status.sender, HeaderValidator(run_id_), ugv_msgs::STARTING, Clock::now()};
   for (const auto& [duty, index] : bound_) {
     if (index == holder) rebound_.push_back(duty);

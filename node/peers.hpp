@@ -9,8 +9,9 @@
 // (statusTopic(): one per certificate of deploy/security/make_pki.sh, so that
 // under --secure DDS access control lets only the holder of a role's
 // certificate write its claims): at once, then every kHeartbeatPeriod from a
-// background thread (so a process busy computing still sounds alive), and
-// whenever its state changes. A role claimed on another identity's topic is
+// background thread (so a process busy computing still sounds alive; every
+// kStartupHeartbeatPeriod until it runs), whenever its state changes, and
+// when it binds a new peer. A role claimed on another identity's topic is
 // refused (not_permitted) and never binds. The first participant heard
 // claiming a duty is bound to it: from then on only packets written by that
 // participant count as the duty's (isFrom). Anyone else claiming a bound duty
@@ -92,6 +93,11 @@ std::optional<Role> knownRole(const std::string& name);
 class PeerSet {
  public:
   static constexpr std::chrono::milliseconds kHeartbeatPeriod{200};
+  /// Until it runs (STARTING, READY) a process announces itself four times
+  /// as often, and it answers a newly bound peer at once, so that a
+  /// restarted process and its peers find each other within tens of ms of
+  /// matching, not a heartbeat period.
+  static constexpr std::chrono::milliseconds kStartupHeartbeatPeriod{50};
   /// A second claim of a duty contests it when the duty's holder was heard
   /// within this long (five heartbeats): both are there.
   static constexpr std::chrono::milliseconds kContestWindow{1000};
@@ -234,6 +240,7 @@ class PeerSet {
   Options options_;
   std::map<std::string, ForeignRun> foreign_runs_;
   std::vector<Duty> rebound_;  ///< not yet taken
+  bool answer_ = false;        ///< a peer bound by this poll(): publish at its end
   StallDetector stall_detector_{kStallThreshold};
   Clock::duration own_stall_{0};  ///< found by poll(), not yet taken
   Writer<ugv_msgs::PeerStatus> writer_;

@@ -22,6 +22,9 @@
     carry badly. Ports are derived from the domain id as in loopback.xml,
     so every host must open UDP 7400 + 250 * domain + [10..41] (participant
     ids 0..15) in its firewall.
+  * Discovery announcements every 1 s and a 4 s lease (as loopback.xml), so
+    a restarted process is discovered within a second and the readers of a
+    killed one stop holding back reliable writers after 4 s.
   * Every process of the run must use this profile (Fast DDS 2.9 does not
     match whitelisted and non-whitelisted participants on one host), and
     ROS_DISCOVERY_SERVER must be unset.
@@ -53,6 +56,14 @@
           </locator>
         </defaultUnicastLocatorList>
         <builtin>
+          <discovery_config>
+            <leaseDuration>
+              <sec>4</sec>
+            </leaseDuration>
+            <leaseAnnouncement>
+              <sec>1</sec>
+            </leaseAnnouncement>
+          </discovery_config>
           <metatrafficUnicastLocatorList>
             <locator>
               <udpv4>

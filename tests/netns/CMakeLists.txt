@@ -44,20 +44,27 @@ if(NETFILTER_QUEUE_FOUND)
 else()
   message(STATUS "libnetfilter_queue not found: no nfqueue_delay, no real-time network-namespace test")
 endif()
-# Restarts lose no data: a process of a four-host lock-step run killed with
-# SIGKILL mid-run and started again (netns_restart_test.sh ROLE SLOT).
-foreach(victim actuator:500 controller:500 channel:300)
-  string(REPLACE ":" ";" victim_slot ${victim})
-  list(GET victim_slot 0 role)
-  list(GET victim_slot 1 slot)
-  add_test(NAME netns.restart_${role}_lockstep
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_restart_test.sh ${role} ${slot}
+# A process of a four-host lock-step run killed with SIGKILL mid-run and
+# started again at once rejoins it: every process exits 0 and the merged
+# trajectory.csv is ugv_sim's (netns_restart_test.sh ROLE SLOT DURATION).
+# Each role in a 3 s circle (about 30 s each on a loaded 2-core host), and
+# the controller, whose state is the largest, in the acceptance's 20 s circle
+# (about 105 s). ctest -R Rejoin is the loopback variant (quick).
+foreach(variant actuator:150:3:full controller:150:3:full channel:120:3:full sensor:120:3:full
+                controller:700:20:full)
+  string(REPLACE ":" ";" fields ${variant})
+  list(GET fields 0 role)
+  list(GET fields 1 slot)
+  list(GET fields 2 duration)
+  list(GET fields 3 tier)
+  add_test(NAME netns.restart_${role}_lockstep_${duration}s
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_restart_test.sh ${role} ${slot} ${duration}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(netns.restart_${role}_lockstep PROPERTIES
+  set_tests_properties(netns.restart_${role}_lockstep_${duration}s PROPERTIES
                        ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
                        SKIP_RETURN_CODE 77
-                       RUN_SERIAL TRUE LABELS "netns;serial"
-                       TIMEOUT 180)
+                       RUN_SERIAL TRUE LABELS "netns;serial;${tier}"
+                       TIMEOUT 400)
 endforeach()
 # Lock-step under 5 % frame loss between the hosts stays byte-identical
 # (netns_loss_bench.sh; its wall times are figures for docs/distributed.md,
@@ -70,3 +77,34 @@ set_tests_properties(netns.lockstep_five_percent_loss PROPERTIES
                      SKIP_RETURN_CODE 77
                      RUN_SERIAL TRUE LABELS "netns;serial;slow"
                      TIMEOUT 300)
+# Four hosts in real time: the controller killed and restarted 0.3 s or 2 s
+# later is a restart, not a contest; a live second controller is a contest
+# (netns_realtime_restart_test.sh), plain and --secure. The restarts run the
+# whole 50 s circle (the mean error is over the run); the contests 8 s.
+foreach(variant restart:0.3:plain restart:2:plain restart:0.3:secure restart:2:secure second::plain second::secure)
+  string(REPLACE ":" ";" fields ${variant})
+  list(GET fields 0 mode)
+  list(GET fields 1 delay)
+  list(GET fields 2 profile)
+  set(arguments ${mode})
+  set(name netns.realtime_${mode})
+  if(mode STREQUAL "restart")
+    list(APPEND arguments ${delay})
+    set(name ${name}_after_${delay}s)
+  endif()
+  if(profile STREQUAL "secure")
+    list(APPEND arguments --secure)
+    set(name ${name}_secure)
+  endif()
+  if(mode STREQUAL "second")
+    list(APPEND arguments 8)
+  endif()
+  add_test(NAME ${name}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_realtime_restart_test.sh ${arguments}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(${name} PROPERTIES
+                       ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
+                       SKIP_RETURN_CODE 77
+                       RUN_SERIAL TRUE LABELS "netns;serial;full"
+                       TIMEOUT 300)
+endforeach()

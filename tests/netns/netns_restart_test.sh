@@ -1,27 +1,30 @@
 #!/usr/bin/env bash
-# A restart on a four-host lock-step run loses no data:
+# A process of a four-host lock-step run killed and restarted at once
+# rejoins it, and the run stays ugv_sim's bit for bit:
 #
-#   netns_restart_test.sh ROLE SLOT
+#   netns_restart_test.sh ROLE SLOT [DURATION_S]
 #
-# runs the circle (10 simulated seconds) over four network namespaces
-# (netns_lib.sh), kills ROLE with SIGKILL once its part holds SLOT rows,
-# and starts it again with the same command (same --out). The restarted
-# process is a second incarnation: the first one's files must stay as they
-# were, and the merge of every host's parts must keep at least every slot
-# finished before the kill, as a byte-prefix of ugv_sim's trajectory.csv
-# (lock-step cannot resume without the killed process's state: its peers end
-# with exit 4 (or 5, a contested role, if they hear the new one within 1 s),
-# and the new incarnation, finding the run under way, with exit 3).
+# runs the circle (DURATION_S simulated seconds, default 20) over four
+# network namespaces (netns_lib.sh), kills ROLE with SIGKILL once its part
+# holds SLOT rows, and starts it again at once with the same command (same
+# --out), as its systemd unit would (deploy/systemd/). The restarted process
+# is a second incarnation: it replays what the first recorded, its peers
+# wait for it, and the run goes on. Every process must exit 0, the first
+# incarnation's part stay as it was, its stats say it ended without a
+# report, the second's say how many slots it replayed, and the merge of
+# every host's parts be byte for byte ugv_sim's trajectory.csv.
 # Skips with exit 77 without root.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/netns_lib.sh"
 
-victim=${1:?usage: netns_restart_test.sh ROLE SLOT}
-kill_slot=${2:?usage: netns_restart_test.sh ROLE SLOT}
-process_timeout=90 # s, per process
+usage="usage: netns_restart_test.sh ROLE SLOT [DURATION_S]"
+victim=${1:?$usage}
+kill_slot=${2:?$usage}
+duration=${3:-20}
+process_timeout=300 # s, per process
 
 netns_init ugv_sim ugv_merge "${NETNS_ROLES[@]/#/ugv_}"
-netns_four_hosts_lockstep --set duration_s=10 --set run.startup_timeout_s=8
+netns_four_hosts_lockstep --set duration_s="$duration" --set run.startup_timeout_s=8
 work=$NETNS_WORK
 host=0
 for i in 1 2 3 4; do
@@ -39,18 +42,16 @@ for i in 1 2 3 4; do
   netns_start_role "$i" "$process_timeout" "$work/${NETNS_ROLES[i - 1]}.log"
   pids+=($!)
 done
-deadline=$((SECONDS + 60))
+deadline=$((SECONDS + 200))
 while (( $(rows "$victim_part") < kill_slot )); do
   (( SECONDS < deadline )) || { echo "FAILED: $victim never reached slot $kill_slot" >&2; tail "$work/$victim.log" >&2; exit 1; }
   sleep 0.01
 done
 netns_kill_host "$host" KILL
-sleep 0.2
+wait "${pids[host - 1]}" || true
 killed_rows=$(rows "$victim_part")
 first_incarnation=$(md5sum "$victim_part")
-echo "killed ugv_$victim at $killed_rows rows; restarting it with the same command"
-rc=0
-wait "${pids[host - 1]}" || rc=$?
+echo "killed ugv_$victim at $killed_rows rows; restarting it at once with the same command"
 netns_start_role "$host" "$process_timeout" "$work/$victim.2.log"
 pids[host - 1]=$!
 
@@ -59,32 +60,29 @@ for i in 1 2 3 4; do
   rc=0
   wait "${pids[i - 1]}" || rc=$?
   echo "ugv_${NETNS_ROLES[i - 1]} exited $rc"
-  # The peers lose the killed process (4), or hear its successor's claim
-  # within the contest window of its last status (5: contested).
-  expected="4 5"
-  (( i == host )) && expected=3
-  [[ " $expected " == *" $rc "* ]] || { echo "FAILED: expected exit $expected" >&2; tail -n 5 "$work/${NETNS_ROLES[i - 1]}"*.log >&2; status=1; }
+  (( rc == 0 )) || { echo "FAILED: expected exit 0" >&2; tail -n 5 "$work/${NETNS_ROLES[i - 1]}"*.log >&2; status=1; }
 done
 
 [[ $(md5sum "$victim_part") == "$first_incarnation" ]] || { echo "FAILED: the first incarnation's part changed" >&2; status=1; }
-[[ -f $work/parts/$victim/$victim.2.stats.yaml ]] || { echo "FAILED: no second incarnation stats file" >&2; status=1; }
+stats2=$work/parts/$victim/$victim.2.stats.yaml
+[[ -f $stats2 ]] || { echo "FAILED: no second incarnation stats file" >&2; status=1; }
 grep -q "exit_code: -1" "$work/parts/$victim/$victim.stats.yaml" ||
   { echo "FAILED: the killed incarnation's stats do not say it ended without a report" >&2; status=1; }
+replayed=$(sed -n 's/^ *replayed_slots: //p' "$stats2" 2>/dev/null)
+# The first incarnation recorded the input of every slot it finished, and
+# perhaps of the one it was in.
+(( ${replayed:-0} >= killed_rows )) || { echo "FAILED: replayed ${replayed:-no} slots of the $killed_rows finished" >&2; status=1; }
 
 merge_rc=0
 netns_merge_and_compare "$work/merged" || merge_rc=$?
 (( merge_rc == 0 )) || { echo "FAILED: ugv_merge exited $merge_rc" >&2; exit 1; }
-merged=$(( $(wc -l <"$work/merged/trajectory.csv") - 1 ))
-if ! cmp -s "$work/merged/trajectory.csv" <(head -n $((merged + 1)) "$work/sim/trajectory.csv"); then
-  echo "FAILED: the merged trajectory.csv is not a prefix of ugv_sim's" >&2
+if ! cmp "$work/merged/trajectory.csv" "$work/sim/trajectory.csv"; then
+  echo "FAILED: the merged trajectory.csv is not ugv_sim's" >&2
   status=1
 fi
-# The victim finished killed_rows slots; its peers at most one more.
-if (( merged < killed_rows - 1 )); then
-  echo "FAILED: merged $merged slots, but $killed_rows were finished before the kill" >&2
-  status=1
-fi
+grep -q "complete: true" "$work/merged/metrics.yaml" || { echo "FAILED: the merge is not complete" >&2; status=1; }
 grep -q "$victim.2:" "$work/merged/metrics.yaml" || { echo "FAILED: metrics.yaml does not list incarnation 2" >&2; status=1; }
-grep -A7 "^  gaps:" "$work/merged/metrics.yaml"
-(( status == 0 )) && echo "PASSED: ugv_$victim killed at slot $killed_rows and restarted; merged $merged slots, a byte-prefix of ugv_sim's"
+grep -A3 "^  restarts:" "$work/merged/metrics.yaml"
+(( status == 0 )) && echo "PASSED: ugv_$victim killed at slot $killed_rows and restarted at once; it replayed" \
+  "$replayed slots, every process exited 0 and the merged trajectory.csv of $duration s is ugv_sim's"
 exit $status
