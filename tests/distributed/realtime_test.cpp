@@ -161,8 +161,8 @@ INSTANTIATE_TEST_SUITE_P(Realtime, RealtimeRestart, ::testing::Values("channel",
 
 TEST(Realtime, ARestartedControllerHoldsTheVehicleUntilItsEstimateIsTrusted) {
   // Killed at 3 s, as moving obstacle 4 closes in (clearance 0.7 m at slot
-  // 300, 0.2 m at 450 in ugv_sim), restarted at 4.3 s (a restart within 1 s
-  // of the old one's last status would contest the role, contest_test.cpp).
+  // 300, 0.2 m at 450 in ugv_sim), restarted at 4.3 s (netns.realtime_restart_*
+  // restart it 0.3 s and 2 s after the kill).
   const std::string dir = test::freshDir("realtime_hold");
   const YAML::Node metrics = killAndRestart("controller", 300, 430, {"run.mode=realtime", "duration_s=8",
                                                                     "run.peer_timeout_s=1"}, dir);

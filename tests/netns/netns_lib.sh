@@ -176,6 +176,21 @@ netns_start_role() {
     --profile "$NETNS_WORK/multihost_$i.xml" --domain 0 --out "$NETNS_WORK/parts/$role" "$@"
 }
 
+# netns_expect_exit_0 PID...: waits for the processes of the roles started
+# with netns_start_role (PIDs in NETNS_ROLES order), prints each exit
+# status; returns 1 (after all) if any was not 0, with the tail of its logs.
+netns_expect_exit_0() {
+  local i=0 pid rc failed=0
+  for pid in "$@"; do
+    rc=0
+    wait "$pid" || rc=$?
+    echo "ugv_${NETNS_ROLES[i]} exited $rc"
+    (( rc == 0 )) || { echo "FAILED: expected exit 0" >&2; tail -n 5 "$NETNS_WORK/${NETNS_ROLES[i]}"*.log >&2; failed=1; }
+    i=$((i + 1))
+  done
+  return $failed
+}
+
 # netns_kill_host I SIGNAL: sends SIGNAL to every process in host I.
 netns_kill_host() {
   ip netns pids "${NETNS_HOSTS[$1 - 1]}" | xargs -r kill "-$2"

@@ -82,12 +82,7 @@ sleep "$delay"
 restart_slot=$(rows "$work/parts/sensor/sensor.csv")
 netns_start_role "$controller_host" "$process_timeout" "$work/controller.2.log" "${extra[@]}"
 pids[controller_host - 1]=$!
-for i in 1 2 3 4; do
-  rc=0
-  wait "${pids[i - 1]}" || rc=$?
-  echo "ugv_${NETNS_ROLES[i - 1]} exited $rc"
-  (( rc == 0 )) || { echo "FAILED: expected exit 0" >&2; tail -n 5 "$work/${NETNS_ROLES[i - 1]}"*.log >&2; status=1; }
-done
+netns_expect_exit_0 "${pids[@]}" || status=1
 grep -h "takes over\|restarted:" "$work"/*.log | head -n 4
 merge_rc=0
 netns_merge_and_compare "$work/merged" || merge_rc=$?

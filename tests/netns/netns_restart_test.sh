@@ -56,12 +56,7 @@ netns_start_role "$host" "$process_timeout" "$work/$victim.2.log"
 pids[host - 1]=$!
 
 status=0
-for i in 1 2 3 4; do
-  rc=0
-  wait "${pids[i - 1]}" || rc=$?
-  echo "ugv_${NETNS_ROLES[i - 1]} exited $rc"
-  (( rc == 0 )) || { echo "FAILED: expected exit 0" >&2; tail -n 5 "$work/${NETNS_ROLES[i - 1]}"*.log >&2; status=1; }
-done
+netns_expect_exit_0 "${pids[@]}" || status=1
 
 [[ $(md5sum "$victim_part") == "$first_incarnation" ]] || { echo "FAILED: the first incarnation's part changed" >&2; status=1; }
 stats2=$work/parts/$victim/$victim.2.stats.yaml
