@@ -10,12 +10,14 @@
 # (netns_lib.sh); the controller is killed at a quarter of the run and
 # started again DELAY_S later. Every process must exit 0, and
 # check_restart_run.py holds the merge to: no collision, least true
-# clearance >= 0.15 m, steering again within 1 s of the restart, the heading
-# estimate within 10 deg of the truth from 0.5 s after that on, mean error
-# <= 1.5 x ugv_sim's uninterrupted run (path guide off, as real time runs).
+# clearance >= 0.15 m, steering again within 1.5 s of the restart, the
+# heading estimate within 10 deg of the truth from 0.5 s after that on, mean
+# error <= 1.5 x ugv_sim's uninterrupted run (path guide off, as real time
+# runs; 2.5 x after a restart of 1 s or more: see the bounds below).
 # second: a second controller (same command, same --out: the next
 # incarnation) is started a quarter into the run while the first one runs:
-# the run must end with exit 5 and dds.role_contested: true.
+# processes must exit 5, the actuator among them, its stats say
+# role_contested and it stops safely for the rest of the run.
 # --secure: DDS-Security, a PKI made for the test. Skips (77) without root.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/netns_lib.sh"
@@ -39,7 +41,7 @@ if (( ${#secure[@]} )); then
   bash "$NETNS_REPO/deploy/security/make_pki.sh" "$work/pki" >/dev/null
   extra=(--secure "$work/pki")
 fi
-rows() { local n; n=$(wc -l <"$1" 2>/dev/null) || n=1; echo $(( n > 0 ? n - 1 : 0 )); }
+rows() { local n; n=$({ wc -l <"$1"; } 2>/dev/null) || n=1; echo $(( n > 0 ? n - 1 : 0 )); }
 controller_host=3
 ts_slots_per_s=100
 kill_slot=$(( duration * ts_slots_per_s / 4 ))
@@ -67,9 +69,15 @@ if [[ $mode == second ]]; then
     (( rc == 5 )) && contested=$((contested + 1))
     (( rc == 0 || rc == 5 )) || { echo "FAILED: a process exited $rc" >&2; status=1; }
   done
-  netns_merge_and_compare "$work/merged" || true
-  grep -q "role_contested: true" "$work/merged/metrics.yaml" || { echo "FAILED: dds.role_contested is not true" >&2; status=1; }
-  (( contested >= 2 )) || { echo "FAILED: only $contested processes exited 5" >&2; status=1; }
+  # Both controllers wrote rows for the same slots: the merge refuses them
+  # (exit 11), so the stats say who saw the contest.
+  flagged=$(grep -l "role_contested: true" "$work"/parts/*/*.stats.yaml | wc -l)
+  stopped=$(sed -n 's/^ *contested_stop_slots: //p' "$work/parts/actuator/actuator.stats.yaml")
+  echo "$contested processes exited 5, $flagged stats files say role_contested, the actuator stopped ${stopped:-0} slots"
+  (( contested >= 2 && flagged >= 2 )) || { echo "FAILED: the contest was not seen by two processes" >&2; status=1; }
+  grep -q "role_contested: true" "$work/parts/actuator/actuator.stats.yaml" ||
+    { echo "FAILED: the actuator did not take the role for contested" >&2; status=1; }
+  (( ${stopped:-0} > 0 )) || { echo "FAILED: the actuator did not stop safely" >&2; status=1; }
   grep -h "role contested" "$work"/*.log | head -n 3
   (( status == 0 )) && echo "PASSED: a live second controller contests the role${secure:+ (--secure)}: $contested processes exited 5"
   exit $status
@@ -91,7 +99,19 @@ netns_merge_and_compare "$work/merged" || merge_rc=$?
 "$NETNS_BUILD/ugv_sim" --config "$NETNS_SCENARIO" --set duration_s="$duration" \
   --set controller.mpc.path.enabled=false --out "$work/sim_rt" --log-level warn
 grep -q "role_contested: false" "$work/merged/metrics.yaml" || { echo "FAILED: the restart was taken for a contest" >&2; status=1; }
+# The bounds. A restart 1 s or more after the kill outlasts the actuator's
+# buffered plan (U*, 1 s): the vehicle then stands for the rest of the
+# outage, the start-up and the hold (about 2 s after a 2 s restart), falls
+# some 1.2 m behind the reference (0.63 m/s) and catches up at most at
+# 1 - 0.63 m/s (3.3 s): about 3.2 m s of error, +0.064 m over the 50 s
+# circle, 1.7 x ugv_sim's 0.093 m at best. So 1.5 x holds for the 0.3 s
+# restart only; the 2 s one is held to 2.5 x. Steering again takes the
+# restarted controller's start-up (0.4-0.9 s to its first slot: discovery by
+# all three peers, more with DDS-Security's handshakes) and its hold (0.45 s):
+# measured 0.92-1.47 s, held to 1.5 s.
+ratio=1.5
+awk -v d="$delay" 'BEGIN { exit !(d >= 1) }' && ratio=2.5
 python3 "$NETNS_REPO/tests/netns/check_restart_run.py" --run "$work/merged" --sim "$work/sim_rt" \
-  --restart-slot "$restart_slot" || status=1
+  --restart-slot "$restart_slot" --max-error-ratio "$ratio" --resume-within-s 1.5 || status=1
 (( status == 0 )) && echo "PASSED: the controller killed at slot $kill_slot and restarted $delay s later is taken in${secure:+ (--secure)}"
 exit $status

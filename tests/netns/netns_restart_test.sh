@@ -35,7 +35,7 @@ part_of() {
   case $1 in channel) echo channel_c2a.csv ;; *) echo "$1.csv" ;; esac
 }
 victim_part=$work/parts/$victim/$(part_of "$victim")
-rows() { local n; n=$(wc -l <"$1" 2>/dev/null) || n=1; echo $(( n > 0 ? n - 1 : 0 )); }
+rows() { local n; n=$({ wc -l <"$1"; } 2>/dev/null) || n=1; echo $(( n > 0 ? n - 1 : 0 )); }
 
 pids=()
 for i in 1 2 3 4; do
