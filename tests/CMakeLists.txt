@@ -3,18 +3,27 @@ include(GoogleTest)
 # The checks written in Python read YAML (and the experiments plot).
 set(UGV_SYSTEM_PYTHON /usr/bin/python3 CACHE FILEPATH "Python 3 with python3-matplotlib, -yaml and -pil")
 
+# Test tiers: every ctest test carries exactly one of the labels
+#   quick  `deploy/test.sh` (`ctest -L quick`): every unit test and one
+#          end-to-end run of each kind, a few minutes in all;
+#   full   added by `deploy/test.sh --full` (and CI): the statistics over
+#          seeds, the long fault drills and the experiments.
+# tests.every_test_has_one_tier (tier_check.py) fails on a test with none or
+# both. Tests added with add_test() name their tier in LABELS themselves.
+
 # Tests mirror the sources: tests/<dir>/.../<name>_test.cpp tests <dir>/.../<name>.
 # One test executable per area, test_<area>, built from every .cpp below
 # tests/<dir> (sub-folders included), except sub-folders that are areas of
-# their own (EXCLUDE).
-# Tests whose names match SERIAL (a gtest filter, e.g. "Realtime*") run with
-# nothing else beside them (RUN_SERIAL): they measure wall-clock deadlines.
-# Tests whose names match SLOW get the label slow (ctest -LE slow skips them).
+# their own (EXCLUDE). Its tests are discovered once; at ctest time each
+# discovered name (PREFIX included) is matched against two CMake regexes:
+#   FULL    the test is in the full tier (default: quick);
+#   SERIAL  the test runs with nothing else beside it (RUN_SERIAL, label
+#           serial): it measures wall-clock deadlines.
 # PREFIX goes before every test's ctest name (e.g. "foreign.": ctest -R foreign).
 # FIXTURE makes every test of the area require that ctest fixture.
-#   ugv_test_area(area dir [EXCLUDE subdir...] [SERIAL filter] [SLOW filter] [PREFIX p] [FIXTURE f] DEPS lib...)
+#   ugv_test_area(area dir [EXCLUDE subdir...] [FULL regex] [SERIAL regex] [PREFIX p] [FIXTURE f] DEPS lib...)
 function(ugv_test_area area dir)
-  cmake_parse_arguments(arg "" "SERIAL;SLOW;PREFIX;FIXTURE" "EXCLUDE;DEPS" ${ARGN})
+  cmake_parse_arguments(arg "" "FULL;SERIAL;PREFIX;FIXTURE" "EXCLUDE;DEPS" ${ARGN})
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   foreach(sub ${arg_EXCLUDE})
     list(FILTER sources EXCLUDE REGEX "^${CMAKE_CURRENT_SOURCE_DIR}/${dir}/${sub}/")
@@ -26,21 +35,18 @@ function(ugv_test_area area dir)
   target_link_libraries(test_${area} PRIVATE ${arg_DEPS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(test_${area} PRIVATE
     UGV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" UGV_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  set(discover DISCOVERY_TIMEOUT 60 TEST_PREFIX "${arg_PREFIX}")
   set(fixture "")
   if(arg_FIXTURE)
-    set(fixture FIXTURES_REQUIRED ${arg_FIXTURE})
+    set(fixture PROPERTIES FIXTURES_REQUIRED ${arg_FIXTURE})
   endif()
-  if(arg_SERIAL)
-    gtest_discover_tests(test_${area} ${discover} TEST_FILTER "-${arg_SERIAL}" PROPERTIES ${fixture})
-    gtest_discover_tests(test_${area} ${discover} TEST_FILTER "${arg_SERIAL}"
-                         PROPERTIES RUN_SERIAL TRUE LABELS serial ${fixture})
-  elseif(arg_SLOW)
-    gtest_discover_tests(test_${area} ${discover} TEST_FILTER "-${arg_SLOW}" PROPERTIES ${fixture})
-    gtest_discover_tests(test_${area} ${discover} TEST_FILTER "${arg_SLOW}" PROPERTIES LABELS slow ${fixture})
-  else()
-    gtest_discover_tests(test_${area} ${discover} PROPERTIES ${fixture})
-  endif()
+  gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${arg_PREFIX}"
+                       TEST_LIST test_${area}_TESTS ${fixture})
+  # Read after the discovered tests (TEST_INCLUDE_FILES keeps its order).
+  set(full_regex "${arg_FULL}")
+  set(serial_regex "${arg_SERIAL}")
+  configure_file(${CMAKE_CURRENT_SOURCE_DIR}/tier_labels.cmake.in
+                 ${CMAKE_CURRENT_BINARY_DIR}/test_${area}_tiers.cmake @ONLY)
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/test_${area}_tiers.cmake)
 endfunction()
 
 ugv_test_area(common common EXCLUDE dds DEPS ugv_common)
@@ -50,19 +56,20 @@ ugv_test_area(controller controller DEPS ugv_controller)
 ugv_test_area(actuator actuator DEPS ugv_actuator)
 ugv_test_area(scenario scenario DEPS ugv_scenario)
 ugv_test_area(sim sim DEPS ugv_simcore)
-# Seeds 6-20 of the nominal scenarios (and 6-10 of the eight without its fourth
-# moving obstacle): about 50 runs of 1-30 s each. Each
-# run records its error in acceptance_runs/; after them all, the medians over
+# The acceptance statistics (full tier): the nominal scenarios over seeds
+# 1-20 (and 1-10 of the eight without its fourth moving obstacle), the worst
+# channel and the ablations, about 80 runs of 1-30 s each. Each seeded run
+# records its error in acceptance_runs/; after them all, the medians over
 # seeds 1-20 are checked (skipped unless all 20 ran).
 set(acceptance_runs ${PROJECT_BINARY_DIR}/acceptance_runs)
-ugv_test_area(acceptance acceptance SLOW "UntunedSeeds/*" FIXTURE acceptance_runs DEPS ugv_simcore)
+ugv_test_area(acceptance acceptance FULL ".*" FIXTURE acceptance_runs DEPS ugv_simcore)
 target_compile_definitions(test_acceptance PRIVATE UGV_ACCEPTANCE_RUNS_DIR="${acceptance_runs}")
 add_test(NAME acceptance.clear_recorded_runs COMMAND ${CMAKE_COMMAND} -E rm -rf ${acceptance_runs})
-set_tests_properties(acceptance.clear_recorded_runs PROPERTIES FIXTURES_SETUP acceptance_runs)
+set_tests_properties(acceptance.clear_recorded_runs PROPERTIES FIXTURES_SETUP acceptance_runs LABELS full)
 add_test(NAME acceptance.medians_over_seeds_1_to_20
          COMMAND ${UGV_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/acceptance/check_medians.py ${acceptance_runs})
 set_tests_properties(acceptance.medians_over_seeds_1_to_20 PROPERTIES
-                     FIXTURES_CLEANUP acceptance_runs SKIP_RETURN_CODE 77 LABELS slow)
+                     FIXTURES_CLEANUP acceptance_runs SKIP_RETURN_CODE 77 LABELS full)
 if(TARGET ugv_dds)
   ugv_test_area(dds common/dds DEPS ugv_dds)
   add_subdirectory(netns)
@@ -72,14 +79,34 @@ if(TARGET ugv_node)
   ugv_test_area(node node DEPS ugv_node)
   ugv_test_area(monitor monitor DEPS ugv_monitor)
   # Tests that launch the built processes (each test in its own DDS domain,
-  # loopback only).
-  ugv_test_area(distributed distributed SERIAL "Realtime*" DEPS ugv_node ugv_simcore)
+  # loopback only). The quick tier keeps one run of each kind: lock-step
+  # equal to ugv_sim (the point scenario), a real-time loopback run, a
+  # --secure lock-step run, the contests, the start-up and packet faults and
+  # every bad-input check; the other scenarios, the long fault drills, the
+  # real-time restarts and the monitor run in the full tier.
+  set(distributed_full
+      "PaperScenarios/LockstepEqualsSim[.]MergedTrajectoryIsByteIdentical/\"(circle|eight)\""
+      "Lockstep[.]TwoConcurrentRunsInDifferentDomainsStayApart"
+      "Faults[.]AStallShorterThanTheTimeoutDoesNotEndTheRun"
+      "Faults[.](KilledControllerEndsTheOthers|SigtermEndsAProcessCleanly)"
+      "Rogue[.]"
+      "SecureRun[.]TheSensorsCertificateCannotClaimTheController"
+      "Realtime[.](RestartedController|ARestartedController)"
+      "Realtime/RealtimeRestart[.]"
+      "RealtimeContest[.]"
+      "RealtimeMonitor[.]")
+  list(JOIN distributed_full "|" distributed_full)
+  ugv_test_area(distributed distributed FULL "^(${distributed_full})" SERIAL "^Realtime" DEPS ugv_node ugv_simcore)
   add_dependencies(test_distributed ugv_sim ugv_merge ugv_sensor_app ugv_channel_app ugv_controller_app
                    ugv_actuator_app ugv_monitor_app)
   # A foreign-vendor attacker (Eclipse Cyclone DDS) against default and
   # secure lock-step runs: ctest -R foreign.
   add_subdirectory(foreign/cyclone)
-  ugv_test_area(foreign foreign PREFIX "foreign." DEPS ugv_node ugv_simcore)
+  # Quick tier: a claim to the actuator role mid-run; the hostile samples,
+  # the early claim and the secure run in the full tier.
+  ugv_test_area(foreign foreign PREFIX "foreign."
+                FULL "^foreign[.]CycloneAttacker[.](HostileSamples|AControllerClaimBefore|SeesNothingOfASecureRun)"
+                DEPS ugv_node ugv_simcore)
   add_dependencies(test_foreign ugv_cyclone_attacker ugv_sim ugv_merge ugv_sensor_app ugv_channel_app
                    ugv_controller_app ugv_actuator_app)
   # The 50 s circle in real time on loopback, against ugv_sim.
@@ -88,7 +115,7 @@ if(TARGET ugv_node)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(distributed.realtime_circle_50s PROPERTIES
                        ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
-                       RUN_SERIAL TRUE LABELS "serial;slow" TIMEOUT 240)
+                       RUN_SERIAL TRUE LABELS "full;serial" TIMEOUT 240)
 endif()
 # The paper's experiments (deploy/experiments/ with --quick).
 add_subdirectory(experiments)
@@ -98,8 +125,15 @@ add_subdirectory(experiments)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME architecture.layering
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layering_check.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(architecture.layering PROPERTIES LABELS quick)
+
+# Every test is in exactly one tier, quick or full (see ugv_test_area).
+add_test(NAME tests.every_test_has_one_tier
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tier_check.py ${PROJECT_BINARY_DIR})
+set_tests_properties(tests.every_test_has_one_tier PROPERTIES LABELS quick)
 
 # Every deploy/ script answers --help with its usage and no side effect, and
 # refuses misuse with exit 2.
 add_test(NAME deploy.scripts_answer_help
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/help_test.sh)
+set_tests_properties(deploy.scripts_answer_help PROPERTIES LABELS quick)

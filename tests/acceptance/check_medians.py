@@ -12,7 +12,7 @@ it after every acceptance test (a fixture's cleanup), on the runs of that
 ctest invocation only (the fixture's setup clears RUNS_DIR first).
 
 Exit status: 0 every median met, 1 one missed, 77 (skipped) when a
-scenario's 20 runs were not all recorded (ctest -LE slow, or -R on a subset),
+scenario's 20 runs were not all recorded (ctest -R on a subset),
 2 a recorded file unreadable.
 """
 import statistics
@@ -50,7 +50,7 @@ def main():
             scenario, 100 * median, 100 * max(errors), 100 * target, verdict))
     if missing:
         print("check_medians.py: %d runs not recorded (%s ...): the medians are checked when all of seeds 1-20 "
-              "run (ctest without -LE slow)" % (len(missing), ", ".join(missing[:3])))
+              "run (the full tier, deploy/test.sh --full)" % (len(missing), ", ".join(missing[:3])))
         if not failed:
             sys.exit(SKIPPED)
     sys.exit(1 if failed else 0)

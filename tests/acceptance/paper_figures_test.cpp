@@ -1,6 +1,7 @@
 // The nominal scenarios over seeds 1 to 20, end to end through the whole
 // single-process loop. Seeds 1-5 are the ones the controller was first tuned
-// on; 6-20 were never used for tuning (suite UntunedSeeds, labelled slow).
+// on; 6-20 were never used for tuning (suite UntunedSeeds). All are in the
+// full tier (deploy/test.sh --full).
 // On every run of every scenario: no collision and a true clearance of at
 // least 0.15 m (the safety band is 0.20 m; docs/design.md, "Uncertainty
 // margin"). Further:

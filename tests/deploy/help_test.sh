@@ -39,9 +39,11 @@ for script in run_scenario run_node merge_run; do
   rc=$?
   (( rc == 2 )) || { echo "FAILED: $script.sh without arguments exited $rc, not 2"; failed=1; }
 done
-(cd "$work" && bash "$repo/deploy/main.sh" --bogus >/dev/null 2>&1)
-rc=$?
-(( rc == 2 )) || { echo "FAILED: main.sh --bogus exited $rc, not 2"; failed=1; }
+for script in main test; do
+  (cd "$work" && bash "$repo/deploy/$script.sh" --bogus >/dev/null 2>&1)
+  rc=$?
+  (( rc == 2 )) || { echo "FAILED: $script.sh --bogus exited $rc, not 2"; failed=1; }
+done
 [[ ! -e $UGV_BUILD_DIR ]] || { echo "FAILED: a misuse started a build"; failed=1; }
 (( failed == 0 )) && echo "PASSED: every deploy script answers --help without side effects"
 exit $failed

@@ -156,7 +156,10 @@ INSTANTIATE_TEST_SUITE_P(Faults, LongStall, ::testing::Values("channel", "contro
 
 TEST(Faults, AStallShorterThanTheTimeoutDoesNotEndTheRun) {
   const std::string dir = test::freshDir("short_stall");
-  const std::vector<std::string> sets = {"duration_s=8"};  // run.peer_timeout_s 2.5 by default
+  // 4 s: the stall (1.5 s from slot 200) and 0.5 s of run after it, enough
+  // to show the run goes on and ends equal to ugv_sim; run.peer_timeout_s
+  // is 2.5 by default.
+  const std::vector<std::string> sets = {"duration_s=4"};
   Children children;
   test::startRoles(children, test::kRoles, "circle", sets, test::claimDomain(), dir);
   awaitRows(dir, 200);

@@ -9,7 +9,7 @@ foreach(name compare_methods horizon_sweep channel_sweep margin_sweep plot_run)
                    ${PROJECT_BINARY_DIR}/experiments/${name})
   set_tests_properties(experiments.${name} PROPERTIES
                        ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
-                       PROCESSORS 2 TIMEOUT 600 LABELS experiments)
+                       PROCESSORS 2 TIMEOUT 600 LABELS "full;experiments")
 endforeach()
 
 # check_<name>.py, each on its own real runs (ugv_sim, one core):
@@ -28,5 +28,5 @@ foreach(name tracking_bound summary unicycle_path tune_methods)
                    ${PROJECT_BINARY_DIR}/experiments/${name})
   set_tests_properties(experiments.${name} PROPERTIES
                        ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
-                       TIMEOUT 180 LABELS experiments)
+                       TIMEOUT 180 LABELS "full;experiments")
 endforeach()

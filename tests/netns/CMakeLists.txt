@@ -1,13 +1,15 @@
 # The lock-step circle as a four-host run: one network namespace per process,
 # bridged in a fifth (netns_lockstep_test.sh). Needs root and iproute2; exits
-# 77 (skipped) where namespaces cannot be created.
+# 77 (skipped) where namespaces cannot be created. Each test makes its own
+# namespaces, so the lock-step ones (no wall clock asserted) run beside other
+# tests; the real-time one and the loss bench (wall times) run alone.
 add_test(NAME netns.lockstep_circle_four_hosts
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_lockstep_test.sh
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(netns.lockstep_circle_four_hosts PROPERTIES
                      ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
                      SKIP_RETURN_CODE 77
-                     RUN_SERIAL TRUE LABELS "netns;serial"
+                     LABELS "quick;netns"
                      TIMEOUT 180)
 
 # The same four-host run with DDS-Security (netns_secure_lockstep_test.sh).
@@ -17,7 +19,7 @@ add_test(NAME netns.secure_lockstep_circle_four_hosts
 set_tests_properties(netns.secure_lockstep_circle_four_hosts PROPERTIES
                      ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
                      SKIP_RETURN_CODE 77
-                     RUN_SERIAL TRUE LABELS "netns;serial"
+                     LABELS "full;netns"
                      TIMEOUT 180)
 
 # The delay injected below DDS (this kernel has no sch_netem): nfqueue_delay
@@ -39,7 +41,7 @@ if(NETFILTER_QUEUE_FOUND)
   set_tests_properties(netns.realtime_vehicle_ground_station PROPERTIES
                        ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
                        SKIP_RETURN_CODE 77
-                       RUN_SERIAL TRUE LABELS "netns;serial;slow"
+                       RUN_SERIAL TRUE LABELS "full;netns;serial"
                        TIMEOUT 300)
 else()
   message(STATUS "libnetfilter_queue not found: no nfqueue_delay, no real-time network-namespace test")
@@ -56,7 +58,7 @@ foreach(victim actuator:500 controller:500 channel:300)
   set_tests_properties(netns.restart_${role}_lockstep PROPERTIES
                        ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
                        SKIP_RETURN_CODE 77
-                       RUN_SERIAL TRUE LABELS "netns;serial"
+                       LABELS "full;netns"
                        TIMEOUT 180)
 endforeach()
 # Lock-step under 5 % frame loss between the hosts stays byte-identical
@@ -68,5 +70,5 @@ add_test(NAME netns.lockstep_five_percent_loss
 set_tests_properties(netns.lockstep_five_percent_loss PROPERTIES
                      ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
                      SKIP_RETURN_CODE 77
-                     RUN_SERIAL TRUE LABELS "netns;serial;slow"
+                     RUN_SERIAL TRUE LABELS "full;netns;serial"
                      TIMEOUT 300)
