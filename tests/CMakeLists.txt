@@ -89,6 +89,9 @@ if(TARGET ugv_node)
       "Lockstep[.]TwoConcurrentRunsInDifferentDomainsStayApart"
       "Faults[.]AStallShorterThanTheTimeoutDoesNotEndTheRun"
       "Faults[.](KilledControllerEndsTheOthers|SigtermEndsAProcessCleanly)"
+      # A resumed process can abort inside Fast DDS 2.9.1 (docs/design.md,
+      # Known gaps): kept out of the quick tier a newcomer runs.
+      "Faults/LongStall[.]"
       "Rogue[.]"
       "SecureRun[.]TheSensorsCertificateCannotClaimTheController"
       "Realtime[.](RestartedController|ARestartedController)"
