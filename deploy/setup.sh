@@ -14,7 +14,7 @@ esac
 build="${UGV_BUILD_DIR:-$repo/build}"
 
 packages=(
-  build-essential cmake
+  build-essential cmake ccache
   libfastrtps-dev fastddsgen fastdds-tools
   cyclonedds-dev cyclonedds-tools
   libssl-dev openssl
@@ -35,5 +35,9 @@ if ((${#missing[@]})); then
   DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=Release
+# ccache: a second clone or build folder on this machine reuses the compiles
+# of the first (paths below the repository are hashed relative to it).
+export CCACHE_BASEDIR="$repo"
+cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache
 cmake --build "$build" -j"$(nproc)"
