@@ -1,0 +1,192 @@
+"""What a Dask worker does for deploy/experiments/campaign.py: one run of a
+campaign in a scratch folder of its own, returned whole to the client (the
+machines need not share a file system), and the commit and build it runs.
+
+The client sends these functions by value (cloudpickle), so a worker needs
+the project checked out and built at the client's path (the binaries may
+instead be in the worker's $UGV_BUILD_DIR), not this module on its path.
+
+A run's processes start in a session of their own (a Ctrl-C on the client's
+terminal does not cut them short) and get SIGTERM if their worker dies, so
+a killed worker leaves nothing running. Distributed runs (lockstep,
+realtime) take the first free DDS domain of the host by a lock file, so
+the runs of several workers of one host never share a domain.
+"""
+import contextlib
+import ctypes
+import fcntl
+import hashlib
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import tempfile
+import time
+from pathlib import Path
+
+import yaml
+
+from campaign_file import file_digest
+
+BINARIES = {"sim": ("ugv_sim",),
+            "lockstep": ("ugv_sensor", "ugv_channel", "ugv_controller", "ugv_actuator", "ugv_merge"),
+            "realtime": ("ugv_sensor", "ugv_channel", "ugv_controller", "ugv_actuator", "ugv_merge")}
+# Environment variables that can make Fast DDS load another profile or talk to
+# a discovery server; a distributed run must only ever use loopback.xml.
+DDS_ENVIRONMENT = ("FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_FILE",
+                   "ROS_DISCOVERY_SERVER", "FASTDDS_ENVIRONMENT_FILE", "UGV_DOMAIN")
+DOMAINS = range(10, 230)  # Fast DDS allows 0..232; the tests use the low ones
+LOG = "run.log"
+PR_SET_PDEATHSIG = 1
+_identities = {}  # (repo, build, mode, binaries' mtimes) -> identity, per worker process
+
+
+def build_dir(client_build):
+    """The worker's build folder: its $UGV_BUILD_DIR, else the client's path."""
+    return Path(os.environ.get("UGV_BUILD_DIR") or client_build)
+
+
+def identity(repo, client_build, mode):
+    """{"commit", "changes", "build", "host", "build_dir"}: the checkout's HEAD,
+    a digest of its uncommitted changes to tracked files ("none" if clean),
+    and a digest of the mode's binaries; computed once per build."""
+    build = build_dir(client_build)
+    paths = [build / b for b in BINARIES[mode]]
+    missing = [str(p) for p in paths if not p.is_file()]
+    stamp = (str(repo), str(build), mode, tuple(p.stat().st_mtime_ns for p in paths if p.is_file()))
+    if stamp not in _identities:
+        git = lambda *a: subprocess.run(["git", "-C", str(repo)] + list(a), capture_output=True).stdout  # noqa: E731
+        commit = git("rev-parse", "HEAD").decode().strip() or "(not a git checkout)"
+        diff = git("diff", "HEAD", "--binary")
+        digest = hashlib.sha256()
+        for p in paths:
+            if p.is_file():
+                digest.update(p.name.encode() + b"\0" + p.read_bytes())
+        _identities[stamp] = {"commit": commit, "changes": hashlib.sha256(diff).hexdigest()[:16] if diff else "none",
+                              "build": "missing " + ", ".join(missing) if missing else digest.hexdigest()[:16],
+                              "host": socket.gethostname(), "build_dir": str(build)}
+    return _identities[stamp]
+
+
+def same_build(mine, theirs):
+    return all(mine[k] == theirs[k] for k in ("commit", "changes", "build"))
+
+
+def mismatch(mine, client):
+    """Why a worker of identity `mine` may not make the client's runs ('' if it may)."""
+    why = ["%s %s (client %s)" % (k, mine[k], client[k]) for k in ("commit", "changes", "build") if mine[k] != client[k]]
+    return "; ".join(why) and "%s, build %s: %s" % (mine["host"], mine["build_dir"], "; ".join(why))
+
+
+def run_id(config_text, seed):
+    """The project's run id of an effective configuration (config.yaml's text)
+    and seed: common/dds/packet_header.cpp's runId(), 16 hex digits."""
+    mask = (1 << 64) - 1
+
+    def mix(z):  # common/random_streams.hpp mixSeed (splitmix64's finaliser)
+        z = (z + 0x9E3779B97F4A7C15) & mask
+        z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & mask
+        z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & mask
+        return z ^ (z >> 31)
+
+    h = 0xCBF29CE484222325  # hashPurpose: FNV-1a
+    for byte in config_text.encode():
+        h = ((h ^ byte) * 0x100000001B3) & mask
+    return "%016x" % mix(h ^ mix(seed))
+
+
+def _die_with_parent():
+    """In the child before exec: SIGTERM when the worker thread that started it ends."""
+    ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+
+
+class _Domain:
+    """The first DDS domain of this host that no other run holds (flock)."""
+
+    def __enter__(self):
+        for domain in DOMAINS:
+            handle = open(os.path.join(tempfile.gettempdir(), "ugv_campaign_domain_%d.lock" % domain), "w")
+            try:
+                fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except OSError:
+                handle.close()
+                continue
+            self.handle, self.domain = handle, domain
+            return domain
+        raise RuntimeError("every DDS domain %d-%d of this host is in use" % (DOMAINS[0], DOMAINS[-1]))
+
+    def __exit__(self, *_):
+        self.handle.close()
+
+
+def _command(spec, mode, repo, build, folder, domain):
+    if mode == "sim":
+        return [str(build / "ugv_sim"), "--config", spec.scenario] + spec.arguments() + [
+            "--out", str(folder), "--log-level", "warn"]
+    return [str(Path(repo) / "deploy" / "run_scenario.sh"), spec.scenario] + spec.arguments() + [
+        "--mode", mode, "--domain", str(domain), "--out", str(folder), "--no-summary"]
+
+
+def _read_files(folder):
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+def _outcome(folder, mode, exit_code):
+    """(status, run id or '') of a finished run folder."""
+    config = folder / "config.yaml"
+    if not config.is_file():
+        return "failed", ""
+    text = config.read_text()
+    ident = run_id(text, int(yaml.safe_load(text)["seed"]))
+    if exit_code != 0 or not (folder / "metrics.yaml").is_file():
+        return "failed", ident
+    metrics = yaml.safe_load((folder / "metrics.yaml").read_text())
+    if mode != "sim" and metrics["dds"]["run_id"] != ident:
+        raise RuntimeError("run id %s of ugv_merge is not campaign_worker.run_id's %s" % (metrics["dds"]["run_id"],
+                                                                                       ident))
+    return "done", ident
+
+
+def execute(spec, mode, repo, client_build, client_identity, digests):
+    """Makes one run on this worker; returns {"status": "done" | "failed",
+    "exit_code", "run_id", "files": {relative path: bytes}, "seconds",
+    "worker"}. A worker of another commit or build closes itself and hands
+    the run back to the scheduler (distributed.Reschedule)."""
+    from distributed import Reschedule, get_worker
+
+    worker = get_worker()
+    mine = identity(repo, client_build, mode)
+    refused = mismatch(mine, client_identity)
+    if refused:
+        worker.log_event("ugv-campaign", {"refused": worker.address, "why": refused})
+        worker.loop.add_callback(worker.close, nanny=True, reason="ugv campaign: other commit or build")
+        raise Reschedule()
+    build = build_dir(client_build)
+    scratch = Path(tempfile.mkdtemp(prefix="ugv-run-", dir=worker.local_directory))
+    folder = scratch / "run"
+    folder.mkdir()
+    try:
+        changed = [f for f, d in digests.items() if not os.path.isfile(f) or file_digest(f) != d]
+        start = time.monotonic()
+        if changed:
+            (folder / LOG).write_text("%s: not the client's file (another content or missing): %s\n" % (
+                worker.address, ", ".join(changed)))
+            exit_code = 2
+        else:
+            environment = {k: v for k, v in os.environ.items() if k not in DDS_ENVIRONMENT}
+            environment["UGV_BUILD_DIR"] = str(build)
+            with (_Domain() if mode != "sim" else contextlib.nullcontext()) as domain, open(folder / LOG, "w") as log:
+                command = _command(spec, mode, repo, build, folder, domain)
+                log.write(" ".join(command) + "\n")
+                log.flush()
+                exit_code = subprocess.run(command, cwd=repo, env=environment, stdout=log, stderr=subprocess.STDOUT,
+                                           stdin=subprocess.DEVNULL, start_new_session=True,
+                                           preexec_fn=_die_with_parent).returncode
+        seconds = time.monotonic() - start
+        status, ident = _outcome(folder, mode, exit_code)
+        return {"status": status, "exit_code": exit_code, "run_id": ident, "files": _read_files(folder),
+                "seconds": seconds, "worker": worker.address}
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
+
