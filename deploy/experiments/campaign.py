@@ -92,7 +92,8 @@ def _cluster(scheduler, jobs):
         client.wait_for_workers(1, timeout=WORKER_WAIT_S)
         return client, None
     cluster = LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True, host="127.0.0.1",
-                           dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR)
+                           dashboard_address="127.0.0.1:0", worker_dashboard_address="127.0.0.1:0",
+                           silence_logs=logging.ERROR)
     return Client(cluster), cluster
 
 
@@ -131,7 +132,7 @@ def _submit(client, todo, mode, identity):
     futures = {}
     for spec, key in todo:
         digests = {f: campaign_file.file_digest(f) for f in spec.files()}
-        future = client.submit(campaign_worker.execute, spec, mode, str(REPO), str(BUILD), identity, digests,
+        future = client.submit(campaign_worker.execute, spec.scenario, spec.arguments(), mode, str(REPO), str(BUILD), identity, digests,
                                key="ugv-run-" + key, pure=False)
         futures[future] = (spec, key)
     return futures

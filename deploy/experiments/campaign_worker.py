@@ -120,11 +120,11 @@ class _Domain:
         self.handle.close()
 
 
-def _command(spec, mode, repo, build, folder, domain):
+def _command(scenario, arguments, mode, repo, build, folder, domain):
     if mode == "sim":
-        return [str(build / "ugv_sim"), "--config", spec.scenario] + spec.arguments() + [
+        return [str(build / "ugv_sim"), "--config", scenario] + arguments + [
             "--out", str(folder), "--log-level", "warn"]
-    return [str(Path(repo) / "deploy" / "run_scenario.sh"), spec.scenario] + spec.arguments() + [
+    return [str(Path(repo) / "deploy" / "run_scenario.sh"), scenario] + arguments + [
         "--mode", mode, "--domain", str(domain), "--out", str(folder), "--no-summary"]
 
 
@@ -148,8 +148,9 @@ def _outcome(folder, mode, exit_code):
     return "done", ident
 
 
-def execute(spec, mode, repo, client_build, client_identity, digests):
-    """Makes one run on this worker; returns {"status": "done" | "failed",
+def execute(scenario, arguments, mode, repo, client_build, client_identity, digests):
+    """Makes one run (of RunSpec's scenario and arguments(): plain data, which
+    needs no module of the client to unpickle) on this worker; returns {"status": "done" | "failed",
     "exit_code", "run_id", "files": {relative path: bytes}, "seconds",
     "worker"}. A worker of another commit or build closes itself and hands
     the run back to the scheduler (distributed.Reschedule)."""
@@ -177,7 +178,7 @@ def execute(spec, mode, repo, client_build, client_identity, digests):
             environment = {k: v for k, v in os.environ.items() if k not in DDS_ENVIRONMENT}
             environment["UGV_BUILD_DIR"] = str(build)
             with (_Domain() if mode != "sim" else contextlib.nullcontext()) as domain, open(folder / LOG, "w") as log:
-                command = _command(spec, mode, repo, build, folder, domain)
+                command = _command(scenario, arguments, mode, repo, build, folder, domain)
                 log.write(" ".join(command) + "\n")
                 log.flush()
                 exit_code = subprocess.run(command, cwd=repo, env=environment, stdout=log, stderr=subprocess.STDOUT,

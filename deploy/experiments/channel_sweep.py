@@ -7,7 +7,8 @@ Writes to --out (default results/channel_sweep/): table.csv, table.md (ours
 beside the paper's Table "communication channel status comparison"),
 per.png (empirical and analytical S->C packet error rate against SNR),
 errors.png (steady-state errors per configuration), and snr5_50ms/ with the
-single-run plots of the worst channel, seed 1. Runs are in runs/.
+single-run plots of the worst channel, seed 1. Runs are in runs/<run id>/,
+one row each in index.csv (a campaign, campaign.py).
 
 With --models it compares the channel models instead, on the same point run:
 each file of deploy/channels/ layered over the scenario (the paper's nominal
@@ -42,8 +43,7 @@ def runs_for(args):
     # --quick keeps the whole 20 s: 2 seeds x 2000 packets give an empirical
     # PER within about 0.008 (one std) of the analytical one.
     return [common.Run(label(snr, latency), SCENARIO, seed,
-                       (LINK + "snr_db=%g" % snr, LINK + "max_delay_ms=%g" % latency),
-                       common.slot_count(SCENARIO))
+                       (LINK + "snr_db=%g" % snr, LINK + "max_delay_ms=%g" % latency))
             for snr in SNRS_DB for latency in LATENCIES_MS for seed in range(1, args.seeds + 1)]
 
 
@@ -133,8 +133,7 @@ MODELS = ("paper_nominal", "gilbert_elliott", "doppler", "trace", "paper_worst")
 
 
 def model_runs(args):
-    return [common.Run("model " + model, SCENARIO, seed, (), common.slot_count(SCENARIO),
-                       (common.CHANNELS / (model + ".yaml"),))
+    return [common.Run("model " + model, SCENARIO, seed, (), (common.CHANNELS / (model + ".yaml"),))
             for model in MODELS for seed in range(1, args.seeds + 1)]
 
 

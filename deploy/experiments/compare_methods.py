@@ -20,7 +20,8 @@ the error over the collision-free ones), boxplots.png (per-slot Euclidean
 error and processing time per method, the paper's Fig. "box plots"),
 trajectories_<scenario>.png (seed 1 of every method, the paper's "comparing
 of the performance of different methods"), and <scenario>_mpc/ with the
-single-run plots of mpc, seed 1 (plot_run.py). Runs are in runs/.
+single-run plots of mpc, seed 1 (plot_run.py). Runs are in runs/<run id>/,
+one row each in index.csv (a campaign, campaign.py).
 """
 import itertools
 import statistics
@@ -62,7 +63,7 @@ def runs_for(args):
     duration = QUICK_DURATION_S if args.quick else None
     extra = ("duration_s=%g" % duration,) if duration else ()
     return [common.Run("%s %s%s" % (scenario, method, suffix), scenario, seed,
-                       CONFIGS[method] + extra + obstacles, common.slot_count(scenario, duration))
+                       CONFIGS[method] + extra + obstacles)
             for suffix, obstacles in OBSTACLE_SETTINGS.items()
             for scenario in SCENARIOS for method in METHODS for seed in range(1, args.seeds + 1)]
 

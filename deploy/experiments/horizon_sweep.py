@@ -8,7 +8,8 @@ beside the paper's Table "single core and multi-core MPC time comparison"),
 horizon.png (solve time and steady-state errors against N), trajectories.png
 (seed 1 for every N), and N100/ with the single-run plots of N = 100, seed 1
 (the paper's point-stabilisation snapshots, states and inputs figures). Runs
-are in runs/.
+are in runs/<run id>/, one row each in index.csv (a campaign,
+campaign.py).
 """
 import sys
 from pathlib import Path
@@ -36,8 +37,7 @@ def runs_for(args):
     # may take long to leave the start, before they have parked.
     return [common.Run("N%d" % n, SCENARIO, seed,
                        ("controller.mpc.horizon_slots=%d" % n,
-                        "controller.mpc.interval_slots=[%s]" % ",".join(map(str, grid))),
-                       common.slot_count(SCENARIO))
+                        "controller.mpc.interval_slots=[%s]" % ",".join(map(str, grid))))
             for n, grid in GRIDS.items() for seed in range(1, args.seeds + 1)]
 
 

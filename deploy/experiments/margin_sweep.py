@@ -13,7 +13,8 @@ the safety band is the scenario's safety radius less the robot radius
 Writes to --out (default results/margin_sweep/): table.csv, table.md (per
 scenario and k: mean error and least true clearance, median and worst over the
 seeds, runs below the band and below 0.15 m, collisions) and margin.png (each
-run's mean error against its least true clearance). Runs are in runs/.
+run's mean error against its least true clearance). Runs are in
+runs/<run id>/, one row each in index.csv (a campaign, campaign.py).
 """
 import statistics
 import sys
@@ -45,8 +46,7 @@ def runs_for(args):
     for scenario in SCENARIOS:
         duration = QUICK_DURATION_S[scenario] if args.quick else None
         extra = ("duration_s=%g" % duration,) if duration else ()
-        runs += [common.Run(label(scenario, k), scenario, seed, ("controller.uncertainty_margin.sigmas=%g" % k,) + extra,
-                            common.slot_count(scenario, duration))
+        runs += [common.Run(label(scenario, k), scenario, seed, ("controller.uncertainty_margin.sigmas=%g" % k,) + extra)
                  for k in SIGMAS for seed in range(1, args.seeds + 1)]
     return runs
 

@@ -2,7 +2,7 @@
 """Tunes a method's gains or weights with the same budget for every method,
 on scenarios and seeds that the comparison (compare_methods.py) never runs.
 
-  deploy/experiments/tune_methods.py METHOD [--out DIR] [--jobs N] [--reuse]
+  deploy/experiments/tune_methods.py METHOD [--out DIR] [--scheduler ADDRESS] [--jobs N]
 
 METHOD is pid, lqr or mpc. Budget, the same for each: CANDIDATES parameter
 sets (the built-in defaults first, then sets drawn log-uniformly from the
@@ -18,7 +18,9 @@ four runs cannot tell smaller differences from noise.
 
 Writes --out (default results/tuning/METHOD/): table.md (every candidate
 and its score) and best.yaml (its overrides, as controller.* keys), and
-prints the best candidate's --set options.
+prints the best candidate's --set options. Its runs are a campaign
+(campaign.py): runs/<run id>/ and index.csv in --out, runs already done
+there kept.
 """
 import argparse
 import math
@@ -30,6 +32,7 @@ from pathlib import Path
 import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import campaign  # noqa: E402
 import common  # noqa: E402
 
 CANDIDATES = 12
@@ -76,9 +79,9 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("method", choices=sorted(SPACE))
     parser.add_argument("--out", type=Path)
-    parser.add_argument("--jobs", type=int, default=2)
-    parser.add_argument("--reuse", action="store_true")
+    campaign.add_cluster_options(parser)
     args = parser.parse_args()
+    campaign.check_cluster_options(parser, args)
     args.out = args.out or common.REPO / "results" / "tuning" / args.method
     args.distributed = False
     args.config = []  # no layers: the tuning scenarios are fixed above
@@ -90,8 +93,7 @@ def main():
             for seed in TUNING_SEEDS:
                 runs.append(common.Run("%s %s c%02d" % (args.method, name, index), scenario, seed,
                                        ("controller.algorithm=" + args.method, "duration_s=%d" % DURATION_S) +
-                                       sets + overrides(parameters),
-                                       common.slot_count(scenario, DURATION_S)))
+                                       sets + overrides(parameters)))
     folders = common.run_all(runs, args)
     scores = []
     for index, parameters in enumerate(candidates):

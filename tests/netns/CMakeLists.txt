@@ -72,3 +72,13 @@ set_tests_properties(netns.lockstep_five_percent_loss PROPERTIES
                      SKIP_RETURN_CODE 77
                      RUN_SERIAL TRUE LABELS "full;netns;serial"
                      TIMEOUT 300)
+# A campaign (deploy/experiments/campaign.py) on a Dask scheduler and two
+# workers on three hosts with no shared folder, one worker killed with
+# SIGKILL mid-campaign (netns_campaign_test.sh).
+add_test(NAME netns.campaign_two_workers_one_killed
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_campaign_test.sh
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(netns.campaign_two_workers_one_killed PROPERTIES
+                     ENVIRONMENT "UGV_BUILD_DIR=${PROJECT_BINARY_DIR};UGV_SYSTEM_PYTHON=${UGV_SYSTEM_PYTHON}"
+                     SKIP_RETURN_CODE 77 PROCESSORS 2
+                     LABELS "netns;full" TIMEOUT 180)
