@@ -44,8 +44,8 @@ LOG_EVERY_S = 15.0      # progress lines when stderr is not a terminal
 WORKER_WAIT_S = 60.0    # how long --scheduler waits for a first worker
 
 
-class Interrupted(Exception):
-    pass
+class Interrupted(BaseException):
+    """SIGINT or SIGTERM: like KeyboardInterrupt, never taken for a run's own error."""
 
 
 def _interrupt(signum, frame):

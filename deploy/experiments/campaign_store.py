@@ -104,6 +104,8 @@ class Store:
             shutil.rmtree(retired, ignore_errors=True)
         else:
             temporary.rename(target)
+        if target.name != "failed-" + key:  # an earlier failure of this spec before its configuration was read
+            shutil.rmtree(self.runs / ("failed-" + key), ignore_errors=True)
         return target
 
     def write_index(self, specs, keys):
