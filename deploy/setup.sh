@@ -21,6 +21,7 @@ packages=(
   libeigen3-dev libnlopt-cxx-dev libspdlog-dev libyaml-cpp-dev libcli11-dev
   googletest libgtest-dev libgmock-dev
   python3 python3-matplotlib python3-numpy python3-pil python3-scipy python3-yaml
+  python3-dask python3-distributed
   iproute2 nftables iptables libnetfilter-queue-dev
 )
 missing=()

@@ -93,7 +93,7 @@ def _cluster(scheduler, jobs):
         return client, None
     cluster = LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True, host="127.0.0.1",
                            dashboard_address="127.0.0.1:0", worker_dashboard_address="127.0.0.1:0",
-                           silence_logs=logging.ERROR)
+                           silence_logs=logging.CRITICAL)
     return Client(cluster), cluster
 
 
@@ -152,6 +152,7 @@ def run(specs, mode, out, scheduler=None, jobs=None):
     order, count failed). Raises Interrupted on SIGINT / SIGTERM after
     writing index.csv for what was done."""
     import cloudpickle
+    from distributed import wait
     cloudpickle.register_pickle_by_value(campaign_worker)
     cloudpickle.register_pickle_by_value(campaign_file)
     identity = campaign_worker.identity(str(REPO), str(BUILD), mode)
@@ -165,7 +166,7 @@ def run(specs, mode, out, scheduler=None, jobs=None):
         len(set(keys)), len(set(keys)) - len(todo), out, len(todo), mode, identity["commit"][:12],
         "" if identity["changes"] == "none" else " with changes " + identity["changes"]), flush=True)
     previous = {s: signal.signal(s, _interrupt) for s in (signal.SIGINT, signal.SIGTERM)}
-    client = cluster = futures = None
+    client = cluster = progress = None
     try:
         if todo:
             client, cluster = _cluster(scheduler, jobs)
@@ -178,7 +179,10 @@ def run(specs, mode, out, scheduler=None, jobs=None):
             futures = _submit(client, todo, mode, identity)
             progress = Progress(len(todo))
             while futures:
-                finished = [f for f in futures if f.done()]
+                try:  # wakes at the first run finished, or after POLL_S to look at the cluster
+                    finished = wait(list(futures), timeout=POLL_S, return_when="FIRST_COMPLETED").done
+                except TimeoutError:
+                    finished = ()
                 for future in finished:
                     spec, key = futures.pop(future)
                     result, error = _result(future)
@@ -187,13 +191,13 @@ def run(specs, mode, out, scheduler=None, jobs=None):
                     progress.failed += result["status"] != "done"
                     future.release()
                 if not finished:
-                    time.sleep(POLL_S)
                     workers.check()
                 progress.show()
             progress.finish()
     except Interrupted as stop:
-        print("\ncampaign: %s: stopped before %d of the runs; run it again to make them" % (
-            stop, len(futures) if futures is not None else len(todo)), file=sys.stderr, flush=True)
+        made = progress.done + progress.failed if progress else 0
+        print("\ncampaign: %s: stopped with %d of %d runs not made; run it again to make them" % (
+            stop, len(todo) - made, len(todo)), file=sys.stderr, flush=True)
         raise
     finally:
         for s, handler in previous.items():

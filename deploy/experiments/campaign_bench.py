@@ -1,0 +1,99 @@
+#!/usr/bin/python3
+"""The campaign runner's cost and throughput (docs/results.md, "Campaigns"):
+
+  deploy/experiments/campaign_bench.py [--runs 40] [--duration-s 2] [--rounds 2] [--out DIR]
+
+The same RUNS runs (circle, mpc, --duration-s s, seeds 1..RUNS), alternated
+ROUNDS times: one by one with ugv_sim directly, then as a campaign on a
+local cluster of one worker (a fresh --out each time). Per-run cost of the
+campaign: the interval between consecutive runs landing in --out (each
+folder's campaign_run.yaml is written when its run arrives; the first run,
+which waits for the cluster to start, is left out); of ugv_sim: its wall
+time. Overhead = median interval / median ugv_sim time - 1. Then the same
+campaign on two workers: throughput (runs per minute between the first and
+the last run landing) with 1 and 2 workers side by side. Writes
+bench.yaml and prints a table; nothing is asserted (wall clock).
+"""
+import argparse
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import yaml
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import campaign  # noqa: E402
+import campaign_store  # noqa: E402
+
+SCENARIO = campaign.REPO / "deploy" / "scenarios" / "circle.yaml"
+
+
+def direct(runs, duration, out):
+    times = []
+    for seed in range(1, runs + 1):
+        start = time.monotonic()
+        subprocess.run([str(campaign.BUILD / "ugv_sim"), "--config", str(SCENARIO), "--seed", str(seed),
+                        "--set", "duration_s=%g" % duration, "--out", str(out), "--log-level", "warn"], check=True)
+        times.append(time.monotonic() - start)
+    return times
+
+
+def through_campaign(runs, duration, jobs, out):
+    """(landing times of the runs, sorted; the client's wall time)."""
+    path = out.parent / (out.name + ".yaml")
+    path.write_text("scenarios: [%s]\nset: {duration_s: [%g]}\nseeds: {first: 1, count: %d}\n" % (
+        SCENARIO, duration, runs))
+    start = time.monotonic()
+    subprocess.run([sys.executable, str(campaign.REPO / "deploy/experiments/campaign.py"), str(path), "--out",
+                    str(out), "--jobs", str(jobs)], check=True, stdout=subprocess.DEVNULL)
+    wall = time.monotonic() - start
+    return sorted(p.stat().st_mtime for p in (out / "runs").glob("*/" + campaign_store.RECORD)), wall
+
+
+def rate(landed):
+    return 60 * (len(landed) - 1) / (landed[-1] - landed[0])
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--runs", type=int, default=40)
+    parser.add_argument("--duration-s", type=float, default=2.0)
+    parser.add_argument("--rounds", type=int, default=2)
+    parser.add_argument("--out", type=Path, default=Path(tempfile.mkdtemp(prefix="campaign_bench.")))
+    args = parser.parse_args()
+    if args.runs < 3 or args.rounds < 1 or args.duration_s <= 0:
+        parser.error("--runs at least 3, --rounds at least 1, --duration-s positive")
+    sims, intervals, one = [], [], []
+    for round_ in range(args.rounds):
+        sims += direct(args.runs, args.duration_s, args.out / "direct")
+        landed, wall = through_campaign(args.runs, args.duration_s, 1, args.out / ("jobs1_%d" % round_))
+        intervals += [b - a for a, b in zip(landed, landed[1:])]
+        one.append((rate(landed), wall))
+        print("round %d: ugv_sim median %.3f s, campaign interval median %.3f s" % (
+            round_ + 1, statistics.median(sims), statistics.median(intervals)), flush=True)
+    landed, wall = through_campaign(args.runs, args.duration_s, 2, args.out / "jobs2")
+    two = (rate(landed), wall)
+    overhead = statistics.median(intervals) / statistics.median(sims) - 1
+    result = {"runs": args.runs, "duration_s": args.duration_s, "rounds": args.rounds,
+              "ugv_sim_median_s": round(statistics.median(sims), 4),
+              "campaign_interval_median_s": round(statistics.median(intervals), 4),
+              "overhead": round(overhead, 4),
+              "one_worker": {"runs_per_min": [round(r, 2) for r, _ in one], "wall_s": [round(w, 1) for _, w in one]},
+              "two_workers": {"runs_per_min": round(two[0], 2), "wall_s": round(two[1], 1)}}
+    (args.out / "bench.yaml").write_text(yaml.safe_dump(result, sort_keys=False))
+    print("| | per run, median (s) | runs/min | campaign wall (s) |\n| --- | --- | --- | --- |")
+    print("| ugv_sim alone, one at a time | %.3f | %.1f | — |" % (statistics.median(sims),
+                                                                  60 / statistics.median(sims)))
+    print("| campaign, 1 worker | %.3f | %s | %s |" % (statistics.median(intervals),
+                                                      " / ".join("%.1f" % r for r, _ in one),
+                                                      " / ".join("%.0f" % w for _, w in one)))
+    print("| campaign, 2 workers | — | %.1f | %.0f |" % two)
+    print("overhead per run: %+.1f %% (median over %d x %d runs); %s" % (100 * overhead, args.rounds, args.runs,
+                                                                      args.out / "bench.yaml"))
+
+
+if __name__ == "__main__":
+    main()
