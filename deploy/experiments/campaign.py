@@ -103,6 +103,14 @@ class Workers:
     def __init__(self, client, mode, identity):
         self.client, self.mode, self.identity = client, mode, identity
         self.checked, self.refused = set(), set()
+        # A worker that got a run before it was checked refuses it itself (campaign_worker.execute).
+        client.subscribe_topic(campaign_worker.EVENT, self._refused_itself)
+
+    def _refused_itself(self, event):
+        _, message = event
+        if message["refused"] not in self.refused:
+            self.refused.add(message["refused"])
+            print("refused worker %s: %s" % (message["refused"], message["why"]), file=sys.stderr, flush=True)
 
     def check(self):
         """Retires the workers that joined since the last call and run another
@@ -177,7 +185,7 @@ def run(specs, mode, out, scheduler=None, jobs=None):
                 sys.exit("campaign: no worker runs this commit and build")
             print("campaign: %d workers, scheduler %s" % (len(workers.checked), client.scheduler.address), flush=True)
             futures = _submit(client, todo, mode, identity)
-            progress = Progress(len(todo))
+            progress, checked = Progress(len(todo)), time.monotonic()
             while futures:
                 try:  # wakes at the first run finished, or after POLL_S to look at the cluster
                     finished = wait(list(futures), timeout=POLL_S, return_when="FIRST_COMPLETED").done
@@ -190,8 +198,9 @@ def run(specs, mode, out, scheduler=None, jobs=None):
                     progress.done += result["status"] == "done"
                     progress.failed += result["status"] != "done"
                     future.release()
-                if not finished:
+                if time.monotonic() - checked >= POLL_S:
                     workers.check()
+                    checked = time.monotonic()
                 progress.show()
             progress.finish()
     except Interrupted as stop:

@@ -20,8 +20,9 @@ from pathlib import Path
 
 import yaml
 
+from campaign_worker import LOG  # each run's log, in its folder
+
 RECORD = "campaign_run.yaml"
-LOG = "run.log"
 # index.csv's headline metrics: column -> metrics.yaml key.
 HEADLINE = {
     "mean_position_error_m": "tracking.mean_position_error_m",

@@ -38,6 +38,7 @@ DDS_ENVIRONMENT = ("FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_F
                    "ROS_DISCOVERY_SERVER", "FASTDDS_ENVIRONMENT_FILE", "UGV_DOMAIN")
 DOMAINS = range(10, 230)  # Fast DDS allows 0..232; the tests use the low ones
 LOG = "run.log"
+EVENT = "ugv-campaign"  # the Dask event topic on which a worker says it refused a run
 PR_SET_PDEATHSIG = 1
 _identities = {}  # (repo, build, mode, binaries' mtimes) -> identity, per worker process
 
@@ -160,7 +161,7 @@ def execute(scenario, arguments, mode, repo, client_build, client_identity, dige
     mine = identity(repo, client_build, mode)
     refused = mismatch(mine, client_identity)
     if refused:
-        worker.log_event("ugv-campaign", {"refused": worker.address, "why": refused})
+        worker.log_event(EVENT, {"refused": worker.address, "why": refused})
         worker.loop.add_callback(worker.close, nanny=True, reason="ugv campaign: other commit or build")
         raise Reschedule()
     build = build_dir(client_build)
