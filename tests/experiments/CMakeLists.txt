@@ -30,3 +30,19 @@ foreach(name tracking_bound summary unicycle_path tune_methods)
                        ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
                        TIMEOUT 180 LABELS "full;experiments")
 endforeach()
+
+# campaign.py: bad campaign files exit 2 naming the key, before Dask starts
+# (check_campaign_file.py, about 7 s: seventeen interpreter starts); and on
+# real short PID / LQR runs, SIGINT and resume on the local cluster, a
+# failed run recorded and retried, and a loopback cluster refusing a worker
+# of another build (check_campaign_runs.py, about 50 s on two cores).
+add_test(NAME experiments.campaign_file
+         COMMAND ${UGV_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_campaign_file.py
+                 ${PROJECT_BINARY_DIR}/experiments/campaign_file)
+set_tests_properties(experiments.campaign_file PROPERTIES TIMEOUT 60 LABELS "quick;experiments")
+add_test(NAME experiments.campaign_runs
+         COMMAND ${UGV_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_campaign_runs.py
+                 ${PROJECT_BINARY_DIR}/experiments/campaign_runs)
+set_tests_properties(experiments.campaign_runs PROPERTIES
+                     ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
+                     PROCESSORS 2 TIMEOUT 300 LABELS "full;experiments")

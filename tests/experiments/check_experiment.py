@@ -10,6 +10,7 @@ Prints one line per check; exits 1 if any failed.
 """
 import csv
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -149,6 +150,7 @@ def main():
     if experiment == "plot_run":
         check_plot_run(out)
     else:
+        shutil.rmtree(out, ignore_errors=True)  # the runs themselves are under test, not kept from an earlier call
         status = run([sys.executable, EXPERIMENTS / (experiment + ".py"), "--quick", "--out", out])
         expect(status == 0, "%s.py --quick exits 0" % experiment)
         if status == 0:
