@@ -41,7 +41,7 @@ REPO = campaign_file.REPO
 BUILD = Path(os.environ.get("UGV_BUILD_DIR", REPO / "build"))
 POLL_S = 0.5            # how often the client looks at the cluster and redraws the progress line
 LOG_EVERY_S = 15.0      # progress lines when stderr is not a terminal
-WORKER_WAIT_S = 60.0    # how long --scheduler waits for a first worker
+WORKER_WAIT_S = 60.0    # how long the client waits for a worker that may make the runs
 
 
 class Interrupted(BaseException):
@@ -140,8 +140,8 @@ def _submit(client, todo, mode, identity):
     futures = {}
     for spec, key in todo:
         digests = {f: campaign_file.file_digest(f) for f in spec.files()}
-        future = client.submit(campaign_worker.execute, spec.scenario, spec.arguments(), mode, str(REPO), str(BUILD), identity, digests,
-                               key="ugv-run-" + key, pure=False)
+        future = client.submit(campaign_worker.execute, spec.scenario, spec.arguments(), mode, str(REPO), str(BUILD),
+                               identity, digests, key="ugv-run-" + key, pure=False)
         futures[future] = (spec, key)
     return futures
 
@@ -186,6 +186,7 @@ def run(specs, mode, out, scheduler=None, jobs=None):
             print("campaign: %d workers, scheduler %s" % (len(workers.checked), client.scheduler.address), flush=True)
             futures = _submit(client, todo, mode, identity)
             progress, checked = Progress(len(todo)), time.monotonic()
+            usable = checked  # when a worker that may make the runs was last seen
             while futures:
                 try:  # wakes at the first run finished, or after POLL_S to look at the cluster
                     finished = wait(list(futures), timeout=POLL_S, return_when="FIRST_COMPLETED").done
@@ -199,8 +200,11 @@ def run(specs, mode, out, scheduler=None, jobs=None):
                     progress.failed += result["status"] != "done"
                     future.release()
                 if time.monotonic() - checked >= POLL_S:
-                    workers.check()
                     checked = time.monotonic()
+                    if workers.check():
+                        usable = checked
+                    elif checked - usable > WORKER_WAIT_S:
+                        sys.exit("campaign: no worker of this commit and build for %.0f s" % WORKER_WAIT_S)
                 progress.show()
             progress.finish()
     except Interrupted as stop:

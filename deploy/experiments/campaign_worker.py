@@ -70,13 +70,10 @@ def identity(repo, client_build, mode):
     return _identities[stamp]
 
 
-def same_build(mine, theirs):
-    return all(mine[k] == theirs[k] for k in ("commit", "changes", "build"))
-
-
 def mismatch(mine, client):
     """Why a worker of identity `mine` may not make the client's runs ('' if it may)."""
-    why = ["%s %s (client %s)" % (k, mine[k], client[k]) for k in ("commit", "changes", "build") if mine[k] != client[k]]
+    why = ["%s %s (client %s)" % (k, mine[k], client[k]) for k in ("commit", "changes", "build")
+           if mine[k] != client[k]]
     return "; ".join(why) and "%s, build %s: %s" % (mine["host"], mine["build_dir"], "; ".join(why))
 
 

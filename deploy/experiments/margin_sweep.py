@@ -46,7 +46,8 @@ def runs_for(args):
     for scenario in SCENARIOS:
         duration = QUICK_DURATION_S[scenario] if args.quick else None
         extra = ("duration_s=%g" % duration,) if duration else ()
-        runs += [common.Run(label(scenario, k), scenario, seed, ("controller.uncertainty_margin.sigmas=%g" % k,) + extra)
+        runs += [common.Run(label(scenario, k), scenario, seed,
+                            ("controller.uncertainty_margin.sigmas=%g" % k,) + extra)
                  for k in SIGMAS for seed in range(1, args.seeds + 1)]
     return runs
 
