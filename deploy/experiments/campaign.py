@@ -59,7 +59,7 @@ class Progress:
         self.total, self.stream, self.start = total, stream, time.monotonic()
         self.done = self.failed = 0
         self.terminal = stream.isatty()
-        self.last = 0.0
+        self.last, self.printed = 0.0, ""
 
     def line(self):
         finished = self.done + self.failed
@@ -73,15 +73,16 @@ class Progress:
         if self.terminal:
             self.stream.write("\r\033[K" + self.line())
             self.stream.flush()
-        elif force or time.monotonic() - self.last >= LOG_EVERY_S:
-            self.stream.write(self.line() + "\n")
+        elif (force and self.line() != self.printed) or time.monotonic() - self.last >= LOG_EVERY_S:
+            self.printed = self.line()
+            self.stream.write(self.printed + "\n")
             self.stream.flush()
             self.last = time.monotonic()
 
     def finish(self):
+        self.show(force=True)
         if self.terminal:
             self.stream.write("\n")
-        self.show(force=not self.terminal)
 
 
 def _cluster(scheduler, jobs):

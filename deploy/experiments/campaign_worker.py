@@ -16,6 +16,7 @@ import contextlib
 import ctypes
 import fcntl
 import hashlib
+import math
 import os
 import shutil
 import signal
@@ -131,18 +132,26 @@ def _read_files(folder):
 
 
 def _outcome(folder, mode, exit_code):
-    """(status, run id or '') of a finished run folder."""
+    """(status, run id or '') of a finished run folder. A run that exited 0
+    but stopped short (ugv_sim ends early, and still exits 0, on a SIGTERM
+    sent to it) failed: run.log says so."""
     config = folder / "config.yaml"
     if not config.is_file():
         return "failed", ""
     text = config.read_text()
-    ident = run_id(text, int(yaml.safe_load(text)["seed"]))
+    effective = yaml.safe_load(text)
+    ident = run_id(text, int(effective["seed"]))
     if exit_code != 0 or not (folder / "metrics.yaml").is_file():
         return "failed", ident
     metrics = yaml.safe_load((folder / "metrics.yaml").read_text())
     if mode != "sim" and metrics["dds"]["run_id"] != ident:
         raise RuntimeError("run id %s of ugv_merge is not campaign_worker.run_id's %s" % (metrics["dds"]["run_id"],
                                                                                        ident))
+    expected = math.floor(effective["duration_s"] / (effective["ts_ms"] * 1e-3) + 0.5)  # ScenarioConfig::totalSlots
+    if metrics["run"]["slots"] != expected:
+        with open(folder / LOG, "a") as log:
+            log.write("campaign: the run stopped after %d of its %d slots\n" % (metrics["run"]["slots"], expected))
+        return "failed", ident
     return "done", ident
 
 
