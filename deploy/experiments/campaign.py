@@ -59,7 +59,7 @@ class Progress:
         self.total, self.stream, self.start = total, stream, time.monotonic()
         self.done = self.failed = 0
         self.terminal = stream.isatty()
-        self.last, self.printed = 0.0, ""
+        self.last, self.printed = 0.0, None  # when and at which counts the last line was written
 
     def line(self):
         finished = self.done + self.failed
@@ -73,9 +73,9 @@ class Progress:
         if self.terminal:
             self.stream.write("\r\033[K" + self.line())
             self.stream.flush()
-        elif (force and self.line() != self.printed) or time.monotonic() - self.last >= LOG_EVERY_S:
-            self.printed = self.line()
-            self.stream.write(self.printed + "\n")
+        elif (force and (self.done, self.failed) != self.printed) or time.monotonic() - self.last >= LOG_EVERY_S:
+            self.printed = (self.done, self.failed)
+            self.stream.write(self.line() + "\n")
             self.stream.flush()
             self.last = time.monotonic()
 
