@@ -167,7 +167,10 @@ def run(specs, mode, out, scheduler=None, jobs=None):
     identity = campaign_worker.identity(str(REPO), str(BUILD), mode)
     if identity["build"].startswith("missing"):
         sys.exit("%s in %s: build first (cmake --build build) or set UGV_BUILD_DIR" % (identity["build"], BUILD))
-    store = campaign_store.Store(out)
+    try:
+        store = campaign_store.Store(out)
+    except campaign_store.Busy as error:
+        sys.exit("campaign: %s" % error)
     keys = [spec.key(identity, mode) for spec in specs]
     done = store.done()
     todo = list({key: (spec, key) for spec, key in zip(specs, keys) if key not in done}.values())

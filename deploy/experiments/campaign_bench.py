@@ -1,9 +1,11 @@
 #!/usr/bin/python3
 """The campaign runner's cost and throughput (docs/results.md, "Campaigns"):
 
-  deploy/experiments/campaign_bench.py [--runs 40] [--duration-s 2] [--rounds 2] [--out DIR]
+  deploy/experiments/campaign_bench.py [--runs 40] [--set KEY=VALUE]... [--rounds 3] [--out DIR]
 
-The same RUNS runs (circle, mpc, --duration-s s, seeds 1..RUNS), alternated
+The same RUNS runs (the circle with the --set overrides, by default
+controller.algorithm=lqr: the whole 50 s in about a second, so the
+runner's share shows; seeds 1..RUNS), alternated
 ROUNDS times: one by one with ugv_sim directly, then as a campaign on a
 local cluster of one worker (a fresh --out each time). Per-run cost of the
 campaign: the interval between consecutive runs landing in --out (each
@@ -31,21 +33,22 @@ import campaign_store  # noqa: E402
 SCENARIO = campaign.REPO / "deploy" / "scenarios" / "circle.yaml"
 
 
-def direct(runs, duration, out):
+def direct(runs, sets, out):
     times = []
     for seed in range(1, runs + 1):
         start = time.monotonic()
-        subprocess.run([str(campaign.BUILD / "ugv_sim"), "--config", str(SCENARIO), "--seed", str(seed),
-                        "--set", "duration_s=%g" % duration, "--out", str(out), "--log-level", "warn"], check=True)
+        subprocess.run([str(campaign.BUILD / "ugv_sim"), "--config", str(SCENARIO), "--seed", str(seed)] +
+                       [a for s in sets for a in ("--set", s)] + ["--out", str(out), "--log-level", "warn"],
+                       check=True)
         times.append(time.monotonic() - start)
     return times
 
 
-def through_campaign(runs, duration, jobs, out):
+def through_campaign(runs, sets, jobs, out):
     """(landing times of the runs, sorted; the client's wall time)."""
     path = out.parent / (out.name + ".yaml")
-    path.write_text("scenarios: [%s]\nset: {duration_s: [%g]}\nseeds: {first: 1, count: %d}\n" % (
-        SCENARIO, duration, runs))
+    grid = {s.split("=", 1)[0]: [yaml.safe_load(s.split("=", 1)[1])] for s in sets}
+    path.write_text(yaml.safe_dump({"scenarios": [str(SCENARIO)], "set": grid, "seeds": {"first": 1, "count": runs}}))
     start = time.monotonic()
     subprocess.run([sys.executable, str(campaign.REPO / "deploy/experiments/campaign.py"), str(path), "--out",
                     str(out), "--jobs", str(jobs)], check=True, stdout=subprocess.DEVNULL)
@@ -60,24 +63,25 @@ def rate(landed):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--runs", type=int, default=40)
-    parser.add_argument("--duration-s", type=float, default=2.0)
-    parser.add_argument("--rounds", type=int, default=2)
+    parser.add_argument("--set", action="append", metavar="KEY=VALUE", help="default controller.algorithm=lqr")
+    parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--out", type=Path, default=Path(tempfile.mkdtemp(prefix="campaign_bench.")))
     args = parser.parse_args()
-    if args.runs < 3 or args.rounds < 1 or args.duration_s <= 0:
-        parser.error("--runs at least 3, --rounds at least 1, --duration-s positive")
+    sets = args.set or ["controller.algorithm=lqr"]
+    if args.runs < 3 or args.rounds < 1 or any("=" not in s for s in sets):
+        parser.error("--runs at least 3, --rounds at least 1, --set KEY=VALUE")
     sims, intervals, one = [], [], []
     for round_ in range(args.rounds):
-        sims += direct(args.runs, args.duration_s, args.out / "direct")
-        landed, wall = through_campaign(args.runs, args.duration_s, 1, args.out / ("jobs1_%d" % round_))
+        sims += direct(args.runs, sets, args.out / "direct")
+        landed, wall = through_campaign(args.runs, sets, 1, args.out / ("jobs1_%d" % round_))
         intervals += [b - a for a, b in zip(landed, landed[1:])]
         one.append((rate(landed), wall))
         print("round %d: ugv_sim median %.3f s, campaign interval median %.3f s" % (
             round_ + 1, statistics.median(sims), statistics.median(intervals)), flush=True)
-    landed, wall = through_campaign(args.runs, args.duration_s, 2, args.out / "jobs2")
+    landed, wall = through_campaign(args.runs, sets, 2, args.out / "jobs2")
     two = (rate(landed), wall)
     overhead = statistics.median(intervals) / statistics.median(sims) - 1
-    result = {"runs": args.runs, "duration_s": args.duration_s, "rounds": args.rounds,
+    result = {"runs": args.runs, "set": sets, "rounds": args.rounds,
               "ugv_sim_median_s": round(statistics.median(sims), 4),
               "campaign_interval_median_s": round(statistics.median(intervals), 4),
               "overhead": round(overhead, 4),

@@ -3,6 +3,7 @@
   DIR/runs/<run id>/   one run: what ugv_sim (or the merge) wrote, run.log, and
                        campaign_run.yaml (the campaign runs it answers, how it ended)
   DIR/index.csv        one row a campaign run, in the campaign's order
+  DIR/campaign.lock    held by the campaign writing DIR (a second one exits 1)
 
 A run folder appears only whole: it is written under a temporary name
 (DIR/runs/.tmp-*) and renamed, so a client killed at any moment leaves no
@@ -13,6 +14,7 @@ its run id, or failed-<spec key> when it failed before its configuration
 was read) is made again by the next invocation.
 """
 import csv
+import fcntl
 import io
 import shutil
 import uuid
@@ -48,13 +50,24 @@ def metric(metrics, dotted):
     return value
 
 
+class Busy(Exception):
+    pass
+
+
 class Store:
     """DIR/runs and DIR/index.csv of one campaign output folder."""
 
     def __init__(self, out):
+        """Takes DIR for this process (DIR/campaign.lock): two campaigns
+        writing one folder at once would undo each other's temporary folders."""
         self.out = Path(out)
         self.runs = self.out / "runs"
         self.runs.mkdir(parents=True, exist_ok=True)
+        self.lock = open(self.out / "campaign.lock", "w")
+        try:
+            fcntl.flock(self.lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            raise Busy("%s: another campaign is writing this folder (campaign.lock)" % self.out)
         for leftover in self.runs.glob(".*"):  # a killed client's temporary folders
             shutil.rmtree(leftover, ignore_errors=True)
 

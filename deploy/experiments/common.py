@@ -50,6 +50,9 @@ def parse_args(experiment, description, quick_help, extra=None):
         args.seeds = 2 if args.quick else 5
     if args.seeds < 1:
         parser.error("--seeds must be at least 1")
+    missing = [str(f) for f in args.config if not f.is_file()]
+    if missing:
+        parser.error("--config: no such file: %s" % ", ".join(missing))
     return args
 
 
