@@ -137,12 +137,12 @@ class Workers:
         return len(self.checked & addresses)
 
 
-def _submit(client, todo, mode, identity):
+def _submit(client, todo, mode, identity, probe):
     futures = {}
     for spec, key in todo:
         digests = {f: campaign_file.file_digest(f) for f in spec.files()}
         future = client.submit(campaign_worker.execute, spec.scenario, spec.arguments(), mode, str(REPO), str(BUILD),
-                               identity, digests, key="ugv-run-" + key, pure=False)
+                               identity, digests, probe, key="ugv-run-" + key, pure=False)
         futures[future] = (spec, key)
     return futures
 
@@ -188,7 +188,7 @@ def run(specs, mode, out, scheduler=None, jobs=None):
             if workers.check() == 0:
                 sys.exit("campaign: no worker runs this commit and build")
             print("campaign: %d workers, scheduler %s" % (len(workers.checked), client.scheduler.address), flush=True)
-            futures = _submit(client, todo, mode, identity)
+            futures = _submit(client, todo, mode, identity, store.probe())
             progress, checked = Progress(len(todo)), time.monotonic()
             usable = checked  # when a worker that may make the runs was last seen
             while futures:
@@ -222,6 +222,7 @@ def run(specs, mode, out, scheduler=None, jobs=None):
         if client is not None:
             _close(client, cluster)
         rows = store.write_index(specs, keys)
+        store.close()
     return rows, sum(r["status"] == "failed" for r in rows)
 
 

@@ -6,7 +6,8 @@
   DIR/campaign.lock    held by the campaign writing DIR (a second one exits 1)
 
 A run folder appears only whole: it is written under a temporary name
-(DIR/runs/.tmp-*) and renamed, so a client killed at any moment leaves no
+(DIR/runs/.tmp-*: by the client from the files a worker returned, or by a
+worker that sees DIR itself, on a shared file system) and renamed, so a client killed at any moment leaves no
 half-written folder where a run is looked for. The folders are the record:
 the next invocation reads their campaign_run.yaml to skip every run already
 done (index.csv is rewritten from them). A failed run's folder (named by
@@ -22,7 +23,7 @@ from pathlib import Path
 
 import yaml
 
-from campaign_worker import LOG  # each run's log, in its folder
+from campaign_worker import LOG, new_folder  # LOG: each run's log, in its folder
 
 RECORD = "campaign_run.yaml"
 # index.csv's headline metrics: column -> metrics.yaml key.
@@ -84,6 +85,24 @@ class Store:
         """{spec key: folder} of the runs made and complete."""
         return {key: folder for key, (folder, _, status) in self.records().items() if status == "done"}
 
+    def temporary(self):
+        """A new empty folder DIR/runs/.tmp-*, never taken for a run."""
+        return new_folder(self.runs, ".tmp-")
+
+    def probe(self):
+        """(path, token) of a file a worker reads to tell whether it sees DIR
+        (then it writes its runs into DIR/runs itself, see campaign_worker)."""
+        token = uuid.uuid4().hex
+        path = self.runs / (".probe-" + token)
+        path.write_text(token)
+        return str(path), token
+
+    def close(self):
+        """Removes the probe files and lets DIR go (campaign.lock)."""
+        for probe in self.runs.glob(".probe-*"):
+            probe.unlink(missing_ok=True)
+        self.lock.close()
+
     def store(self, spec, key, result, failure_log=None):
         """Writes a worker's result for `spec` as its run folder; returns it.
         A folder already done for another spec of the same run id (the same
@@ -100,13 +119,19 @@ class Store:
             if old["status"] == "done":
                 old["runs"] = [e for e in old["runs"] if e["key"] != key] + [entry]
                 _write_atomically(existing, yaml.safe_dump(old, sort_keys=False))
+                if "folder" in result:
+                    shutil.rmtree(result["folder"], ignore_errors=True)
                 return target
-        temporary = self.runs / (".tmp-%s-%s" % (name, uuid.uuid4().hex[:8]))
-        temporary.mkdir()
-        for relative, data in result["files"].items():
-            path = temporary / relative
-            path.parent.mkdir(parents=True, exist_ok=True)
-            path.write_bytes(data)
+        if "folder" in result:  # written by a worker that sees DIR, under a temporary name
+            temporary = Path(result["folder"])
+            if temporary.parent != self.runs or not temporary.name.startswith(".tmp-"):
+                raise ValueError("a worker's run folder outside %s: %s" % (self.runs, temporary))
+        else:
+            temporary = self.temporary()
+            for relative, data in result["files"].items():
+                path = temporary / relative
+                path.parent.mkdir(parents=True, exist_ok=True)
+                path.write_bytes(data)
         if failure_log:
             with open(temporary / LOG, "a") as log:
                 log.write(failure_log)

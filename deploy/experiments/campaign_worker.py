@@ -1,6 +1,9 @@
 """What a Dask worker does for deploy/experiments/campaign.py: one run of a
 campaign in a scratch folder of its own, returned whole to the client (the
 machines need not share a file system), and the commit and build it runs.
+A worker that sees the client's output folder (a local cluster, or a shared
+file system: it finds the client's probe file there) writes the run in
+place under a temporary name instead, and returns only that name.
 
 The client sends these functions by value (cloudpickle), so a worker needs
 the project checked out and built at the client's path (the binaries may
@@ -42,6 +45,7 @@ LOG = "run.log"
 EVENT = "ugv-campaign"  # the Dask event topic on which a worker says it refused a run
 PR_SET_PDEATHSIG = 1
 _identities = {}  # (repo, build, mode, binaries' mtimes) -> identity, per worker process
+_probes = {}      # (probe path, token) -> whether this worker sees the client's folder
 
 
 def build_dir(client_build):
@@ -155,12 +159,37 @@ def _outcome(folder, mode, exit_code):
     return "done", ident
 
 
-def execute(scenario, arguments, mode, repo, client_build, client_identity, digests):
+def new_folder(parent, prefix):
+    """A new empty folder in `parent` (mkdtemp, then the umask's mode, not 0700)."""
+    folder = tempfile.mkdtemp(prefix=prefix, dir=parent)
+    mask = os.umask(0)
+    os.umask(mask)
+    os.chmod(folder, 0o777 & ~mask)
+    return Path(folder)
+
+
+def _sees(probe):
+    """Whether this worker sees the client's folder: the probe file (path,
+    token) of campaign_store.Store.probe() is there with its token."""
+    path, token = probe
+    if probe not in _probes:
+        try:
+            with open(path) as f:
+                _probes[probe] = f.read() == token
+        except OSError:
+            _probes[probe] = False
+    return _probes[probe]
+
+
+def execute(scenario, arguments, mode, repo, client_build, client_identity, digests, probe):
     """Makes one run (of RunSpec's scenario and arguments(): plain data, which
-    needs no module of the client to unpickle) on this worker; returns {"status": "done" | "failed",
-    "exit_code", "run_id", "files": {relative path: bytes}, "seconds",
-    "worker"}. A worker of another commit or build closes itself and hands
-    the run back to the scheduler (distributed.Reschedule)."""
+    needs no module of the client to unpickle) on this worker; returns
+    {"status": "done" | "failed", "exit_code", "run_id", "seconds",
+    "worker"} and either "files" ({relative path: bytes}, from a scratch
+    folder of the worker's own) or, when the worker sees the client's folder
+    (`probe`), "folder": the run written in place under a temporary name,
+    for the client to rename. A worker of another commit or build closes
+    itself and hands the run back to the scheduler (distributed.Reschedule)."""
     from distributed import Reschedule, get_worker
 
     worker = get_worker()
@@ -171,9 +200,14 @@ def execute(scenario, arguments, mode, repo, client_build, client_identity, dige
         worker.loop.add_callback(worker.close, nanny=True, reason="ugv campaign: other commit or build")
         raise Reschedule()
     build = build_dir(client_build)
-    scratch = Path(tempfile.mkdtemp(prefix="ugv-run-", dir=worker.local_directory))
-    folder = scratch / "run"
-    folder.mkdir()
+    in_place = _sees(probe)
+    if in_place:
+        scratch = folder = new_folder(os.path.dirname(probe[0]), ".tmp-")
+    else:
+        scratch = Path(tempfile.mkdtemp(prefix="ugv-run-", dir=worker.local_directory))
+        folder = scratch / "run"
+        folder.mkdir()
+    kept = False
     try:
         changed = [f for f, d in digests.items() if not os.path.isfile(f) or file_digest(f) != d]
         start = time.monotonic()
@@ -193,8 +227,15 @@ def execute(scenario, arguments, mode, repo, client_build, client_identity, dige
                                            preexec_fn=_die_with_parent).returncode
         seconds = time.monotonic() - start
         status, ident = _outcome(folder, mode, exit_code)
-        return {"status": status, "exit_code": exit_code, "run_id": ident, "files": _read_files(folder),
-                "seconds": seconds, "worker": worker.address}
+        result = {"status": status, "exit_code": exit_code, "run_id": ident, "seconds": seconds,
+                  "worker": worker.address}
+        if in_place:
+            result["folder"] = str(folder)
+        else:
+            result["files"] = _read_files(folder)
+        kept = in_place
+        return result
     finally:
-        shutil.rmtree(scratch, ignore_errors=True)
+        if not kept:
+            shutil.rmtree(scratch, ignore_errors=True)
 
