@@ -11,7 +11,9 @@ local cluster of one worker (a fresh --out each time). Per-run cost of the
 campaign: the interval between consecutive runs landing in --out (each
 folder's campaign_run.yaml is written when its run arrives; the first run,
 which waits for the cluster to start, is left out); of ugv_sim: its wall
-time. Overhead = median interval / median ugv_sim time - 1. Then the same
+time. Overhead = median interval / median ugv_sim time - 1; the runner's
+own share = the interval less that run's ugv_sim time on its worker
+(campaign_run.yaml's seconds), median. Then the same
 campaign on two workers: throughput (runs per minute between the first and
 the last run landing) with 1 and 2 workers side by side. Writes
 bench.yaml and prints a table; nothing is asserted (wall clock).
@@ -34,18 +36,22 @@ SCENARIO = campaign.REPO / "deploy" / "scenarios" / "circle.yaml"
 
 
 def direct(runs, sets, out):
+    """ugv_sim's wall time for each run, each into a new folder, as in a
+    campaign (rewriting the files of an earlier run costs ext4 about 12 %
+    more: it flushes a truncated file's data when it is closed)."""
     times = []
     for seed in range(1, runs + 1):
         start = time.monotonic()
         subprocess.run([str(campaign.BUILD / "ugv_sim"), "--config", str(SCENARIO), "--seed", str(seed)] +
-                       [a for s in sets for a in ("--set", s)] + ["--out", str(out), "--log-level", "warn"],
+                       [a for s in sets for a in ("--set", s)] + ["--out", str(out / str(seed)), "--log-level", "warn"],
                        check=True)
         times.append(time.monotonic() - start)
     return times
 
 
 def through_campaign(runs, sets, jobs, out):
-    """(landing times of the runs, sorted; the client's wall time)."""
+    """([(landing time, ugv_sim's seconds on its worker)] sorted by landing;
+    the client's wall time)."""
     path = out.parent / (out.name + ".yaml")
     grid = {s.split("=", 1)[0]: [yaml.safe_load(s.split("=", 1)[1])] for s in sets}
     path.write_text(yaml.safe_dump({"scenarios": [str(SCENARIO)], "set": grid, "seeds": {"first": 1, "count": runs}}))
@@ -53,11 +59,12 @@ def through_campaign(runs, sets, jobs, out):
     subprocess.run([sys.executable, str(campaign.REPO / "deploy/experiments/campaign.py"), str(path), "--out",
                     str(out), "--jobs", str(jobs)], check=True, stdout=subprocess.DEVNULL)
     wall = time.monotonic() - start
-    return sorted(p.stat().st_mtime for p in (out / "runs").glob("*/" + campaign_store.RECORD)), wall
+    records = (out / "runs").glob("*/" + campaign_store.RECORD)
+    return sorted((p.stat().st_mtime, yaml.safe_load(p.read_text())["seconds"]) for p in records), wall
 
 
 def rate(landed):
-    return 60 * (len(landed) - 1) / (landed[-1] - landed[0])
+    return 60 * (len(landed) - 1) / (landed[-1][0] - landed[0][0])
 
 
 def main():
@@ -70,11 +77,12 @@ def main():
     sets = args.set or ["controller.algorithm=lqr"]
     if args.runs < 3 or args.rounds < 1 or any("=" not in s for s in sets):
         parser.error("--runs at least 3, --rounds at least 1, --set KEY=VALUE")
-    sims, intervals, one = [], [], []
+    sims, intervals, shares, one = [], [], [], []
     for round_ in range(args.rounds):
-        sims += direct(args.runs, sets, args.out / "direct")
+        sims += direct(args.runs, sets, args.out / ("direct_%d" % round_))
         landed, wall = through_campaign(args.runs, sets, 1, args.out / ("jobs1_%d" % round_))
-        intervals += [b - a for a, b in zip(landed, landed[1:])]
+        intervals += [b[0] - a[0] for a, b in zip(landed, landed[1:])]
+        shares += [b[0] - a[0] - b[1] for a, b in zip(landed, landed[1:])]  # the interval less ugv_sim's own time
         one.append((rate(landed), wall))
         print("round %d: ugv_sim median %.3f s, campaign interval median %.3f s" % (
             round_ + 1, statistics.median(sims), statistics.median(intervals)), flush=True)
@@ -85,6 +93,7 @@ def main():
               "ugv_sim_median_s": round(statistics.median(sims), 4),
               "campaign_interval_median_s": round(statistics.median(intervals), 4),
               "overhead": round(overhead, 4),
+              "runner_share_median_ms": round(1000 * statistics.median(shares), 1),
               "one_worker": {"runs_per_min": [round(r, 2) for r, _ in one], "wall_s": [round(w, 1) for _, w in one]},
               "two_workers": {"runs_per_min": round(two[0], 2), "wall_s": round(two[1], 1)}}
     (args.out / "bench.yaml").write_text(yaml.safe_dump(result, sort_keys=False))
@@ -95,8 +104,10 @@ def main():
                                                       " / ".join("%.1f" % r for r, _ in one),
                                                       " / ".join("%.0f" % w for _, w in one)))
     print("| campaign, 2 workers | — | %.1f | %.0f |" % two)
-    print("overhead per run: %+.1f %% (median over %d x %d runs); %s" % (100 * overhead, args.rounds, args.runs,
-                                                                      args.out / "bench.yaml"))
+    print("overhead per run: %+.1f %% (median over %d x %d runs); the runner's own share of an interval (less "
+          "ugv_sim's time on the worker): %.1f ms, median; %s" % (100 * overhead, args.rounds, args.runs,
+                                                                   1000 * statistics.median(shares),
+                                                                   args.out / "bench.yaml"))
 
 
 if __name__ == "__main__":

@@ -21,9 +21,7 @@ import shutil
 import uuid
 from pathlib import Path
 
-import yaml
-
-from campaign_worker import LOG, new_folder  # LOG: each run's log, in its folder
+from campaign_worker import LOG, dump_yaml, load_yaml, new_folder  # LOG: each run's log, in its folder
 
 RECORD = "campaign_run.yaml"
 # index.csv's headline metrics: column -> metrics.yaml key.
@@ -76,7 +74,7 @@ class Store:
         """{spec key: (folder, its entry, status)} of every run folder."""
         found = {}
         for record_path in self.runs.glob("*/" + RECORD):
-            record = yaml.safe_load(record_path.read_text())
+            record = load_yaml(record_path.read_text())
             for entry in record["runs"]:
                 found[entry["key"]] = (record_path.parent, entry, record["status"])
         return found
@@ -115,10 +113,10 @@ class Store:
                   "worker": result.get("worker", ""), "runs": [entry]}
         existing = target / RECORD
         if existing.is_file() and result["status"] == "done":
-            old = yaml.safe_load(existing.read_text())
+            old = load_yaml(existing.read_text())
             if old["status"] == "done":
                 old["runs"] = [e for e in old["runs"] if e["key"] != key] + [entry]
-                _write_atomically(existing, yaml.safe_dump(old, sort_keys=False))
+                _write_atomically(existing, dump_yaml(old))
                 if "folder" in result:
                     shutil.rmtree(result["folder"], ignore_errors=True)
                 return target
@@ -135,7 +133,7 @@ class Store:
         if failure_log:
             with open(temporary / LOG, "a") as log:
                 log.write(failure_log)
-        (temporary / RECORD).write_text(yaml.safe_dump(record, sort_keys=False))
+        (temporary / RECORD).write_text(dump_yaml(record))
         if target.exists():  # a failed run made again, or a run made with another build
             retired = self.runs / (".old-%s-%s" % (name, uuid.uuid4().hex[:8]))
             target.rename(retired)
@@ -156,14 +154,14 @@ class Store:
             if key not in records:
                 continue
             folder, _, status = records[key]
-            record = yaml.safe_load((folder / RECORD).read_text())
+            record = load_yaml((folder / RECORD).read_text())
             scenario, layers, sets = spec.describe()
             row = {"run_id": "" if folder.name.startswith("failed-") else folder.name, "scenario": scenario,
                    "layers": layers, "set": sets, "seed": spec.seed, "status": status,
                    "exit_code": record["exit_code"], "log": str(folder.relative_to(self.out) / LOG),
                    "seconds": "%.3f" % record["seconds"] if record.get("seconds") is not None else "",
                    "worker": record.get("worker", "")}
-            metrics = yaml.safe_load((folder / "metrics.yaml").read_text()) if status == "done" else None
+            metrics = load_yaml((folder / "metrics.yaml").read_text()) if status == "done" else None
             for column, dotted in HEADLINE.items():
                 row[column] = metric(metrics, dotted) if metrics else ""
             rows.append(dict(row, folder=folder))

@@ -48,6 +48,17 @@ _identities = {}  # (repo, build, mode, binaries' mtimes) -> identity, per worke
 _probes = {}      # (probe path, token) -> whether this worker sees the client's folder
 
 
+def load_yaml(text):
+    """yaml.safe_load with libyaml where PyYAML has it (ten times faster: a
+    run's config.yaml and metrics.yaml are read for every run)."""
+    return yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+
+
+def dump_yaml(data):
+    """yaml.safe_dump, keys in their order, with libyaml where PyYAML has it."""
+    return yaml.dump(data, Dumper=getattr(yaml, "CSafeDumper", yaml.SafeDumper), sort_keys=False)
+
+
 def build_dir(client_build):
     """The worker's build folder: its $UGV_BUILD_DIR, else the client's path."""
     return Path(os.environ.get("UGV_BUILD_DIR") or client_build)
@@ -143,11 +154,11 @@ def _outcome(folder, mode, exit_code):
     if not config.is_file():
         return "failed", ""
     text = config.read_text()
-    effective = yaml.safe_load(text)
+    effective = load_yaml(text)
     ident = run_id(text, int(effective["seed"]))
     if exit_code != 0 or not (folder / "metrics.yaml").is_file():
         return "failed", ident
-    metrics = yaml.safe_load((folder / "metrics.yaml").read_text())
+    metrics = load_yaml((folder / "metrics.yaml").read_text())
     if mode != "sim" and metrics["dds"]["run_id"] != ident:
         raise RuntimeError("run id %s of ugv_merge is not campaign_worker.run_id's %s" % (metrics["dds"]["run_id"],
                                                                                        ident))
