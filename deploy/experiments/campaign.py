@@ -87,11 +87,15 @@ class Progress:
 
 def _cluster(scheduler, jobs):
     """(client, local cluster or None)."""
+    import dask
     from distributed import Client, LocalCluster
     if scheduler:
         client = Client(scheduler, timeout="20s")
         client.wait_for_workers(1, timeout=WORKER_WAIT_S)
         return client, None
+    # Dask's sampling profiler wakes every 10 ms in each worker: CPU taken
+    # from the runs, for a task that only waits for its process.
+    dask.config.set({"distributed.worker.profile.enabled": False})
     cluster = LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True, host="127.0.0.1",
                            dashboard_address="127.0.0.1:0", worker_dashboard_address="127.0.0.1:0",
                            silence_logs=logging.CRITICAL)
