@@ -16,13 +16,11 @@ realtime) take the first free DDS domain of the host by a lock file, so
 the runs of several workers of one host never share a domain.
 """
 import contextlib
-import ctypes
 import fcntl
 import hashlib
 import math
 import os
 import shutil
-import signal
 import socket
 import subprocess
 import tempfile
@@ -43,7 +41,10 @@ DDS_ENVIRONMENT = ("FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_F
 DOMAINS = range(10, 230)  # Fast DDS allows 0..232; the tests use the low ones
 LOG = "run.log"
 EVENT = "ugv-campaign"  # the Dask event topic on which a worker says it refused a run
-PR_SET_PDEATHSIG = 1
+# SIGTERM to the run's process when the worker thread that started it ends
+# (prctl PR_SET_PDEATHSIG, kept across exec). util-linux's setpriv, not a
+# preexec_fn: that makes Python fork the whole worker, about 24 ms a run.
+DIE_WITH_WORKER = ["setpriv", "--pdeathsig", "TERM", "--"]
 _identities = {}  # (repo, build, mode, binaries' mtimes) -> identity, per worker process
 _probes = {}      # (probe path, token) -> whether this worker sees the client's folder
 
@@ -108,11 +109,6 @@ def run_id(config_text, seed):
     for byte in config_text.encode():
         h = ((h ^ byte) * 0x100000001B3) & mask
     return "%016x" % mix(h ^ mix(seed))
-
-
-def _die_with_parent():
-    """In the child before exec: SIGTERM when the worker thread that started it ends."""
-    ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
 
 
 class _Domain:
@@ -233,9 +229,9 @@ def execute(scenario, arguments, mode, repo, client_build, client_identity, dige
                 command = _command(scenario, arguments, mode, repo, build, folder, domain)
                 log.write(" ".join(command) + "\n")
                 log.flush()
-                exit_code = subprocess.run(command, cwd=repo, env=environment, stdout=log, stderr=subprocess.STDOUT,
-                                           stdin=subprocess.DEVNULL, start_new_session=True,
-                                           preexec_fn=_die_with_parent).returncode
+                exit_code = subprocess.run(DIE_WITH_WORKER + command, cwd=repo, env=environment, stdout=log,
+                                           stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                                           start_new_session=True).returncode
         seconds = time.monotonic() - start
         status, ident = _outcome(folder, mode, exit_code)
         result = {"status": status, "exit_code": exit_code, "run_id": ident, "seconds": seconds,
