@@ -38,7 +38,8 @@ BINARIES = {"sim": ("ugv_sim",),
 # a discovery server; a distributed run must only ever use loopback.xml.
 DDS_ENVIRONMENT = ("FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_FILE",
                    "ROS_DISCOVERY_SERVER", "FASTDDS_ENVIRONMENT_FILE", "UGV_DOMAIN")
-DOMAINS = range(10, 230)  # Fast DDS allows 0..232; the tests use the low ones
+DOMAINS = range(10, 230)  # of the 0..232 Fast DDS allows; 0, the default, is left to runs by hand
+DOMAIN_LOCK = "/tmp/ugv_test_domain_%d.lock"
 LOG = "run.log"
 EVENT = "ugv-campaign"  # the Dask event topic on which a worker says it refused a run
 # SIGTERM to the run's process when the worker thread that started it ends
@@ -112,11 +113,14 @@ def run_id(config_text, seed):
 
 
 class _Domain:
-    """The first DDS domain of this host that no other run holds (flock)."""
+    """The first DDS domain of this host that no other run holds: an flock on
+    DOMAIN_LOCK, the lock files of the distributed tests' claimDomain()
+    (tests/distributed/harness.hpp), so campaign runs and tests never share
+    a domain either."""
 
     def __enter__(self):
         for domain in DOMAINS:
-            handle = open(os.path.join(tempfile.gettempdir(), "ugv_campaign_domain_%d.lock" % domain), "w")
+            handle = open(DOMAIN_LOCK % domain, "w")
             try:
                 fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
             except OSError:

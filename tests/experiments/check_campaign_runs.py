@@ -11,6 +11,9 @@ runs of ugv_sim, a few tenths of a second each):
   failed with ugv_sim's exit code 2 and its log naming the key, and the
   campaign exits 1 saying 1 of 2 runs failed; started again, it retries
   only that run;
+- lock-step: a run in mode lockstep (four DDS processes, loopback) lands
+  in the folder named by the merge's own run id, the C++ one, and its
+  trajectory.csv equals ugv_sim's;
 - another build: on a loopback `dask scheduler` with two `dask worker`s,
   one of them with a ugv_sim that differs by one byte, the campaign names
   and refuses that worker and the other makes every run.
@@ -171,6 +174,26 @@ def check_failed_run(work):
     expect("1 already done in" in done.stdout and "1 to make" in done.stdout, "again: only the failed run retried")
 
 
+def check_lockstep_run_id(work):
+    # The run id is computed in Python (campaign_worker.run_id) from the run's
+    # config.yaml; in lock-step mode the merge writes the C++ one beside it.
+    out = work / "lockstep"
+    shutil.rmtree(out, ignore_errors=True)
+    path = write(work / "lockstep.yaml", "scenarios: [deploy/scenarios/circle.yaml]\n"
+                 "set: {controller.algorithm: [pid], duration_s: [1]}\nseeds: [5]\nmode: lockstep\n")
+    done = campaign(path, out, "--jobs", "1")
+    print(done.stdout[-800:], done.stderr[-800:])
+    rows = index(out) if done.returncode == 0 else []
+    expect(len(rows) == 1 and rows[0]["status"] == "done", "a lock-step run through the campaign is done")
+    if rows:
+        folder = out / "runs" / rows[0]["run_id"]
+        merged = (folder / "metrics.yaml").read_text()
+        expect('run_id: "%s"' % rows[0]["run_id"] in merged,
+               "its folder is named by the merge's own dds.run_id (%s)" % rows[0]["run_id"])
+        expect(alone(rows[0], work) == (folder / "trajectory.csv").read_bytes(),
+               "its trajectory.csv equals ugv_sim's run alone")
+
+
 def check_other_build(work):
     out = work / "refused"
     shutil.rmtree(out, ignore_errors=True)
@@ -216,7 +239,7 @@ def check_other_build(work):
 
 
 def main():
-    run_checks(__doc__, [check_interrupt_and_resume, check_failed_run, check_other_build])
+    run_checks(__doc__, [check_interrupt_and_resume, check_failed_run, check_lockstep_run_id, check_other_build])
 
 
 if __name__ == "__main__":
