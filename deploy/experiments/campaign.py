@@ -28,6 +28,7 @@ import logging
 import os
 import signal
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -165,7 +166,6 @@ def run(specs, mode, out, scheduler=None, jobs=None):
     order, count failed). Raises Interrupted on SIGINT / SIGTERM after
     writing index.csv for what was done."""
     import cloudpickle
-    from distributed import wait
     cloudpickle.register_pickle_by_value(campaign_worker)
     cloudpickle.register_pickle_by_value(campaign_file)
     identity = campaign_worker.identity(str(REPO), str(BUILD), mode)
@@ -195,11 +195,13 @@ def run(specs, mode, out, scheduler=None, jobs=None):
             futures = _submit(client, todo, mode, identity, store.probe())
             progress, checked = Progress(len(todo)), time.monotonic()
             usable = checked  # when a worker that may make the runs was last seen
+            ready = threading.Event()  # set by Dask's thread as each run finishes
+            for future in futures:
+                future.add_done_callback(lambda _: ready.set())
             while futures:
-                try:  # wakes at the first run finished, or after POLL_S to look at the cluster
-                    finished = wait(list(futures), timeout=POLL_S, return_when="FIRST_COMPLETED").done
-                except TimeoutError:
-                    finished = ()
+                ready.wait(POLL_S)  # a run finished, or time to look at the cluster
+                ready.clear()
+                finished = [f for f in futures if f.done()]
                 for future in finished:
                     spec, key = futures.pop(future)
                     result, error = _result(future)

@@ -35,7 +35,8 @@ endforeach()
 # (check_campaign_file.py, about 3 s); and on
 # real short PID / LQR runs, SIGINT and resume on the local cluster, a
 # failed run recorded and retried, and a loopback cluster refusing a worker
-# of another build (check_campaign_runs.py, 25-50 s on two cores).
+# of another build, and a lock-step run named by the merge's run id
+# (check_campaign_runs.py, 30-60 s on two cores).
 add_test(NAME experiments.campaign_file
          COMMAND ${UGV_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_campaign_file.py
                  ${PROJECT_BINARY_DIR}/experiments/campaign_file)
