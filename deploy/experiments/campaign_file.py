@@ -177,3 +177,7 @@ def load(path):
     except yaml.YAMLError as error:
         raise CampaignError(where, "(file)", "not YAML: %s" % str(error).replace("\n", " "))
     return parse(document, where)
+
+
+if __name__ == "__main__":  # a module of campaign.py, not a command: say what it is
+    print(__doc__)

@@ -183,3 +183,7 @@ def _write_atomically(path, text):
     with open(temporary, "w") as f:
         f.write(text)
     temporary.replace(path)
+
+
+if __name__ == "__main__":  # a module of campaign.py, not a command: say what it is
+    print(__doc__)

@@ -250,3 +250,7 @@ def execute(scenario, arguments, mode, repo, client_build, client_identity, dige
         if not kept:
             shutil.rmtree(scratch, ignore_errors=True)
 
+
+
+if __name__ == "__main__":  # a module of campaign.py, not a command: say what it is
+    print(__doc__)
