@@ -8,6 +8,7 @@ table, the defaults' score is the one docs/design.md quotes for PID
     check_tune_methods.py WORK_DIR
 """
 import re
+import shutil
 import sys
 from pathlib import Path
 
@@ -26,6 +27,7 @@ PID_DEFAULTS_CM = 10.48
 
 def check_pid_tuning(work):
     out = work / "pid"
+    shutil.rmtree(out, ignore_errors=True)  # the runs themselves are under test, not kept from an earlier call
     done = run([sys.executable, TUNE, "pid", "--out", out, "--jobs", "2"])
     print(done.stdout[-2000:], done.stderr[-2000:])
     expect(done.returncode == 0, "tune_methods.py pid exits 0 (%d)" % done.returncode)
