@@ -139,4 +139,4 @@ set_tests_properties(tests.every_test_has_one_tier PROPERTIES LABELS quick)
 # refuses misuse with exit 2.
 add_test(NAME deploy.scripts_answer_help
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/help_test.sh)
-set_tests_properties(deploy.scripts_answer_help PROPERTIES LABELS quick)
+set_tests_properties(deploy.scripts_answer_help PROPERTIES ENVIRONMENT UGV_SYSTEM_PYTHON=${UGV_SYSTEM_PYTHON} LABELS quick)

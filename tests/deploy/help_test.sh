@@ -25,13 +25,17 @@ check() {  # check NAME COMMAND...: exit 0, some usage text, no side effect
 for script in main run_scenario run_node merge_run setup test; do
   check "$script.sh" bash "$repo/deploy/$script.sh" --help
 done
-if python3 -c 'import matplotlib, numpy, yaml' 2>/dev/null; then
+# The experiments run under the Debian interpreter ($UGV_SYSTEM_PYTHON, set
+# by ctest), which has what deploy/setup.sh installs; every file with a main
+# is a script (the others, common.py and paper.py, are modules).
+python=${UGV_SYSTEM_PYTHON:-python3}
+if "$python" -c 'import matplotlib, numpy, yaml' 2>/dev/null; then
   for script in "$repo"/deploy/experiments/*.py; do
-    [[ $(basename "$script") == common.py ]] && continue
-    check "$(basename "$script")" python3 "$script" --help
+    grep -q '__main__' "$script" || continue
+    check "$(basename "$script")" "$python" "$script" --help
   done
 else
-  echo "note: matplotlib/numpy/yaml missing: the experiments' --help not checked (deploy/setup.sh installs them)"
+  echo "FAILED: $python lacks matplotlib, numpy or yaml (deploy/setup.sh installs them)"; failed=1
 fi
 # Misuse is refused with exit 2 and the usage on stderr.
 for script in run_scenario run_node merge_run; do
