@@ -59,7 +59,12 @@ ugv_library(ugv_controller controller DEPS ugv_common ${UGV_NLOPT_TARGET})
 ugv_library(ugv_actuator actuator DEPS ugv_common)
 # Scenario YAML -> every component's Options; shared by all executables.
 ugv_library(ugv_scenario scenario DEPS ugv_sensor ugv_channel ugv_controller ugv_actuator yaml-cpp CLI11::CLI11)
-ugv_library(ugv_simcore sim/core DEPS ugv_scenario)
+# What a run shows in Foxglove: channels, JSON encoding, the MCAP writer.
+find_package(nlohmann_json 3 REQUIRED)
+find_package(ZLIB REQUIRED)  # CRC-32
+find_package(zstd REQUIRED)  # chunk compression
+ugv_library(ugv_foxglove foxglove DEPS ugv_common nlohmann_json::nlohmann_json ZLIB::ZLIB zstd::libzstd_shared)
+ugv_library(ugv_simcore sim/core DEPS ugv_scenario ugv_foxglove)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/ugv_sim.cpp)
   add_executable(ugv_sim sim/ugv_sim.cpp)

@@ -7,6 +7,8 @@
 // from one thread and need not be copyable.
 #pragma once
 
+#include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +30,15 @@ struct ControlDecision {
   /// Route guidance (MPC only): 0 none, 1 following a route planned
   /// earlier, 2 route planned at this slot.
   int route = 0;
+  // What a viewer shows of the decision (the telemetry topics, run.mcap);
+  // no decision reads them.
+  /// The estimate's covariance over (x, y, theta), row-major (MPC only).
+  std::optional<std::array<double, 9>> covariance;
+  /// The obstacles the plan kept clear of: predicted to slot k, each radius
+  /// grown by the uncertainty margin (MPC only).
+  std::vector<Obstacle> kept_clear;
+  /// The path guide's path over the horizon, where a window is in force.
+  std::vector<Pose> path_window;
 };
 
 class Controller {

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian bookworm packages the testbed needs (only those that are
-# missing), then configures and builds it in ${UGV_BUILD_DIR:-build}.
+# missing), then configures and builds it in ${UGV_BUILD_DIR:-build}, and
+# installs the npm packages of the Foxglove tests (tests/foxglove/, pinned by
+# its package-lock.json) with `npm ci` when they are missing or stale.
 # Safe to run again: a second run installs nothing and rebuilds incrementally.
 #
 #   deploy/setup.sh
@@ -23,7 +25,11 @@ packages=(
   python3 python3-matplotlib python3-numpy python3-pil python3-scipy python3-yaml
   python3-dask python3-distributed
   iproute2 nftables iptables libnetfilter-queue-dev
+  nlohmann-json3-dev libwebsocketpp-dev libasio-dev zlib1g-dev libzstd-dev
 )
+# Node.js and npm run the official Foxglove clients of the tests; a machine
+# with its own Node (>= 18) keeps it.
+command -v node > /dev/null && command -v npm > /dev/null || packages+=(nodejs npm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -42,3 +48,9 @@ export CCACHE_BASEDIR="$repo"
 cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache
 cmake --build "$build" -j"$(nproc)"
+
+npm_dir="$repo/tests/foxglove"
+if [[ ! -f $npm_dir/node_modules/.package-lock.json || $npm_dir/package-lock.json -nt $npm_dir/node_modules/.package-lock.json ]]; then
+  echo "setup: npm ci in $npm_dir"
+  npm ci --prefix "$npm_dir" --no-audit --no-fund
+fi

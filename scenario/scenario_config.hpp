@@ -99,6 +99,15 @@ struct RunConfig {
   double peer_timeout_s = 2.5;
 };
 
+/// What a run shows in Foxglove (docs/configuration.md, "foxglove").
+struct FoxgloveConfig {
+  /// ugv_sim and ugv_merge write run.mcap into the run folder.
+  bool mcap = true;
+  /// The distributed processes publish the telemetry topics
+  /// (idl/ugv_telemetry.idl) that ugv_monitor --foxglove serves.
+  bool telemetry = true;
+};
+
 struct ScenarioConfig {
   std::vector<std::string> files;  ///< the layers it was read from, in order
   std::string name;  ///< label, defaults to the first file's stem
@@ -116,6 +125,7 @@ struct ScenarioConfig {
   ControllerConfig controller;
   ActuatorOptions actuator;
   RunConfig run;
+  FoxgloveConfig foxglove;
 
   /// The fully expanded effective configuration as YAML: every key with the
   /// value in force (defaults included, the seed the run uses, paths

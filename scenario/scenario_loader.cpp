@@ -431,6 +431,11 @@ ScenarioConfig readScenario(const std::vector<std::string>& files, const std::ve
   c.run.peer_timeout_s = run.number("peer_timeout_s", c.run.peer_timeout_s, Range::between(0.5, 3600.0));
   run.finish();
 
+  const YamlSection foxglove = top.section("foxglove");
+  c.foxglove.mcap = foxglove.boolean("mcap", c.foxglove.mcap);
+  c.foxglove.telemetry = foxglove.boolean("telemetry", c.foxglove.telemetry);
+  foxglove.finish();
+
   top.finish();
   YAML::Emitter out;
   out << expanded;

@@ -2,7 +2,8 @@
 // (sensor.csv, controller.csv, channel_s2c.csv, channel_c2a.csv,
 // actuator.csv; see node/run_parts.hpp) by slot into the outputs of
 // ugv_sim, written by the same code (TrajectoryRow, RunOutputs,
-// computeMetrics): trajectory.csv, timing.csv, obstacles.csv, metrics.yaml.
+// computeMetrics): trajectory.csv, timing.csv, obstacles.csv, metrics.yaml,
+// and run.mcap (sim/core/run_recorder.hpp; unless foxglove.mcap is off).
 // metrics.yaml gets a `dds:` section from the processes' stats files, and
 // for a real-time run a `realtime:` section (deadline misses per process,
 // per-hop latencies, controller absent and held slots).
@@ -46,6 +47,7 @@
 #include "node/run_parts.hpp"
 #include "sim/core/metrics.hpp"
 #include "sim/core/run_outputs.hpp"
+#include "sim/core/run_recorder.hpp"
 
 namespace ugv {
 namespace {
@@ -305,13 +307,16 @@ int merge(ScenarioArgs args, const std::string& run_dir) {
   const Slot slots = parts.mergeable(realtime);
   const bool complete = slots == config.totalSlots() && !parts.truncated() && parts.seen() == slots;
   RunOutputs outputs(run_dir, config);
+  RunRecorder recorder(run_dir, config);
   std::vector<TrajectoryRow> rows;
   std::vector<ControllerRecord> controller;
   for (Slot k = 0; k < slots; ++k) {
     rows.push_back(rowAt(parts, k, controller.empty() ? nullptr : &controller.back()));
     controller.push_back(rows.back().controller);
     outputs.append(rows.back());
+    recorder.add(rows.back());
   }
+  recorder.finish();
   RunMetrics metrics = computeMetrics(rows, config);
   const RealtimeVerdict verdict = judgeRealtime(stats, config.run.max_deadline_miss_fraction);
   if (realtime) {

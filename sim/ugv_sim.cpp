@@ -1,7 +1,8 @@
 // ugv_sim: runs a whole scenario in one process, slot by slot, and writes
-// trajectory.csv, timing.csv, obstacles.csv, predictions.csv, metrics.yaml
-// and config.yaml (the effective configuration: `--config config.yaml`
-// repeats the run bit for bit) to --out. On a terminal it keeps a progress
+// trajectory.csv, timing.csv, obstacles.csv, predictions.csv, metrics.yaml,
+// config.yaml (the effective configuration: `--config config.yaml`
+// repeats the run bit for bit) and run.mcap (for Foxglove; unless
+// foxglove.mcap is off) to --out. On a terminal it keeps a progress
 // line on stderr.
 // ugv_sim always runs lock-step: it refuses run.mode realtime (from the files
 // or --set) and any --set run.<key> (those keys only steer the distributed
@@ -20,6 +21,7 @@
 #include "sim/core/metrics.hpp"
 #include "sim/core/progress_line.hpp"
 #include "sim/core/run_outputs.hpp"
+#include "sim/core/run_recorder.hpp"
 #include "sim/core/simulation.hpp"
 
 namespace {
@@ -67,6 +69,7 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, requestStop);
   try {
     ugv::RunOutputs outputs(out_dir, config);
+    ugv::RunRecorder recorder(out_dir, config);
     ugv::Simulation simulation(config);
     const ugv::Slot total = config.totalSlots();
     spdlog::info("{}: {} slots, seed {}, controller {} ({} compensation)", config.name, total, config.seed,
@@ -76,10 +79,12 @@ int main(int argc, char** argv) {
     const std::vector<ugv::TrajectoryRow> rows = ugv::runToEnd(simulation, [&](const ugv::TrajectoryRow& row) {
       outputs.append(row);
       outputs.appendPredictions(row.slot(), simulation.lastPredictedPath());
+      recorder.add(row, &simulation.lastDecision());
       progress.update(static_cast<long>(row.slot() + 1));
       return !g_stop_requested;
     });
     progress.finish();
+    recorder.finish();
     if (g_stop_requested) spdlog::warn("stopped by signal after {} slots", rows.size());
     const ugv::RunMetrics metrics = ugv::computeMetrics(rows, config);
     outputs.writeMetrics(ugv::metricsYaml(metrics, config));

@@ -55,6 +55,7 @@ ugv_test_area(channel channel DEPS ugv_channel)
 ugv_test_area(controller controller DEPS ugv_controller)
 ugv_test_area(actuator actuator DEPS ugv_actuator)
 ugv_test_area(scenario scenario DEPS ugv_scenario)
+ugv_test_area(foxglove foxglove DEPS ugv_foxglove)
 ugv_test_area(sim sim DEPS ugv_simcore)
 # The acceptance statistics (full tier): the nominal scenarios over seeds
 # 1-20 (and 1-10 of the eight without its fourth moving obstacle), the worst
@@ -119,6 +120,11 @@ if(TARGET ugv_node)
   set_tests_properties(distributed.realtime_circle_50s PROPERTIES
                        ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
                        RUN_SERIAL TRUE LABELS "full;serial" TIMEOUT 240)
+  # Foxglove: run.mcap read by @mcap/core, from ugv_sim and ugv_merge
+  # (tests/foxglove/, npm packages installed by deploy/setup.sh).
+  add_test(NAME foxglove.mcap_recordings COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/mcap_test.sh)
+  set_tests_properties(foxglove.mcap_recordings PROPERTIES
+                       ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR} LABELS "full" TIMEOUT 300)
 endif()
 # The paper's experiments (deploy/experiments/ with --quick).
 add_subdirectory(experiments)

@@ -6,9 +6,10 @@ The layers, bottom up (README "Architecture"):
     common/                      ground floor: types, models and checks several roles share, DDS glue
     sensor/ channel/ controller/ actuator/
                                  the roles: each includes common/ and itself only
+    foxglove/                    beside the roles: Foxglove channels, JSON, MCAP (common/ and itself)
     scenario/                    YAML -> every role's options, the controller factory
-    sim/core/  node/             the one-process loop / the distributed process shell
-    monitor/                     live inspection of a distributed run (over node/: its profile look-up)
+    sim/core/  node/             the one-process loop (and foxglove/) / the distributed process shell
+    monitor/                     live inspection of a distributed run (over node/: its profile look-up; foxglove/)
     <role>/app/ sim/*.cpp bench/ tests/
                                  executables and tests: anything below them
 
@@ -23,7 +24,7 @@ import sys
 import tempfile
 
 ROLES = ("sensor", "channel", "controller", "actuator")
-TOP = ("common", "scenario", "sim", "node", "monitor") + ROLES
+TOP = ("common", "foxglove", "scenario", "sim", "node", "monitor") + ROLES
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
 
 
@@ -34,7 +35,7 @@ def layer_of(rel: str):
         return None
     if parts[0] == "common":
         return "common"
-    if parts[0] in ROLES:
+    if parts[0] in ROLES or parts[0] == "foxglove":
         return parts[0]
     if parts[0] == "scenario":
         return "scenario"
@@ -54,16 +55,16 @@ def allowed(layer: str, target: str) -> bool:
         return True
     if layer == "common":
         return False
-    if layer in ROLES:
+    if layer in ROLES or layer == "foxglove":
         return head == layer
     if layer == "scenario":
         return head in ROLES or head == "scenario"
     if layer == "sim/core":
-        return head in ROLES or head == "scenario" or target.startswith("sim/core/")
+        return head in ROLES or head in ("scenario", "foxglove") or target.startswith("sim/core/")
     if layer == "node":
         return head in ROLES or head in ("scenario", "node")
     if layer == "monitor":
-        return head in ROLES or head in ("scenario", "node", "monitor")
+        return head in ROLES or head in ("scenario", "node", "monitor", "foxglove")
     return True
 
 
@@ -104,6 +105,10 @@ def self_test():
         "monitor/m.cpp": ('#include "sim/core/metrics.hpp"\n', True),
         "node/n.cpp": ('#include "monitor/topic_rate.hpp"\n', True),
         "monitor/app/o.cpp": ('#include "monitor/run_watch.hpp"\n', False),
+        "foxglove/p.cpp": ('#include "common/slot_record.hpp"\n#include "foxglove/encode.hpp"\n', False),
+        "foxglove/q.cpp": ('#include "scenario/scenario_config.hpp"\n', True),
+        "node/r.cpp": ('#include "foxglove/channels.hpp"\n', True),
+        "sim/core/s.cpp": ('#include "foxglove/run_recording.hpp"\n', False),
     }
     with tempfile.TemporaryDirectory() as tmp:
         root = pathlib.Path(tmp)

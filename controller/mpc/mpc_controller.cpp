@@ -4,6 +4,17 @@
 #include "controller/mpc/mpc_decision.hpp"
 
 namespace ugv {
+namespace {
+
+std::array<double, 9> covarianceOf(const Eigen::Matrix3d& p) {
+  std::array<double, 9> out{};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) out[static_cast<std::size_t>(3 * i + j)] = p(i, j);
+  }
+  return out;
+}
+
+}  // namespace
 
 MpcController::MpcController(const StateEstimatorOptions& estimator, const MpcOptions& mpc,
                              const UncertaintyMarginOptions& uncertainty_margin,
@@ -33,6 +44,8 @@ ControlDecision MpcController::step(Slot k, const SensorReading* fresh) {
       obstacles_now, estimate, estimator_.covariance().topLeftCorner<2, 2>(), planner_.options().problem.safety_radius,
       uncertainty_margin_);
   ControlDecision decision = decisionFromPlan(k, estimate, planner_.plan(k, estimate, kept_clear));
+  decision.covariance = covarianceOf(estimator_.covariance());
+  decision.kept_clear = kept_clear;
   estimator_.commitPlan(k, decision.sequence);
   return decision;
 }
@@ -45,6 +58,7 @@ void MpcController::observeOlder(Slot k, const std::vector<SensorReading>& older
 ControlDecision MpcController::hold(Slot k) {
   ControlDecision decision;
   decision.estimate = estimator_.estimate();
+  decision.covariance = covarianceOf(estimator_.covariance());
   decision.sequence = ControlSequence{k, std::vector<Input>(static_cast<std::size_t>(planner_.options().problem.horizon_slots))};
   decision.status_code = kHeldStatusCode;
   decision.status = kHeldStatusName;

@@ -13,6 +13,7 @@ ControlDecision decisionFromPlan(Slot k, const Pose& estimate, MpcPlan plan) {
   decision.status = toString(plan.status);
   decision.iterations = plan.evaluations;
   decision.route = plan.route;
+  decision.path_window = std::move(plan.path_window);
   decision.time_capped = plan.solver_status == SlsqpStatus::kTimeCap;
   decision.fallback = plan.status == MpcStatus::kFallbackShifted || plan.status == MpcStatus::kFallbackStop ||
                       plan.status == MpcStatus::kFallbackWarmStart;

@@ -161,6 +161,9 @@ MpcPlan MpcPlanner::plan(Slot k, const Pose& estimate, const std::vector<Obstacl
   result.max_violation = solved.max_violation;
   result.cost = selected.cost;
   result.slot_inputs = std::move(selected.slot_inputs);
+  for (Slot j = k; j < k + static_cast<Slot>(result.slot_inputs.size()); ++j) {
+    if (const std::optional<Pose> on_path = path_.at(j)) result.path_window.push_back(*on_path);
+  }
   if (selected.fallback()) {
     ++fallbacks_;
     spdlog::debug("slot {}: MPC fell back to {} ({}, nlopt {}, max violation {:.3g}, {} evaluations)", k,

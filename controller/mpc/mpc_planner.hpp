@@ -47,6 +47,7 @@ struct MpcPlan {
   double cost = 0.0;
   double max_violation = 0.0;
   int route = 0;                   ///< as ControlDecision::route
+  std::vector<Pose> path_window;   ///< as ControlDecision::path_window
 };
 
 class MpcPlanner {

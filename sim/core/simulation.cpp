@@ -33,7 +33,7 @@ TrajectoryRow Simulation::step() {
   const ActuationResult actuation = actuator_.actuate(k);
   row.actuator = actuatorRecord(k, actuation, row.c2a.delivered);
 
-  last_predicted_path_ = std::move(station.decision.predicted_path);
+  last_decision_ = std::move(station.decision);
   sensor_.step(actuation.input, row.sensor);
   return row;
 }

@@ -32,7 +32,9 @@ class Simulation {
   TrajectoryRow step();
   /// The controller's predicted states in the last step() (MPC: the shooting
   /// nodes, LQR: its rollout; empty for methods without a prediction).
-  const std::vector<Pose>& lastPredictedPath() const { return last_predicted_path_; }
+  const std::vector<Pose>& lastPredictedPath() const { return last_decision_.predicted_path; }
+  /// The controller's whole decision in the last step().
+  const ControlDecision& lastDecision() const { return last_decision_; }
 
   Slot slot() const { return sensor_.plant().slot(); }
   bool done() const { return slot() >= config_.totalSlots(); }
@@ -49,7 +51,7 @@ class Simulation {
   ControllerStation controller_;
   ChannelLink<ControlSequence> controller_to_actuator_;
   ActuatorLogic actuator_;
-  std::vector<Pose> last_predicted_path_;
+  ControlDecision last_decision_;
 };
 
 /// Runs `simulation` from its current slot to the end and returns every

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# run.mcap, read by the official @mcap/core (check_mcap.js), from both
+# writers: ugv_sim (the circle, 4 s, path guide on) and ugv_merge (the same
+# run as the four DDS processes in lock-step). Recording changes nothing
+# else: with foxglove.mcap=false ugv_sim writes no run.mcap and the same
+# trajectory.csv, predictions.csv and obstacles.csv byte for byte; the
+# distributed run's trajectory.csv equals ugv_sim's.
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+repo=$(cd "$here/../.." && pwd)
+build=${UGV_BUILD_DIR:-$repo/build}
+[[ -d $here/node_modules/@mcap/core ]] || { echo "FAILED: $here/node_modules is missing: run deploy/setup.sh (npm ci)" >&2; exit 1; }
+work=$(mktemp -d /tmp/ugv_mcap_test.XXXXXX)
+trap 'rm -rf "$work"' EXIT
+scenario=$repo/deploy/scenarios/circle.yaml
+short=(--set duration_s=4)
+
+"$build/ugv_sim" --config "$scenario" "${short[@]}" --out "$work/sim" --log-level warn
+"$build/ugv_sim" --config "$scenario" "${short[@]}" --set foxglove.mcap=false --out "$work/off" --log-level warn
+[[ ! -e $work/off/run.mcap ]] || { echo "FAILED: foxglove.mcap=false still wrote run.mcap" >&2; exit 1; }
+for f in trajectory.csv predictions.csv obstacles.csv; do
+  cmp "$work/sim/$f" "$work/off/$f" || { echo "FAILED: $f differs with run.mcap on and off" >&2; exit 1; }
+done
+node "$here/check_mcap.js" "$work/sim"
+
+"$repo/deploy/run_scenario.sh" "$scenario" "${short[@]}" --domain 11 --out "$work/dds" --no-summary > "$work/dds.log" 2>&1 ||
+  { echo "FAILED: the distributed run" >&2; tail -n 20 "$work/dds.log" >&2; exit 1; }
+cmp "$work/sim/trajectory.csv" "$work/dds/trajectory.csv" ||
+  { echo "FAILED: the distributed run's trajectory.csv differs from ugv_sim's" >&2; exit 1; }
+node "$here/check_mcap.js" "$work/dds"
+echo "PASS: run.mcap of ugv_sim and ugv_merge"
