@@ -66,4 +66,16 @@ ControllerRecord controllerRecord(Slot k, const StationDecision& station, int re
   return r;
 }
 
+ControllerTelemetry controllerTelemetry(const ControllerRecord& record, const ControlDecision& decision,
+                                        double safety_radius) {
+  ControllerTelemetry t;
+  t.record = record;
+  t.covariance = decision.covariance;
+  t.planned = decision.predicted_path;
+  t.kept_clear = decision.kept_clear;
+  t.safety_radius = safety_radius;
+  t.path_window = decision.path_window;
+  return t;
+}
+
 }  // namespace ugv

@@ -13,6 +13,7 @@
 
 #include "common/slot_record.hpp"
 #include "common/smart_receiver.hpp"
+#include "common/telemetry.hpp"
 #include "controller/controller.hpp"
 
 namespace ugv {
@@ -27,6 +28,11 @@ struct StationDecision {
 /// The controller's record of slot k (`readings_delivered`: readings in the
 /// S->C frame of slot k, before validation).
 ControllerRecord controllerRecord(Slot k, const StationDecision& station, int readings_delivered);
+/// What viewers are shown of the controller's slot: `record` and what
+/// `decision` holds beyond it (covariance, planned nodes, kept-clear discs,
+/// path window); `safety_radius` is kept from each disc's edge.
+ControllerTelemetry controllerTelemetry(const ControllerRecord& record, const ControlDecision& decision,
+                                        double safety_radius);
 
 class ControllerStation {
  public:

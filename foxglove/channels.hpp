@@ -15,7 +15,7 @@
 //   /ugv/link/c2a        ugv.LinkStatus           the same for C->A
 //   /ugv/actuator        ugv.ActuatorStatus       plottable: applied input, AoI, buffer
 //
-// Every message carries its slot's time (foxglove/telemetry.hpp, slotTimeNs).
+// Every message carries its slot's time (foxglove/encode.hpp, slotTimeNs).
 #pragma once
 
 #include <cstddef>

@@ -1,4 +1,4 @@
-// The messages of a slot's telemetry (foxglove/telemetry.hpp) on the
+// The messages of a slot's telemetry (common/telemetry.hpp) on the
 // channels of foxglove/channels.hpp, JSON-encoded as their schemas say;
 // log time = the slot's time (slotTimeNs). Used alike by run.mcap and the
 // live server, so both carry the same bytes for the same slot.
@@ -20,9 +20,13 @@
 #include <vector>
 
 #include "foxglove/channels.hpp"
-#include "foxglove/telemetry.hpp"
+#include "common/telemetry.hpp"
 
 namespace ugv {
+
+/// Slot k's start in nanoseconds of run time, k * round(Ts in ns): the log
+/// time of every message of slot k, so plots line up with trajectory.csv's t_s.
+std::int64_t slotTimeNs(Slot k, double ts_s);
 
 struct FoxgloveMessage {
   FoxgloveChannel channel;

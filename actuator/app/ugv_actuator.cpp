@@ -15,6 +15,7 @@
 #include "node/csv_part.hpp"
 #include "node/inbox.hpp"
 #include "node/run_parts.hpp"
+#include "node/telemetry_publisher.hpp"
 
 namespace ugv {
 namespace {
@@ -57,6 +58,7 @@ void runActuator(Node& node) {
     return sanitizeFrame(frame, k, node.limits(), report);
   });
   PartWriter<ActuatorPart> part(node.outDir(), node.incarnation());
+  TelemetryPublisher<ugv_msgs::ActuatorTelemetry> telemetry(node);
 
   const WriterTo sink{&out, Duty::kSensor};
   long contested_stop_slots = 0;
@@ -73,7 +75,9 @@ void runActuator(Node& node) {
     contested_stop_slots += node.roleContested() ? 1 : 0;
     out.writeOrThrow(appliedPacket(result, stamper.next(k)), "the applied input of slot " + std::to_string(k));
     if (node.realtime() && systemClockNs() > node.clock().at(k + 1)) node.figures().countMiss(k, "applied_input");
-    part.write(actuatorRecord(k, result, delivered));
+    const ActuatorRecord row = actuatorRecord(k, result, delivered);
+    part.write(row);
+    telemetry.publish(ActuatorTelemetry{row, {}});
     node.setReceiverCounters("sequences", actuator.invalidSequences(), actuator.receiver());
     node.setCounter("contested_stop_slots", contested_stop_slots);
   });

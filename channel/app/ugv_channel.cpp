@@ -21,6 +21,7 @@
 #include "node/csv_part.hpp"
 #include "node/inbox.hpp"
 #include "node/run_parts.hpp"
+#include "node/telemetry_publisher.hpp"
 
 namespace ugv {
 namespace {
@@ -41,7 +42,8 @@ class LinkRelay {
         inbox_(node, producer, [&node](auto& packet, Slot, const InnerReport&) { return checkContent(packet, node.limits()); }),
         out_(node.participant(), node.writerOptions()),
         stamper_(node.runId()),
-        part_(node.outDir(), node.incarnation()) {}
+        part_(node.outDir(), node.incarnation()),
+        telemetry_(node) {}
 
   ReaderFrom source() const { return inbox_.source(); }
   WriterTo sink() const { return {&out_, consumer_}; }
@@ -70,6 +72,7 @@ class LinkRelay {
     out_.writeOrThrow(frame, "the frame of slot " + std::to_string(k) + " on " + out_.topicName());
     row.delivered = static_cast<int>(frame.packets().size());
     part_.write(row);
+    telemetry_.publish(LinkTelemetry{consumer_ == Duty::kController, row, {}});
   }
 
  private:
@@ -106,6 +109,7 @@ class LinkRelay {
   Writer<Frame> out_;
   PacketStamper stamper_;
   PartWriter<Part> part_;
+  TelemetryPublisher<ugv_msgs::LinkTelemetry> telemetry_;
 };
 
 using S2cRelay = LinkRelay<ugv_msgs::SensorPacket, ugv_msgs::SensorFrame, S2cPart>;

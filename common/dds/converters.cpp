@@ -14,14 +14,14 @@ void checkSlot(const ugv_msgs::PacketHeader& header, Slot payload_slot, const ch
   }
 }
 
+}  // namespace
+
 void checkBound(std::size_t size, std::uint32_t bound, const char* what) {
   if (size > bound) {
     throw std::length_error(std::string(what) + ": " + std::to_string(size) +
                             " elements exceed the IDL bound " + std::to_string(bound));
   }
 }
-
-}  // namespace
 
 ugv_msgs::Input toMsg(const Input& input) {
   ugv_msgs::Input msg;

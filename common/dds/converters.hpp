@@ -23,6 +23,9 @@ struct SolverInfo {
   std::int32_t iterations = 0;    ///< iterations used
 };
 
+/// Throws std::length_error naming `what` if size > bound.
+void checkBound(std::size_t size, std::uint32_t bound, const char* what);
+
 ugv_msgs::Input toMsg(const Input& input);
 Input fromMsg(const ugv_msgs::Input& msg);
 

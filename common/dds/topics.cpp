@@ -1,6 +1,7 @@
 #include "common/dds/topics.hpp"
 
 #include <ugv_packetsPubSubTypes.h>
+#include <ugv_telemetryPubSubTypes.h>
 
 namespace ugv {
 
@@ -26,6 +27,22 @@ fdds::TopicDataType* TopicTraits<ugv_msgs::AppliedInputPacket>::newType() {
 
 fdds::TopicDataType* TopicTraits<ugv_msgs::PeerStatus>::newType() {
   return new ugv_msgs::PeerStatusPubSubType();
+}
+
+fdds::TopicDataType* TopicTraits<ugv_msgs::PlantTelemetry>::newType() {
+  return new ugv_msgs::PlantTelemetryPubSubType();
+}
+
+fdds::TopicDataType* TopicTraits<ugv_msgs::ControllerTelemetry>::newType() {
+  return new ugv_msgs::ControllerTelemetryPubSubType();
+}
+
+fdds::TopicDataType* TopicTraits<ugv_msgs::LinkTelemetry>::newType() {
+  return new ugv_msgs::LinkTelemetryPubSubType();
+}
+
+fdds::TopicDataType* TopicTraits<ugv_msgs::ActuatorTelemetry>::newType() {
+  return new ugv_msgs::ActuatorTelemetryPubSubType();
 }
 
 }  // namespace ugv

@@ -7,12 +7,14 @@
 //   sensor --SensorPacket--> channel --SensorFrame--> controller
 //   controller --ControlPacket--> channel --ControlFrame--> actuator
 //   actuator --AppliedInputPacket--> plant;   everyone <--PeerStatus--> everyone
+//   plant, controller, channel, actuator --*Telemetry--> viewers (ugv_telemetry.idl)
 //
 // A different name can be passed to the Writer/Reader constructors (the
 // tests do, to keep concurrent runs apart).
 #pragma once
 
 #include <ugv_packets.h>
+#include <ugv_telemetry.h>
 
 namespace eprosima::fastdds::dds {
 class TopicDataType;
@@ -62,6 +64,30 @@ struct TopicTraits<ugv_msgs::AppliedInputPacket> {
 template <>
 struct TopicTraits<ugv_msgs::PeerStatus> {
   static constexpr const char* kDefaultTopic = "ugv/peer_status";
+  static fdds::TopicDataType* newType();
+};
+
+template <>
+struct TopicTraits<ugv_msgs::PlantTelemetry> {
+  static constexpr const char* kDefaultTopic = "ugv/telemetry/plant";
+  static fdds::TopicDataType* newType();
+};
+
+template <>
+struct TopicTraits<ugv_msgs::ControllerTelemetry> {
+  static constexpr const char* kDefaultTopic = "ugv/telemetry/controller";
+  static fdds::TopicDataType* newType();
+};
+
+template <>
+struct TopicTraits<ugv_msgs::LinkTelemetry> {
+  static constexpr const char* kDefaultTopic = "ugv/telemetry/links";
+  static fdds::TopicDataType* newType();
+};
+
+template <>
+struct TopicTraits<ugv_msgs::ActuatorTelemetry> {
+  static constexpr const char* kDefaultTopic = "ugv/telemetry/actuator";
   static fdds::TopicDataType* newType();
 };
 

@@ -22,6 +22,7 @@
 #include "node/inbox.hpp"
 #include "node/part_history.hpp"
 #include "node/run_parts.hpp"
+#include "node/telemetry_publisher.hpp"
 #include "controller/controller_station.hpp"
 
 namespace ugv {
@@ -81,6 +82,7 @@ void runController(Node& node) {
   // The part exists before start-up, so that a run that fails there (a
   // contested role) still has every part to merge, with no slot.
   PartWriter<ControllerPart> part(node.outDir(), node.incarnation());
+  TelemetryPublisher<ugv_msgs::ControllerTelemetry> telemetry(node);
   node.start({sink}, {frames.source()});
   ControllerStation station(controllerFor(node));
   long held_slots = 0;
@@ -96,7 +98,9 @@ void runController(Node& node) {
     out.writeOrThrow(toMsg(decision.decision.sequence, stamper.next(k), solver),
                      "the control packet of slot " + std::to_string(k));
     if (node.realtime() && systemClockNs() > node.clock().at(k, kControlDeadline)) node.figures().countMiss(k, "control");
-    part.write(controllerRecord(k, decision, delivered));
+    const ControllerRecord row = controllerRecord(k, decision, delivered);
+    part.write(row);
+    telemetry.publish(controllerTelemetry(row, decision.decision, node.config().robot.safety_radius_m));
     held_slots += decision.decision.status_code == kHeldStatusCode ? 1 : 0;
     node.setCounter("held_slots", held_slots);
     time_capped_plans += decision.decision.time_capped ? 1 : 0;

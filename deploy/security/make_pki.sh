@@ -53,15 +53,17 @@ if [[ -n $existing && $force -eq 0 ]]; then
   exit 2
 fi
 
-# Topics: common/dds/topics.hpp (data) and node/peers.cpp (one status topic
-# per identity, so that only the holder of a role's certificate can claim it).
+# Topics: common/dds/topics.hpp (data and telemetry) and node/peers.cpp (one
+# status topic per identity, so that only the holder of a role's certificate
+# can claim it). Each role writes its own telemetry topic; only the monitor
+# reads them.
 status_topic() { echo "ugv/peer_status/$1"; }
 publishes() {
   case $1 in
-    sensor) echo "ugv/sensor_packets" ;;
-    channel) echo "ugv/sensor_frames ugv/control_frames" ;;
-    controller) echo "ugv/control_packets" ;;
-    actuator) echo "ugv/applied_inputs" ;;
+    sensor) echo "ugv/sensor_packets ugv/telemetry/plant" ;;
+    channel) echo "ugv/sensor_frames ugv/control_frames ugv/telemetry/links" ;;
+    controller) echo "ugv/control_packets ugv/telemetry/controller" ;;
+    actuator) echo "ugv/applied_inputs ugv/telemetry/actuator" ;;
     monitor) echo "" ;;
   esac
 }
@@ -71,7 +73,8 @@ subscribes() {
     channel) echo "ugv/sensor_packets ugv/control_packets" ;;
     controller) echo "ugv/sensor_frames" ;;
     actuator) echo "ugv/control_frames" ;;
-    monitor) echo "ugv/sensor_packets ugv/sensor_frames ugv/control_packets ugv/control_frames ugv/applied_inputs" ;;
+    monitor) echo "ugv/sensor_packets ugv/sensor_frames ugv/control_packets ugv/control_frames ugv/applied_inputs" \
+                  "ugv/telemetry/plant ugv/telemetry/controller ugv/telemetry/links ugv/telemetry/actuator" ;;
   esac
 }
 all_status_topics() {

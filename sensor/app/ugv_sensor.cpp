@@ -10,6 +10,7 @@
 #include "node/csv_part.hpp"
 #include "node/inbox.hpp"
 #include "node/run_parts.hpp"
+#include "node/telemetry_publisher.hpp"
 #include "common/reference.hpp"
 #include "sensor/sensor_station.hpp"
 
@@ -38,6 +39,7 @@ void runSensor(Node& node) {
   AppliedInbox applied(
       node, Duty::kActuator, [&node](auto& packet, Slot, const InnerReport&) { return checkContent(packet, node.limits()); });
   PartWriter<SensorPart> part(node.outDir(), node.incarnation());
+  TelemetryPublisher<ugv_msgs::PlantTelemetry> telemetry(node);
   long invalid_inputs = 0;
 
   const WriterTo sink{&out, Duty::kS2cLink};
@@ -53,6 +55,7 @@ void runSensor(Node& node) {
     invalid_inputs += input || node.realtime() ? 0 : 1;
     station.step(input ? std::optional<Input>(Input{input->v(), input->omega()}) : std::nullopt, row);
     part.write(row);
+    telemetry.publish(PlantTelemetry{row, station.obstacles().at(k), {}});
     node.setCounter("invalid_applied_inputs", invalid_inputs);
   });
 }

@@ -13,13 +13,10 @@ RunRecorder::RunRecorder(const std::string& directory, const ScenarioConfig& con
 void RunRecorder::add(const TrajectoryRow& row, const ControlDecision* decision) {
   if (!recording_) return;
   recording_->add(PlantTelemetry{row.sensor, obstacles_.at(row.slot()), deadline_misses_});
-  ControllerTelemetry controller{row.controller, std::nullopt, {}, {}, safety_radius_, {}, deadline_misses_};
-  if (decision != nullptr) {
-    controller.covariance = decision->covariance;
-    controller.planned = decision->predicted_path;
-    controller.kept_clear = decision->kept_clear;
-    controller.path_window = decision->path_window;
-  }
+  ControllerTelemetry controller = decision != nullptr
+                                       ? controllerTelemetry(row.controller, *decision, safety_radius_)
+                                       : ControllerTelemetry{row.controller, std::nullopt, {}, {}, safety_radius_, {}, {}};
+  controller.deadline_misses = deadline_misses_;
   recording_->add(controller);
   recording_->add(LinkTelemetry{true, row.s2c, deadline_misses_});
   recording_->add(LinkTelemetry{false, row.c2a, deadline_misses_});

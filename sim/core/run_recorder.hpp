@@ -9,7 +9,7 @@
 #include <optional>
 #include <string>
 
-#include "controller/controller.hpp"
+#include "controller/controller_station.hpp"
 #include "foxglove/run_recording.hpp"
 #include "scenario/scenario_config.hpp"
 #include "sensor/obstacle_field.hpp"

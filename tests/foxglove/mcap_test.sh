@@ -4,7 +4,8 @@
 # run as the four DDS processes in lock-step). Recording changes nothing
 # else: with foxglove.mcap=false ugv_sim writes no run.mcap and the same
 # trajectory.csv, predictions.csv and obstacles.csv byte for byte; the
-# distributed run's trajectory.csv equals ugv_sim's.
+# distributed run's trajectory.csv equals ugv_sim's, with the telemetry
+# topics on (the default) and off (foxglove.telemetry=false).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 repo=$(cd "$here/../.." && pwd)
@@ -28,4 +29,8 @@ node "$here/check_mcap.js" "$work/sim"
 cmp "$work/sim/trajectory.csv" "$work/dds/trajectory.csv" ||
   { echo "FAILED: the distributed run's trajectory.csv differs from ugv_sim's" >&2; exit 1; }
 node "$here/check_mcap.js" "$work/dds"
+"$repo/deploy/run_scenario.sh" "$scenario" "${short[@]}" --set foxglove.telemetry=false --domain 11 --out "$work/quiet" \
+  --no-summary > "$work/quiet.log" 2>&1 || { echo "FAILED: the run without telemetry" >&2; tail -n 20 "$work/quiet.log" >&2; exit 1; }
+cmp "$work/sim/trajectory.csv" "$work/quiet/trajectory.csv" ||
+  { echo "FAILED: without telemetry the distributed run's trajectory.csv differs from ugv_sim's" >&2; exit 1; }
 echo "PASS: run.mcap of ugv_sim and ugv_merge"

@@ -4,9 +4,10 @@
 // covariance, the planned nodes, the guidance in force, deadline misses).
 //
 // The same structs feed run.mcap (ugv_sim and ugv_merge fill them from the
-// run's rows) and the live Foxglove server (ugv_monitor fills them from the
-// telemetry topics of idl/ugv_telemetry.idl), and foxglove/encode.hpp turns
-// each into its channels' messages, so a recording and a live view carry the
+// run's rows) and the telemetry topics of idl/ugv_telemetry.idl (the
+// distributed processes publish them, common/dds/telemetry_converters.hpp;
+// ugv_monitor --foxglove serves them), and foxglove/encode.hpp turns each
+// into its channels' messages, so a recording and a live view carry the
 // same messages for the same slot. Plain aggregates: copy freely.
 #pragma once
 
