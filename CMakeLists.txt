@@ -93,7 +93,9 @@ if(UGV_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/idl/CMakeLists.txt)
   target_link_libraries(ugv_merge PRIVATE ugv_simcore ugv_node)
   # Live inspection of a run (a passive reader): the rate and watch
   # calculations in monitor/, the DDS shell in monitor/app/.
-  ugv_library(ugv_monitor monitor DEPS ugv_node)
+  # --foxglove: the Foxglove WebSocket protocol over websocketpp (standalone asio).
+  find_package(Threads REQUIRED)
+  ugv_library(ugv_monitor monitor DEPS ugv_node ugv_foxglove Threads::Threads)
   add_executable(ugv_monitor_app monitor/app/ugv_monitor.cpp)
   set_target_properties(ugv_monitor_app PROPERTIES OUTPUT_NAME ugv_monitor)
   target_link_libraries(ugv_monitor_app PRIVATE ugv_monitor)

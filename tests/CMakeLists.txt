@@ -125,6 +125,11 @@ if(TARGET ugv_node)
   add_test(NAME foxglove.mcap_recordings COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/mcap_test.sh)
   set_tests_properties(foxglove.mcap_recordings PROPERTIES
                        ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR} LABELS "full" TIMEOUT 300)
+  # ugv_monitor --foxglove during a real-time run, read by @foxglove/ws-protocol.
+  add_test(NAME foxglove.live_realtime COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/live_test.sh)
+  add_test(NAME foxglove.live_realtime_secure COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/live_test.sh --secure)
+  set_tests_properties(foxglove.live_realtime foxglove.live_realtime_secure PROPERTIES
+                       ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR} RUN_SERIAL TRUE LABELS "full;serial" TIMEOUT 120)
 endif()
 # The paper's experiments (deploy/experiments/ with --quick).
 add_subdirectory(experiments)

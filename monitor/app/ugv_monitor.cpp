@@ -6,6 +6,11 @@
 // waits for it (not even while it is suspended).
 //
 //   ugv_monitor --domain D [--profile P] [--config SCENARIO.yaml]... [--once] [--listen-s S]
+//               [--foxglove [HOST:]PORT] [--secure PKI]
+//
+// --foxglove also serves the run's telemetry topics (idl/ugv_telemetry.idl)
+// to Foxglove over its WebSocket protocol (monitor/foxglove_server.hpp) on
+// HOST:PORT (default 127.0.0.1:8765), and at the end prints what it served.
 //
 // Without --once it prints a snapshot every second until Ctrl-C. With --once
 // it listens --listen-s seconds (default 2), prints one snapshot and exits 0,
@@ -23,6 +28,8 @@
 #include <vector>
 
 #include "common/dds/endpoints.hpp"
+#include "common/dds/telemetry_converters.hpp"
+#include "monitor/foxglove_server.hpp"
 #include "monitor/run_watch.hpp"
 #include "node/peers.hpp"
 #include "node/node_options.hpp"
@@ -78,6 +85,44 @@ struct Tap {
   Reader<T> reader;
 };
 
+/// A reader of one telemetry topic that feeds the Foxglove server.
+template <typename Msg>
+struct TelemetryTap {
+  explicit TelemetryTap(const DdsParticipant& participant) : reader(participant, observer()) {}
+  void drain(RunWatch& watch, std::int64_t now, std::vector<FoxgloveMessage>& batch) {
+    for (const Msg& sample : reader.takeAll()) {
+      watch.sample(TopicTraits<Msg>::kDefaultTopic, sample.header().generation_slot(), sample.header().run_id(), now);
+      encodeTelemetry(fromMsg(sample), sample.ts_s(), batch);
+    }
+  }
+  Reader<Msg> reader;
+};
+
+/// The telemetry topics and the server they feed (--foxglove).
+struct FoxgloveBridge {
+  FoxgloveBridge(const DdsParticipant& participant, const FoxgloveServer::Options& options)
+      : server(options), plant(participant), controller(participant), links(participant), actuator(participant) {}
+  void drain(RunWatch& watch, std::int64_t now) {
+    std::vector<FoxgloveMessage> batch;
+    plant.drain(watch, now, batch);
+    controller.drain(watch, now, batch);
+    links.drain(watch, now, batch);
+    actuator.drain(watch, now, batch);
+    if (!batch.empty()) server.publish(std::move(batch));
+  }
+  std::string summary() const {
+    const FoxgloveServer::Stats s = server.stats();
+    return fmt::format("foxglove: {} clients now, {} served, {} refused; {} messages sent, {} dropped (slow clients), "
+                       "{} bad requests\n",
+                       s.clients, s.connections, s.refused, s.messages_sent, s.messages_dropped, s.bad_requests);
+  }
+  FoxgloveServer server;
+  TelemetryTap<ugv_msgs::PlantTelemetry> plant;
+  TelemetryTap<ugv_msgs::ControllerTelemetry> controller;
+  TelemetryTap<ugv_msgs::LinkTelemetry> links;
+  TelemetryTap<ugv_msgs::ActuatorTelemetry> actuator;
+};
+
 struct Options {
   int domain = 0;
   std::string profile = "deploy/profiles/loopback.xml";
@@ -86,6 +131,7 @@ struct Options {
   std::string secure_dir;  ///< --secure: read with the monitor's read-only identity
   bool once = false;
   double listen_s = 2.0;
+  std::optional<HostPort> foxglove;  ///< --foxglove
 };
 
 int monitor(const Options& options) {
@@ -119,14 +165,28 @@ int monitor(const Options& options) {
   for (const std::string& identity : roleIdentities()) {
     statuses.push_back(std::make_unique<Reader<ugv_msgs::PeerStatus>>(participant, statusTopic(identity), observer()));
   }
+  std::unique_ptr<FoxgloveBridge> foxglove;
+  std::vector<std::string> topics = {
+      TopicTraits<ugv_msgs::SensorPacket>::kDefaultTopic,  TopicTraits<ugv_msgs::SensorFrame>::kDefaultTopic,
+      TopicTraits<ugv_msgs::ControlPacket>::kDefaultTopic, TopicTraits<ugv_msgs::ControlFrame>::kDefaultTopic,
+      TopicTraits<ugv_msgs::AppliedInputPacket>::kDefaultTopic, TopicTraits<ugv_msgs::PeerStatus>::kDefaultTopic};
+  if (options.foxglove) {
+    FoxgloveServer::Options server;
+    server.address = *options.foxglove;
+    foxglove = std::make_unique<FoxgloveBridge>(participant, server);
+    // The address as clients reach it (the port chosen if 0 was given).
+    std::printf("foxglove: serving ws://%s:%u (foxglove.websocket.v1)\n", server.address.host.c_str(),
+                static_cast<unsigned>(foxglove->server.port()));
+    std::fflush(stdout);
+    for (const char* topic : {TopicTraits<ugv_msgs::PlantTelemetry>::kDefaultTopic,
+                              TopicTraits<ugv_msgs::ControllerTelemetry>::kDefaultTopic,
+                              TopicTraits<ugv_msgs::LinkTelemetry>::kDefaultTopic,
+                              TopicTraits<ugv_msgs::ActuatorTelemetry>::kDefaultTopic}) {
+      topics.push_back(topic);
+    }
+  }
   const std::int64_t start = nowNs();
-  RunWatch watch(options.domain,
-                 {TopicTraits<ugv_msgs::SensorPacket>::kDefaultTopic, TopicTraits<ugv_msgs::SensorFrame>::kDefaultTopic,
-                  TopicTraits<ugv_msgs::ControlPacket>::kDefaultTopic,
-                  TopicTraits<ugv_msgs::ControlFrame>::kDefaultTopic,
-                  TopicTraits<ugv_msgs::AppliedInputPacket>::kDefaultTopic,
-                  TopicTraits<ugv_msgs::PeerStatus>::kDefaultTopic},
-                 start, reference, ts_s);
+  RunWatch watch(options.domain, topics, start, reference, ts_s);
   const auto ignore = [](const auto&) {};
   std::int64_t next_print = start + (options.once ? static_cast<std::int64_t>(options.listen_s * 1e9) : 1'000'000'000);
   while (!g_stop) {
@@ -138,6 +198,7 @@ int monitor(const Options& options) {
     control_packets.drain(watch, now, ignore);
     control_frames.drain(watch, now, ignore);
     applied_inputs.drain(watch, now, ignore);
+    if (foxglove) foxglove->drain(watch, now);
     for (auto& status : statuses) {
       for (const Received<ugv_msgs::PeerStatus>& r : status->takeAllWithSenders()) {
         watch.sample(TopicTraits<ugv_msgs::PeerStatus>::kDefaultTopic, r.sample.header().generation_slot(),
@@ -149,6 +210,7 @@ int monitor(const Options& options) {
     if (now >= next_print) {
       const RunSnapshot snapshot = watch.snapshot(now);
       std::fputs(formatSnapshot(snapshot).c_str(), stdout);
+      if (foxglove) std::fputs(foxglove->summary().c_str(), stdout);
       std::fflush(stdout);
       if (options.once) {
         if (snapshot.heard()) return 0;
@@ -160,6 +222,10 @@ int monitor(const Options& options) {
       next_print += 1'000'000'000;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  if (foxglove) {
+    std::fputs(foxglove->summary().c_str(), stdout);
+    std::fflush(stdout);
   }
   return 0;
 }
@@ -187,12 +253,25 @@ int main(int argc, char** argv) {
   app.add_option("--listen-s", options.listen_s, "How long --once listens, s")
       ->check(CLI::Range(0.1, 600.0))
       ->capture_default_str();
+  std::string foxglove;
+  CLI::Option* foxglove_option =
+      app.add_option("--foxglove", foxglove,
+                     "Serve the run to Foxglove (WebSocket protocol foxglove.websocket.v1) on [HOST:]PORT; "
+                     "without a value 127.0.0.1:8765")
+          ->expected(0, 1);
   std::string log_level = "warn";
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::from_str(log_level));
+  if (foxglove_option->count() > 0) {
+    options.foxglove = foxglove.empty() ? ugv::HostPort{} : ugv::parseHostPort(foxglove);
+    if (!options.foxglove) {
+      spdlog::error("--foxglove: expected [HOST:]PORT (an IPv4 address, a port 0..65535), got '{}'", foxglove);
+      return ugv::kConfigErrorExitCode;
+    }
+  }
   std::signal(SIGINT, ugv::requestStop);
   std::signal(SIGTERM, ugv::requestStop);
   try {

@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# ugv_monitor --foxglove during a real-time run (the circle, 10 s): the
+# official @foxglove/ws-protocol client (live_client.js) subscribes to every
+# channel and decodes each one at its expected rate, and the scene's
+# obstacles match obstacles.csv at each slot (check_live.js). Usage:
+# live_test.sh [--secure] (--secure: the run and the monitor with
+# DDS-Security, the monitor by its read-only identity).
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+repo=$(cd "$here/../.." && pwd)
+build=${UGV_BUILD_DIR:-$repo/build}
+[[ -d $here/node_modules/@foxglove/ws-protocol ]] || { echo "FAILED: $here/node_modules is missing: run deploy/setup.sh (npm ci)" >&2; exit 1; }
+work=$(mktemp -d /tmp/ugv_foxglove_live.XXXXXX)
+pids=()
+cleanup() {
+  for pid in "${pids[@]}"; do kill "$pid" 2> /dev/null || true; done
+  rm -rf "$work"
+}
+trap cleanup EXIT
+domain=12
+secure=()
+if [[ ${1:-} == --secure ]]; then
+  domain=13
+  "$repo/deploy/security/make_pki.sh" "$work/pki" > /dev/null
+  secure=(--secure "$work/pki")
+fi
+
+"$build/ugv_monitor" --domain "$domain" --foxglove 127.0.0.1:0 "${secure[@]}" > "$work/monitor.log" 2>&1 &
+monitor=$!
+pids+=("$monitor")
+url=
+for _ in $(seq 100); do
+  url=$(sed -n 's/^foxglove: serving \(ws:[^ ]*\).*/\1/p' "$work/monitor.log")
+  [[ -n $url ]] && break
+  sleep 0.1
+done
+[[ -n $url ]] || { echo "FAILED: the monitor did not start its server" >&2; cat "$work/monitor.log" >&2; exit 1; }
+node "$here/live_client.js" "$url" "$work/received.json" &
+client=$!
+pids+=("$client")
+
+rc=0
+"$repo/deploy/run_scenario.sh" "$repo/deploy/scenarios/circle.yaml" --mode realtime --set duration_s=10 \
+  --domain "$domain" "${secure[@]}" --out "$work/run" --no-summary > "$work/run.log" 2>&1 || rc=$?
+(( rc == 0 || rc == 6 )) || { echo "FAILED: run_scenario.sh exited $rc" >&2; tail -n 20 "$work/run.log" >&2; exit 1; }
+kill -TERM "$monitor"
+wait "$monitor" || { echo "FAILED: the monitor exited $?" >&2; cat "$work/monitor.log" >&2; exit 1; }
+wait "$client"
+grep '^foxglove:' "$work/monitor.log" | tail -n 1
+node "$here/check_live.js" "$work/received.json" "$work/run"
+echo "PASS: a live real-time run in Foxglove${secure:+ (secure)}"
