@@ -92,6 +92,7 @@ class FoxgloveServer::Impl {
   std::uint16_t port() const { return port_; }
 
   void publish(std::vector<FoxgloveMessage> messages) {
+    published_ += static_cast<long>(messages.size());
     if (pending_.load() >= static_cast<long>(options_.max_pending_batches)) {
       dropped_ += static_cast<long>(messages.size());
       return;
@@ -108,6 +109,7 @@ class FoxgloveServer::Impl {
     s.clients = clients_now_.load();
     s.connections = connections_.load();
     s.refused = refused_.load();
+    s.messages_published = published_.load();
     s.messages_sent = sent_.load();
     s.messages_dropped = dropped_.load();
     s.bad_requests = bad_.load();
@@ -275,7 +277,7 @@ class FoxgloveServer::Impl {
   std::uint16_t port_ = 0;
   std::thread thread_;
   std::map<Hdl, Client, std::owner_less<Hdl>> clients_;  ///< the server thread's alone
-  std::atomic<long> pending_{0}, clients_now_{0}, connections_{0}, refused_{0}, sent_{0}, dropped_{0}, bad_{0};
+  std::atomic<long> pending_{0}, clients_now_{0}, connections_{0}, refused_{0}, published_{0}, sent_{0}, dropped_{0}, bad_{0};
 };
 
 FoxgloveServer::FoxgloveServer(Options options) : impl_(std::make_unique<Impl>(std::move(options))) {}

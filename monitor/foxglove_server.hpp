@@ -35,11 +35,12 @@ std::optional<HostPort> parseHostPort(const std::string& text);
 
 class FoxgloveServer {
  public:
+  static constexpr std::size_t kDefaultSendBufferLimit = 2u << 20;
   struct Options {
     HostPort address;
     std::string name = "ugv_monitor";  ///< serverInfo's name
     /// Bytes queued to one client beyond which its messages are dropped.
-    std::size_t send_buffer_limit = 2u << 20;
+    std::size_t send_buffer_limit = kDefaultSendBufferLimit;
     int max_clients = 32;            ///< further connections are refused
     int max_subscriptions = 256;     ///< per client; further subscribes get an error
     std::size_t max_request_bytes = 64u << 10;  ///< a longer client message closes its connection
@@ -51,6 +52,7 @@ class FoxgloveServer {
     long clients = 0;              ///< connected now
     long connections = 0;          ///< accepted so far
     long refused = 0;              ///< connections refused (no foxglove.websocket.v1, too many clients)
+    long messages_published = 0;   ///< handed to publish()
     long messages_sent = 0;
     long messages_dropped = 0;     ///< for clients over their send buffer limit, or batches beyond max_pending_batches
     long bad_requests = 0;         ///< malformed JSON, unknown ops, unknown channels or subscriptions, binary frames

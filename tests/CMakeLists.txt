@@ -128,6 +128,10 @@ if(TARGET ugv_node)
   # ugv_monitor --foxglove during a real-time run, read by @foxglove/ws-protocol.
   add_test(NAME foxglove.live_realtime COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/live_test.sh)
   add_test(NAME foxglove.live_realtime_secure COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/live_test.sh --secure)
+  # Bad clients (hostile_clients.js) against ugv_monitor --foxglove during a lock-step run.
+  add_test(NAME foxglove.hostile_clients COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/hostile_test.sh)
+  set_tests_properties(foxglove.hostile_clients PROPERTIES
+                       ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR} LABELS "full" TIMEOUT 300)
   set_tests_properties(foxglove.live_realtime foxglove.live_realtime_secure PROPERTIES
                        ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR} RUN_SERIAL TRUE LABELS "full;serial" TIMEOUT 120)
 endif()

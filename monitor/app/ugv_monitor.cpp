@@ -6,11 +6,13 @@
 // waits for it (not even while it is suspended).
 //
 //   ugv_monitor --domain D [--profile P] [--config SCENARIO.yaml]... [--once] [--listen-s S]
-//               [--foxglove [HOST:]PORT] [--secure PKI]
+//               [--foxglove [HOST:]PORT] [--foxglove-buffer-kb KB] [--secure PKI]
 //
 // --foxglove also serves the run's telemetry topics (idl/ugv_telemetry.idl)
 // to Foxglove over its WebSocket protocol (monitor/foxglove_server.hpp) on
-// HOST:PORT (default 127.0.0.1:8765), and at the end prints what it served.
+// HOST:PORT (default 127.0.0.1:8765), and at the end prints what it served;
+// a client with more than --foxglove-buffer-kb queued loses the messages
+// beyond (counted).
 //
 // Without --once it prints a snapshot every second until Ctrl-C. With --once
 // it listens --listen-s seconds (default 2), prints one snapshot and exits 0,
@@ -112,9 +114,10 @@ struct FoxgloveBridge {
   }
   std::string summary() const {
     const FoxgloveServer::Stats s = server.stats();
-    return fmt::format("foxglove: {} clients now, {} served, {} refused; {} messages sent, {} dropped (slow clients), "
-                       "{} bad requests\n",
-                       s.clients, s.connections, s.refused, s.messages_sent, s.messages_dropped, s.bad_requests);
+    return fmt::format("foxglove: {} clients now, {} served, {} refused; {} messages published, {} sent, "
+                       "{} dropped (slow clients), {} bad requests\n",
+                       s.clients, s.connections, s.refused, s.messages_published, s.messages_sent,
+                       s.messages_dropped, s.bad_requests);
   }
   FoxgloveServer server;
   TelemetryTap<ugv_msgs::PlantTelemetry> plant;
@@ -132,6 +135,7 @@ struct Options {
   bool once = false;
   double listen_s = 2.0;
   std::optional<HostPort> foxglove;  ///< --foxglove
+  std::size_t foxglove_buffer_kb = FoxgloveServer::kDefaultSendBufferLimit / 1024;
 };
 
 int monitor(const Options& options) {
@@ -173,6 +177,7 @@ int monitor(const Options& options) {
   if (options.foxglove) {
     FoxgloveServer::Options server;
     server.address = *options.foxglove;
+    server.send_buffer_limit = options.foxglove_buffer_kb * 1024;
     foxglove = std::make_unique<FoxgloveBridge>(participant, server);
     // The address as clients reach it (the port chosen if 0 was given).
     std::printf("foxglove: serving ws://%s:%u (foxglove.websocket.v1)\n", server.address.host.c_str(),
@@ -259,6 +264,10 @@ int main(int argc, char** argv) {
                      "Serve the run to Foxglove (WebSocket protocol foxglove.websocket.v1) on [HOST:]PORT; "
                      "without a value 127.0.0.1:8765")
           ->expected(0, 1);
+  app.add_option("--foxglove-buffer-kb", options.foxglove_buffer_kb,
+                 "--foxglove: bytes queued to one client (KiB) beyond which its messages are dropped")
+      ->check(CLI::Range(16, 1 << 20))
+      ->capture_default_str();
   std::string log_level = "warn";
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))

@@ -1,0 +1,93 @@
+#!/usr/bin/env bash
+# Bad clients never hurt the run: hostile_clients.js (garbage frames,
+# unknown ops, unknown channels, a thousand subscribe / unsubscribe pairs,
+# ten clients at once, a client that stops reading) against ugv_monitor
+# --foxglove (its send buffer limit cut to 256 KiB) during a lock-step run
+# of the circle (15 s). Checked: the run's trajectory.csv equals ugv_sim's
+# byte for byte; the monitor exits 0 and counts the bad requests, the
+# refused handshake and the slow client's dropped messages; each of the ten
+# got every message the monitor published, and it published at least 99 %
+# of the run's (best effort loses those of the first slot or two, before
+# the run's writers have matched the monitor's readers); the monitor's
+# resident memory never grew by more than 12 MB over what it held before
+# the clients came, although each client was sent more than twice that.
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+repo=$(cd "$here/../.." && pwd)
+build=${UGV_BUILD_DIR:-$repo/build}
+[[ -d $here/node_modules/@foxglove/ws-protocol ]] || { echo "FAILED: $here/node_modules is missing: run deploy/setup.sh (npm ci)" >&2; exit 1; }
+work=$(mktemp -d /tmp/ugv_foxglove_hostile.XXXXXX)
+pids=()
+cleanup() {
+  for pid in "${pids[@]}"; do kill "$pid" 2> /dev/null || true; done
+  rm -rf "$work"
+}
+trap cleanup EXIT
+fail() { echo "FAILED: $*" >&2; exit 1; }
+domain=14
+scenario=$repo/deploy/scenarios/circle.yaml
+short=(--set duration_s=${HOSTILE_S:-15})
+
+"$build/ugv_monitor" --domain "$domain" --foxglove 127.0.0.1:0 --foxglove-buffer-kb 256 > "$work/monitor.log" 2>&1 &
+monitor=$!
+pids+=("$monitor")
+url=
+for _ in $(seq 100); do
+  url=$(sed -n 's/^foxglove: serving \(ws:[^ ]*\).*/\1/p' "$work/monitor.log")
+  [[ -n $url ]] && break
+  sleep 0.1
+done
+[[ -n $url ]] || { cat "$work/monitor.log" >&2; fail "the monitor did not start its server"; }
+rss() { awk '/^VmRSS/ {print $2}' "/proc/$monitor/status"; }
+baseline=$(rss)
+( while kill -0 "$monitor" 2> /dev/null; do rss >> "$work/rss.txt" 2> /dev/null || true; sleep 0.25; done ) &
+pids+=("$!")
+node "$here/hostile_clients.js" "$url" "$work/hostile.json" &
+clients=$!
+pids+=("$clients")
+for _ in $(seq 200); do [[ -e $work/hostile.json.ready ]] && break; sleep 0.1; done
+[[ -e $work/hostile.json.ready ]] || fail "the clients did not connect"
+
+"$repo/deploy/run_scenario.sh" "$scenario" "${short[@]}" --domain "$domain" --out "$work/run" --no-summary \
+  > "$work/run.log" 2>&1 || { tail -n 20 "$work/run.log" >&2; fail "the lock-step run"; }
+"$build/ugv_sim" --config "$scenario" "${short[@]}" --out "$work/sim" --log-level warn
+cmp "$work/sim/trajectory.csv" "$work/run/trajectory.csv" || fail "the run's trajectory.csv differs from ugv_sim's"
+
+kill -TERM "$monitor"
+wait "$monitor" || { cat "$work/monitor.log" >&2; fail "the monitor exited $?"; }
+kill -TERM "$clients"
+wait "$clients" || true
+summary=$(grep '^foxglove:' "$work/monitor.log" | tail -n 1)
+echo "$summary"
+peak=$(sort -n "$work/rss.txt" | tail -n 1)
+echo "monitor resident memory: $((baseline / 1024)) MB before the clients, at most $((peak / 1024)) MB during the run"
+python3 - "$work/hostile.json" "$summary" "$baseline" "$peak" "$work/sim/trajectory.csv" <<'PY'
+import json, re, sys
+got = json.load(open(sys.argv[1]))
+summary, baseline, peak = sys.argv[2], int(sys.argv[3]), int(sys.argv[4])
+slots = sum(1 for _ in open(sys.argv[5])) - 1
+served, refused, published, sent, dropped, bad = map(int, re.search(
+    r"(\d+) served, (\d+) refused; (\d+) messages published, (\d+) sent, (\d+) dropped \(slow clients\), "
+    r"(\d+) bad requests", summary).groups())
+per_slot = 11  # messages of one slot over the nine channels (foxglove/encode.hpp)
+checks = [
+    (got["refused"] and refused >= 1, f"the handshake without the subprotocol refused ({refused})"),
+    (got["garbage_errors"] == 28, f"each of the 28 garbage frames answered with an error ({got['garbage_errors']})"),
+    (got["oversized_closed"], "the oversized message closed its connection"),
+    (got["unknown_op_errors"] == 4, f"each unknown op answered with an error ({got['unknown_op_errors']})"),
+    (got["unknown_channel_errors"] == 7, f"each bad subscription and unsubscription answered ({got['unknown_channel_errors']})"),
+    (got["churn_pairs"] == 1000 and got["churn_errors"] == 0, f"1000 subscribe / unsubscribe pairs, none refused ({got['churn_errors']})"),
+    (published >= 0.99 * slots * per_slot, f"the monitor published {published} of the run's {slots * per_slot} messages"),
+    (all(c["messages"] == published for c in got["ten"]),
+     f"each of the ten got all {published} published: {[c['messages'] for c in got['ten']]}"),
+    (bad >= 28 + 4 + 7, f"the monitor counted the bad requests ({bad})"),
+    (dropped > 0, f"the slow client's messages were dropped and counted ({dropped})"),
+    (served >= 15, f"every client was served ({served})"),
+    (peak - baseline < 12 * 1024, f"memory grew by {(peak - baseline) // 1024} MB (< 12)"),
+    (got["ten"][0]["bytes"] > 24 * 1024 * 1024, f"more than 24 MB went to each client ({got['ten'][0]['bytes'] >> 20} MB)"),
+]
+for ok, what in checks:
+    print(("ok    " if ok else "FAIL  ") + what)
+sys.exit(0 if all(ok for ok, _ in checks) else 1)
+PY
+echo "PASS: bad clients did not hurt the run"
