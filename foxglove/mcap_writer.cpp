@@ -86,36 +86,36 @@ void McapWriter::put(const std::string& bytes) {
 
 std::uint16_t McapWriter::addSchema(const std::string& name, const std::string& encoding, const std::string& data) {
   if (message_count_ > 0 || finished_) throw std::logic_error("McapWriter: schemas come before the first message");
-  const Schema schema{static_cast<std::uint16_t>(schemas_.size() + 1), name, encoding, data};
+  const auto id = static_cast<std::uint16_t>(schema_records_.size() + 1);
   std::string content;
-  u16(content, schema.id);
-  prefixed(content, schema.name);
-  prefixed(content, schema.encoding);
-  prefixed(content, schema.data);
-  put(record(kSchema, content));
-  schemas_.push_back(schema);
-  return schema.id;
+  u16(content, id);
+  prefixed(content, name);
+  prefixed(content, encoding);
+  prefixed(content, data);
+  schema_records_.push_back(record(kSchema, content));
+  put(schema_records_.back());
+  return id;
 }
 
 std::uint16_t McapWriter::addChannel(std::uint16_t schema_id, const std::string& topic,
                                      const std::string& message_encoding) {
   if (message_count_ > 0 || finished_) throw std::logic_error("McapWriter: channels come before the first message");
-  if (schema_id == 0 || schema_id > schemas_.size()) throw std::invalid_argument("McapWriter: unknown schema id");
-  const Channel channel{static_cast<std::uint16_t>(channels_.size() + 1), schema_id, topic, message_encoding};
+  if (schema_id == 0 || schema_id > schema_records_.size()) throw std::invalid_argument("McapWriter: unknown schema id");
+  const auto id = static_cast<std::uint16_t>(channel_records_.size() + 1);
   std::string content;
-  u16(content, channel.id);
-  u16(content, channel.schema_id);
-  prefixed(content, channel.topic);
-  prefixed(content, channel.message_encoding);
+  u16(content, id);
+  u16(content, schema_id);
+  prefixed(content, topic);
+  prefixed(content, message_encoding);
   u32(content, 0);  // metadata: an empty map
-  put(record(kChannel, content));
-  channels_.push_back(channel);
-  return channel.id;
+  channel_records_.push_back(record(kChannel, content));
+  put(channel_records_.back());
+  return id;
 }
 
 void McapWriter::write(std::uint16_t channel_id, std::uint64_t log_time_ns, const std::string& data) {
   if (finished_) throw std::logic_error("McapWriter: write after finish");
-  if (channel_id == 0 || channel_id > channels_.size()) throw std::invalid_argument("McapWriter: unknown channel id");
+  if (channel_id == 0 || channel_id > channel_records_.size()) throw std::invalid_argument("McapWriter: unknown channel id");
   std::string content;
   u16(content, channel_id);
   u32(content, sequences_[channel_id]++);
@@ -197,27 +197,12 @@ void McapWriter::finish() {
     summary += records;
   };
   std::string schemas, channels, chunk_indexes;
-  for (const Schema& s : schemas_) {
-    std::string content;
-    u16(content, s.id);
-    prefixed(content, s.name);
-    prefixed(content, s.encoding);
-    prefixed(content, s.data);
-    schemas += record(kSchema, content);
-  }
-  for (const Channel& c : channels_) {
-    std::string content;
-    u16(content, c.id);
-    u16(content, c.schema_id);
-    prefixed(content, c.topic);
-    prefixed(content, c.message_encoding);
-    u32(content, 0);
-    channels += record(kChannel, content);
-  }
+  for (const std::string& r : schema_records_) schemas += r;
+  for (const std::string& r : channel_records_) channels += r;
   std::string statistics;
   u64(statistics, message_count_);
-  u16(statistics, static_cast<std::uint16_t>(schemas_.size()));
-  u32(statistics, static_cast<std::uint32_t>(channels_.size()));
+  u16(statistics, static_cast<std::uint16_t>(schema_records_.size()));
+  u32(statistics, static_cast<std::uint32_t>(channel_records_.size()));
   u32(statistics, 0);  // attachments
   u32(statistics, 0);  // metadata
   u32(statistics, static_cast<std::uint32_t>(chunks_.size()));

@@ -56,14 +56,6 @@ class McapWriter {
   std::uint64_t bytesWritten() const { return position_; }
 
  private:
-  struct Schema {
-    std::uint16_t id;
-    std::string name, encoding, data;
-  };
-  struct Channel {
-    std::uint16_t id, schema_id;
-    std::string topic, message_encoding;
-  };
   struct ChunkIndex {
     std::uint64_t start_time, end_time, offset, length, index_length, compressed_size, uncompressed_size;
     std::map<std::uint16_t, std::uint64_t> index_offsets;
@@ -82,9 +74,9 @@ class McapWriter {
   std::uint32_t data_crc_ = 0;
   bool in_data_ = true;
   bool finished_ = false;
-  std::vector<Schema> schemas_;
-  std::vector<Channel> channels_;
-  bool header_done_ = false;
+  /// The Schema and Channel records, as written (and repeated in the summary).
+  std::vector<std::string> schema_records_;
+  std::vector<std::string> channel_records_;
 
   // The chunk being filled.
   std::string chunk_records_;

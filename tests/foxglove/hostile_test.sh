@@ -13,6 +13,7 @@
 # the clients came, although each client was sent more than twice that.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+source "$here/monitor_support.sh"
 repo=$(cd "$here/../.." && pwd)
 build=${UGV_BUILD_DIR:-$repo/build}
 [[ -d $here/node_modules/@foxglove/ws-protocol ]] || { echo "FAILED: $here/node_modules is missing: run deploy/setup.sh (npm ci)" >&2; exit 1; }
@@ -28,16 +29,7 @@ domain=14
 scenario=$repo/deploy/scenarios/circle.yaml
 short=(--set duration_s=${HOSTILE_S:-15})
 
-"$build/ugv_monitor" --domain "$domain" --foxglove 127.0.0.1:0 --foxglove-buffer-kb 256 > "$work/monitor.log" 2>&1 &
-monitor=$!
-pids+=("$monitor")
-url=
-for _ in $(seq 100); do
-  url=$(sed -n 's/^foxglove: serving \(ws:[^ ]*\).*/\1/p' "$work/monitor.log")
-  [[ -n $url ]] && break
-  sleep 0.1
-done
-[[ -n $url ]] || { cat "$work/monitor.log" >&2; fail "the monitor did not start its server"; }
+start_monitor "$domain" --foxglove-buffer-kb 256
 rss() { awk '/^VmRSS/ {print $2}' "/proc/$monitor/status"; }
 baseline=$(rss)
 ( while kill -0 "$monitor" 2> /dev/null; do rss >> "$work/rss.txt" 2> /dev/null || true; sleep 0.25; done ) &

@@ -7,6 +7,7 @@
 # DDS-Security, the monitor by its read-only identity).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+source "$here/monitor_support.sh"
 repo=$(cd "$here/../.." && pwd)
 build=${UGV_BUILD_DIR:-$repo/build}
 [[ -d $here/node_modules/@foxglove/ws-protocol ]] || { echo "FAILED: $here/node_modules is missing: run deploy/setup.sh (npm ci)" >&2; exit 1; }
@@ -25,16 +26,7 @@ if [[ ${1:-} == --secure ]]; then
   secure=(--secure "$work/pki")
 fi
 
-"$build/ugv_monitor" --domain "$domain" --foxglove 127.0.0.1:0 "${secure[@]}" > "$work/monitor.log" 2>&1 &
-monitor=$!
-pids+=("$monitor")
-url=
-for _ in $(seq 100); do
-  url=$(sed -n 's/^foxglove: serving \(ws:[^ ]*\).*/\1/p' "$work/monitor.log")
-  [[ -n $url ]] && break
-  sleep 0.1
-done
-[[ -n $url ]] || { echo "FAILED: the monitor did not start its server" >&2; cat "$work/monitor.log" >&2; exit 1; }
+start_monitor "$domain" "${secure[@]}"
 node "$here/live_client.js" "$url" "$work/received.json" &
 client=$!
 pids+=("$client")
