@@ -13,7 +13,7 @@
 # the clients came, although each client was sent more than twice that.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-source "$here/monitor_support.sh"
+source "$here/test_support.sh"
 repo=$(cd "$here/../.." && pwd)
 build=${UGV_BUILD_DIR:-$repo/build}
 [[ -d $here/node_modules/@foxglove/ws-protocol ]] || { echo "FAILED: $here/node_modules is missing: run deploy/setup.sh (npm ci)" >&2; exit 1; }
@@ -25,7 +25,7 @@ cleanup() {
 }
 trap cleanup EXIT
 fail() { echo "FAILED: $*" >&2; exit 1; }
-domain=14
+claim_domain
 scenario=$repo/deploy/scenarios/circle.yaml
 short=(--set duration_s=${HOSTILE_S:-15})
 

@@ -7,7 +7,7 @@
 # DDS-Security, the monitor by its read-only identity).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-source "$here/monitor_support.sh"
+source "$here/test_support.sh"
 repo=$(cd "$here/../.." && pwd)
 build=${UGV_BUILD_DIR:-$repo/build}
 [[ -d $here/node_modules/@foxglove/ws-protocol ]] || { echo "FAILED: $here/node_modules is missing: run deploy/setup.sh (npm ci)" >&2; exit 1; }
@@ -18,10 +18,9 @@ cleanup() {
   rm -rf "$work"
 }
 trap cleanup EXIT
-domain=12
+claim_domain
 secure=()
 if [[ ${1:-} == --secure ]]; then
-  domain=13
   "$repo/deploy/security/make_pki.sh" "$work/pki" > /dev/null
   secure=(--secure "$work/pki")
 fi

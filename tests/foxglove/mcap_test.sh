@@ -8,6 +8,7 @@
 # topics on (the default) and off (foxglove.telemetry=false).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+source "$here/test_support.sh"
 repo=$(cd "$here/../.." && pwd)
 build=${UGV_BUILD_DIR:-$repo/build}
 [[ -d $here/node_modules/@mcap/core ]] || { echo "FAILED: $here/node_modules is missing: run deploy/setup.sh (npm ci)" >&2; exit 1; }
@@ -15,6 +16,7 @@ work=$(mktemp -d /tmp/ugv_mcap_test.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 scenario=$repo/deploy/scenarios/circle.yaml
 short=(--set duration_s=4)
+claim_domain
 
 "$build/ugv_sim" --config "$scenario" "${short[@]}" --out "$work/sim" --log-level warn
 "$build/ugv_sim" --config "$scenario" "${short[@]}" --set foxglove.mcap=false --out "$work/off" --log-level warn
@@ -24,12 +26,12 @@ for f in trajectory.csv predictions.csv obstacles.csv; do
 done
 node "$here/check_mcap.js" "$work/sim"
 
-"$repo/deploy/run_scenario.sh" "$scenario" "${short[@]}" --domain 11 --out "$work/dds" --no-summary > "$work/dds.log" 2>&1 ||
+"$repo/deploy/run_scenario.sh" "$scenario" "${short[@]}" --domain "$domain" --out "$work/dds" --no-summary > "$work/dds.log" 2>&1 ||
   { echo "FAILED: the distributed run" >&2; tail -n 20 "$work/dds.log" >&2; exit 1; }
 cmp "$work/sim/trajectory.csv" "$work/dds/trajectory.csv" ||
   { echo "FAILED: the distributed run's trajectory.csv differs from ugv_sim's" >&2; exit 1; }
 node "$here/check_mcap.js" "$work/dds"
-"$repo/deploy/run_scenario.sh" "$scenario" "${short[@]}" --set foxglove.telemetry=false --domain 11 --out "$work/quiet" \
+"$repo/deploy/run_scenario.sh" "$scenario" "${short[@]}" --set foxglove.telemetry=false --domain "$domain" --out "$work/quiet" \
   --no-summary > "$work/quiet.log" 2>&1 || { echo "FAILED: the run without telemetry" >&2; tail -n 20 "$work/quiet.log" >&2; exit 1; }
 cmp "$work/sim/trajectory.csv" "$work/quiet/trajectory.csv" ||
   { echo "FAILED: without telemetry the distributed run's trajectory.csv differs from ugv_sim's" >&2; exit 1; }
