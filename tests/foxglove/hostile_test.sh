@@ -14,17 +14,6 @@
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 source "$here/test_support.sh"
-repo=$(cd "$here/../.." && pwd)
-build=${UGV_BUILD_DIR:-$repo/build}
-[[ -d $here/node_modules/@foxglove/ws-protocol ]] || { echo "FAILED: $here/node_modules is missing: run deploy/setup.sh (npm ci)" >&2; exit 1; }
-work=$(mktemp -d /tmp/ugv_foxglove_hostile.XXXXXX)
-pids=()
-cleanup() {
-  for pid in "${pids[@]}"; do kill "$pid" 2> /dev/null || true; done
-  rm -rf "$work"
-}
-trap cleanup EXIT
-fail() { echo "FAILED: $*" >&2; exit 1; }
 claim_domain
 scenario=$repo/deploy/scenarios/circle.yaml
 short=(--set duration_s=${HOSTILE_S:-15})

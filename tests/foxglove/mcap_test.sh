@@ -9,11 +9,6 @@
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 source "$here/test_support.sh"
-repo=$(cd "$here/../.." && pwd)
-build=${UGV_BUILD_DIR:-$repo/build}
-[[ -d $here/node_modules/@mcap/core ]] || { echo "FAILED: $here/node_modules is missing: run deploy/setup.sh (npm ci)" >&2; exit 1; }
-work=$(mktemp -d /tmp/ugv_mcap_test.XXXXXX)
-trap 'rm -rf "$work"' EXIT
 scenario=$repo/deploy/scenarios/circle.yaml
 short=(--set duration_s=4)
 claim_domain

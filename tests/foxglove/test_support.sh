@@ -1,4 +1,24 @@
-# Sourced by the Foxglove tests.
+# Sourced by the Foxglove tests (after `here`, their own folder, is set).
+#
+# It sets repo and build (${UGV_BUILD_DIR:-<repo>/build}), fails unless
+# `npm ci` has installed the clients (deploy/setup.sh), makes the test's
+# folder $work (removed at exit) and, at exit, ends every process whose pid
+# the test put in $pids. fail WHAT ends the test naming what failed.
+repo=$(cd "$here/../.." && pwd)
+build=${UGV_BUILD_DIR:-$repo/build}
+[[ -d $here/node_modules/@foxglove/ws-protocol && -d $here/node_modules/@mcap/core ]] ||
+  { echo "FAILED: $here/node_modules is missing: run deploy/setup.sh (npm ci)" >&2; exit 1; }
+work=$(mktemp -d /tmp/ugv_foxglove_test.XXXXXX)
+pids=()
+cleanup() {
+  for pid in "${pids[@]}"; do kill "$pid" 2> /dev/null || true; done
+  rm -rf "$work"
+}
+trap cleanup EXIT
+fail() {
+  echo "FAILED: $*" >&2
+  exit 1
+}
 #
 # claim_domain sets $domain to a DDS domain no other test process on this
 # host holds, as the distributed tests' harness claims one
