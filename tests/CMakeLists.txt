@@ -55,6 +55,7 @@ ugv_test_area(channel channel DEPS ugv_channel)
 ugv_test_area(controller controller DEPS ugv_controller)
 ugv_test_area(actuator actuator DEPS ugv_actuator)
 ugv_test_area(scenario scenario DEPS ugv_scenario)
+ugv_test_area(foxglove foxglove DEPS ugv_foxglove)
 ugv_test_area(sim sim DEPS ugv_simcore)
 # The acceptance statistics (full tier): the nominal scenarios over seeds
 # 1-20 (and 1-10 of the eight without its fourth moving obstacle), the worst
@@ -119,6 +120,20 @@ if(TARGET ugv_node)
   set_tests_properties(distributed.realtime_circle_50s PROPERTIES
                        ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
                        RUN_SERIAL TRUE LABELS "full;serial" TIMEOUT 240)
+  # Foxglove: run.mcap read by @mcap/core, from ugv_sim and ugv_merge
+  # (tests/foxglove/, npm packages installed by deploy/setup.sh).
+  add_test(NAME foxglove.mcap_recordings COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/mcap_test.sh)
+  set_tests_properties(foxglove.mcap_recordings PROPERTIES
+                       ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR} LABELS "full" TIMEOUT 300)
+  # ugv_monitor --foxglove during a real-time run, read by @foxglove/ws-protocol.
+  add_test(NAME foxglove.live_realtime COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/live_test.sh)
+  add_test(NAME foxglove.live_realtime_secure COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/live_test.sh --secure)
+  # Bad clients (hostile_clients.js) against ugv_monitor --foxglove during a lock-step run.
+  add_test(NAME foxglove.hostile_clients COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/hostile_test.sh)
+  set_tests_properties(foxglove.hostile_clients PROPERTIES
+                       ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR} LABELS "full" TIMEOUT 300)
+  set_tests_properties(foxglove.live_realtime foxglove.live_realtime_secure PROPERTIES
+                       ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR} RUN_SERIAL TRUE LABELS "full;serial" TIMEOUT 120)
 endif()
 # The paper's experiments (deploy/experiments/ with --quick).
 add_subdirectory(experiments)
