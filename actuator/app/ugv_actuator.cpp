@@ -16,6 +16,7 @@
 #include "node/inbox.hpp"
 #include "node/resumed_part.hpp"
 #include "node/run_parts.hpp"
+#include "node/telemetry_publisher.hpp"
 
 namespace ugv {
 namespace {
@@ -58,6 +59,7 @@ void runActuator(Node& node) {
     return sanitizeFrame(frame, k, node.limits(), report);
   });
   ResumedPart<ActuatorPart> part(node);
+  TelemetryPublisher<ugv_msgs::ActuatorTelemetry> telemetry(node);
 
   const WriterTo sink{&out, Duty::kSensor};
   long contested_stop_slots = 0;
@@ -75,7 +77,9 @@ void runActuator(Node& node) {
     const ugv_msgs::AppliedInputPacket packet = appliedPacket(result, stamper.next(k));
     if (part.publishes(k)) out.writeOrThrow(packet, "the applied input of slot " + std::to_string(k));
     if (node.realtime() && systemClockNs() > node.clock().at(k + 1)) node.figures().countMiss(k, "applied_input");
-    part.write(k, actuatorRecord(k, result, delivered));
+    const ActuatorRecord row = actuatorRecord(k, result, delivered);
+    part.write(k, row);
+    if (k >= part.finished()) telemetry.publish(ActuatorTelemetry{row, {}});
     node.setReceiverCounters("sequences", actuator.invalidSequences(), actuator.receiver());
     node.setCounter("contested_stop_slots", contested_stop_slots);
   });

@@ -22,6 +22,7 @@
 #include "node/inbox.hpp"
 #include "node/resumed_part.hpp"
 #include "node/run_parts.hpp"
+#include "node/telemetry_publisher.hpp"
 
 namespace ugv {
 namespace {
@@ -42,7 +43,8 @@ class LinkRelay {
         inbox_(node, producer, [&node](auto& packet, Slot, const InnerReport&) { return checkContent(packet, node.limits()); }),
         out_(node.participant(), node.writerOptions()),
         stamper_(node.runId()),
-        part_(node) {}
+        part_(node),
+        telemetry_(node) {}
 
   ReaderFrom source() const { return inbox_.source(); }
   WriterTo sink() { return {&out_, consumer_}; }
@@ -71,6 +73,7 @@ class LinkRelay {
     if (part_.publishes(k)) out_.writeOrThrow(frame, "the frame of slot " + std::to_string(k) + " on " + out_.topicName());
     row.delivered = static_cast<int>(frame.packets().size());
     part_.write(k, row);
+    if (k >= part_.finished()) telemetry_.publish(LinkTelemetry{consumer_ == Duty::kController, row, {}});
   }
 
  private:
@@ -107,6 +110,7 @@ class LinkRelay {
   Writer<Frame> out_;
   PacketStamper stamper_;
   ResumedPart<Part> part_;
+  TelemetryPublisher<ugv_msgs::LinkTelemetry> telemetry_;
 };
 
 using S2cRelay = LinkRelay<ugv_msgs::SensorPacket, ugv_msgs::SensorFrame, S2cPart>;

@@ -2,6 +2,7 @@
 
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <ugv_packetsPubSubTypes.h>
+#include <ugv_telemetryPubSubTypes.h>
 
 #include <cstring>
 #include <memory>
@@ -33,6 +34,21 @@ fdds::TopicDataType* TopicTraits<ugv_msgs::PeerStatus>::newType() {
   return new ugv_msgs::PeerStatusPubSubType();
 }
 
+fdds::TopicDataType* TopicTraits<ugv_msgs::PlantTelemetry>::newType() {
+  return new ugv_msgs::PlantTelemetryPubSubType();
+}
+
+fdds::TopicDataType* TopicTraits<ugv_msgs::ControllerTelemetry>::newType() {
+  return new ugv_msgs::ControllerTelemetryPubSubType();
+}
+
+fdds::TopicDataType* TopicTraits<ugv_msgs::LinkTelemetry>::newType() {
+  return new ugv_msgs::LinkTelemetryPubSubType();
+}
+
+fdds::TopicDataType* TopicTraits<ugv_msgs::ActuatorTelemetry>::newType() {
+  return new ugv_msgs::ActuatorTelemetryPubSubType();
+}
 namespace detail {
 
 std::string serializeWith(fdds::TopicDataType* (*new_type)(), void* sample) {

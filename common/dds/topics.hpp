@@ -7,6 +7,7 @@
 //   sensor --SensorPacket--> channel --SensorFrame--> controller
 //   controller --ControlPacket--> channel --ControlFrame--> actuator
 //   actuator --AppliedInputPacket--> plant;   everyone <--PeerStatus--> everyone
+//   plant, controller, channel, actuator --*Telemetry--> viewers (ugv_telemetry.idl)
 //
 // A different name can be passed to the Writer/Reader constructors (the
 // tests do, to keep concurrent runs apart).
@@ -16,6 +17,7 @@
 #include <string>
 
 #include <ugv_packets.h>
+#include <ugv_telemetry.h>
 
 namespace eprosima::fastdds::dds {
 class TopicDataType;
@@ -68,6 +70,29 @@ struct TopicTraits<ugv_msgs::PeerStatus> {
   static fdds::TopicDataType* newType();
 };
 
+template <>
+struct TopicTraits<ugv_msgs::PlantTelemetry> {
+  static constexpr const char* kDefaultTopic = "ugv/telemetry/plant";
+  static fdds::TopicDataType* newType();
+};
+
+template <>
+struct TopicTraits<ugv_msgs::ControllerTelemetry> {
+  static constexpr const char* kDefaultTopic = "ugv/telemetry/controller";
+  static fdds::TopicDataType* newType();
+};
+
+template <>
+struct TopicTraits<ugv_msgs::LinkTelemetry> {
+  static constexpr const char* kDefaultTopic = "ugv/telemetry/links";
+  static fdds::TopicDataType* newType();
+};
+
+template <>
+struct TopicTraits<ugv_msgs::ActuatorTelemetry> {
+  static constexpr const char* kDefaultTopic = "ugv/telemetry/actuator";
+  static fdds::TopicDataType* newType();
+};
 namespace detail {
 /// The CDR bytes of `sample` as the type support `new_type()` makes puts it
 /// on the wire.

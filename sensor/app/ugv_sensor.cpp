@@ -11,6 +11,7 @@
 #include "node/inbox.hpp"
 #include "node/resumed_part.hpp"
 #include "node/run_parts.hpp"
+#include "node/telemetry_publisher.hpp"
 #include "common/reference.hpp"
 #include "sensor/sensor_station.hpp"
 
@@ -39,6 +40,7 @@ void runSensor(Node& node) {
   AppliedInbox applied(
       node, Duty::kActuator, [&node](auto& packet, Slot, const InnerReport&) { return checkContent(packet, node.limits()); });
   ResumedPart<SensorPart> part(node);
+  TelemetryPublisher<ugv_msgs::PlantTelemetry> telemetry(node);
   long invalid_inputs = 0;
 
   const WriterTo sink{&out, Duty::kS2cLink};
@@ -55,6 +57,7 @@ void runSensor(Node& node) {
     invalid_inputs += input || node.realtime() ? 0 : 1;
     station.step(input ? std::optional<Input>(Input{input->v(), input->omega()}) : std::nullopt, row);
     part.write(k, row);
+    if (k >= part.finished()) telemetry.publish(PlantTelemetry{row, station.obstacles().at(k), {}});
     node.setCounter("invalid_applied_inputs", invalid_inputs);
   });
 }

@@ -1,13 +1,15 @@
 # The lock-step circle as a four-host run: one network namespace per process,
 # bridged in a fifth (netns_lockstep_test.sh). Needs root and iproute2; exits
-# 77 (skipped) where namespaces cannot be created.
+# 77 (skipped) where namespaces cannot be created. Each test makes its own
+# namespaces, so the lock-step ones (no wall clock asserted) run beside other
+# tests; the real-time one and the loss bench (wall times) run alone.
 add_test(NAME netns.lockstep_circle_four_hosts
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_lockstep_test.sh
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(netns.lockstep_circle_four_hosts PROPERTIES
                      ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
                      SKIP_RETURN_CODE 77
-                     RUN_SERIAL TRUE LABELS "netns;serial"
+                     LABELS "quick;netns"
                      TIMEOUT 180)
 
 # The same four-host run with DDS-Security (netns_secure_lockstep_test.sh).
@@ -17,7 +19,7 @@ add_test(NAME netns.secure_lockstep_circle_four_hosts
 set_tests_properties(netns.secure_lockstep_circle_four_hosts PROPERTIES
                      ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
                      SKIP_RETURN_CODE 77
-                     RUN_SERIAL TRUE LABELS "netns;serial"
+                     LABELS "full;netns"
                      TIMEOUT 180)
 
 # The delay injected below DDS (this kernel has no sch_netem): nfqueue_delay
@@ -39,7 +41,7 @@ if(NETFILTER_QUEUE_FOUND)
   set_tests_properties(netns.realtime_vehicle_ground_station PROPERTIES
                        ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
                        SKIP_RETURN_CODE 77
-                       RUN_SERIAL TRUE LABELS "netns;serial;slow"
+                       RUN_SERIAL TRUE LABELS "full;netns;serial"
                        TIMEOUT 300)
 else()
   message(STATUS "libnetfilter_queue not found: no nfqueue_delay, no real-time network-namespace test")
@@ -63,7 +65,7 @@ foreach(variant actuator:150:3:full controller:150:3:full channel:120:3:full sen
   set_tests_properties(netns.restart_${role}_lockstep_${duration}s PROPERTIES
                        ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
                        SKIP_RETURN_CODE 77
-                       RUN_SERIAL TRUE LABELS "netns;serial;${tier}"
+                       LABELS "${tier};netns"
                        TIMEOUT 400)
 endforeach()
 # Lock-step under 5 % frame loss between the hosts stays byte-identical
@@ -75,7 +77,7 @@ add_test(NAME netns.lockstep_five_percent_loss
 set_tests_properties(netns.lockstep_five_percent_loss PROPERTIES
                      ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
                      SKIP_RETURN_CODE 77
-                     RUN_SERIAL TRUE LABELS "netns;serial;slow"
+                     RUN_SERIAL TRUE LABELS "full;netns;serial"
                      TIMEOUT 300)
 # Four hosts in real time: the controller killed and restarted 0.3 s or 2 s
 # later is a restart, not a contest; a live second controller is a contest
@@ -105,6 +107,16 @@ foreach(variant restart:0.3:plain restart:2:plain restart:0.3:secure restart:2:s
   set_tests_properties(${name} PROPERTIES
                        ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
                        SKIP_RETURN_CODE 77
-                       RUN_SERIAL TRUE LABELS "netns;serial;full"
+                       RUN_SERIAL TRUE LABELS "full;netns;serial"
                        TIMEOUT 300)
 endforeach()
+# A campaign (deploy/experiments/campaign.py) on a Dask scheduler and two
+# workers on three hosts with no shared folder, one worker killed with
+# SIGKILL mid-campaign (netns_campaign_test.sh).
+add_test(NAME netns.campaign_two_workers_one_killed
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_campaign_test.sh
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(netns.campaign_two_workers_one_killed PROPERTIES
+                     ENVIRONMENT "UGV_BUILD_DIR=${PROJECT_BINARY_DIR};UGV_SYSTEM_PYTHON=${UGV_SYSTEM_PYTHON}"
+                     SKIP_RETURN_CODE 77 PROCESSORS 2
+                     LABELS "netns;full" TIMEOUT 180)
