@@ -12,6 +12,7 @@
 
 #include "scenario/command_line.hpp"
 #include "scenario/config_error.hpp"
+#include "node/config_digest.hpp"
 #include "node/incarnation.hpp"
 #include "node/node_error.hpp"
 #include "node/link_budget.hpp"
@@ -31,8 +32,8 @@ std::string join(const std::vector<std::string>& items) {
   return text;
 }
 
-template <typename Endpoint>
-void addUnmatched(const std::pair<const Endpoint*, Duty>& endpoint, const PeerSet& peers,
+template <typename EndpointPointer>
+void addUnmatched(const std::pair<EndpointPointer, Duty>& endpoint, const PeerSet& peers,
                   std::vector<std::string>& missing) {
   const SenderId* peer = peers.participantOf(endpoint.second);
   if (peer == nullptr || !endpoint.first->matchedWith(*peer)) {
@@ -77,6 +78,22 @@ void useRealtimePriority(int priority) {
   spdlog::info("running at real-time priority {} (SCHED_FIFO)", priority);
 }
 
+/// "the actuator runs run 0123... (its top-level keys that differ: seed)", each
+/// role of another run heard, and which roles run this one.
+std::string foreignRunReport(const PeerSet& peers, const std::string& self, std::uint64_t run_id) {
+  std::string text = "processes of another configuration in this DDS domain:";
+  for (const auto& [role, foreign] : peers.foreignRuns()) {
+    std::string keys;
+    for (const std::string& key : foreign.differing_keys) keys += (keys.empty() ? "" : ", ") + key;
+    text += fmt::format(" the {} runs run {} (top-level keys that differ: {});", role, foreign.run_id,
+                        keys.empty() ? "none, so another build's run id" : keys);
+  }
+  std::string ours = self;
+  for (const std::string& role : peers.boundRoles()) ours += ", " + role;
+  return text + fmt::format(" this run, {}, is the one of: {}. Start every host with the same scenario, layers, "
+                            "--set and --seed", runIdText(run_id), ours);
+}
+
 std::chrono::nanoseconds seconds(double s) {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(s));
 }
@@ -92,12 +109,15 @@ Node::Node(const NodeOptions& options, const ScenarioConfig& config, Role role, 
       incarnation_(incarnation),
       plant_(std::find(role.duties.begin(), role.duties.end(), Duty::kSensor) != role.duties.end()),
       participant_(participant),
-      peers_(std::make_unique<PeerSet>(participant_, std::move(role), run_id, rejections_,
-                                       seconds(config.run.peer_timeout_s), realtime())) {}
+      peers_(std::make_unique<PeerSet>(
+          participant_, std::move(role), run_id, rejections_,
+          PeerSet::Options{seconds(config.run.peer_timeout_s), realtime(), incarnation,
+                           configDigests(config.effective_yaml)})) {}
 
 WriterOptions Node::writerOptions() const {
   WriterOptions options;
   options.delivery = realtime() ? Delivery::kLatestOnly : Delivery::kEverySample;
+  if (!realtime()) options.max_samples = kLockstepHistory;
   return options;
 }
 
@@ -115,15 +135,24 @@ void Node::start(const std::vector<WriterTo>& writers, const std::vector<ReaderF
                config_.run.startup_timeout_s, join(peers_->notReady()));
   bool ready = false;
   auto next_report = begin + std::chrono::seconds(5);
+  std::optional<Clock::time_point> foreign_since;
+  writers_ = writers;
   for (;;) {
     peers_->poll();
-    const std::optional<std::string> running = ready ? std::nullopt : peers_->runningPeer();
-    if (running && !realtime()) {
-      throw NodeAbort(kExitStartupTimeout,
-                      "the " + *running + " is already running: a lock-step run under way cannot take a restarted "
-                      "process in (its peers end after run.peer_timeout_s; merge the parts for the slots finished)");
+    if (!peers_->foreignRuns().empty()) {
+      // Listen a little longer, so that the report names every process heard.
+      if (!foreign_since) foreign_since = Clock::now();
+      if (Clock::now() - *foreign_since >= kForeignRunWait) {
+        throw NodeAbort(kConfigErrorExitCode, foreignRunReport(*peers_, peers_->ownRoleName(), run_id_));
+      }
     }
-    if (running && plant_) {
+    const std::optional<std::string> running = ready ? std::nullopt : peers_->runningPeer();
+    if (running && !realtime() && !rejoining()) {
+      throw NodeAbort(kExitStartupTimeout,
+                      "the " + *running + " is already running: a lock-step run under way takes a process in only "
+                      "as the next incarnation of its role, restarted into the same --out folder");
+    }
+    if (running && plant_ && realtime()) {
       throw NodeAbort(kExitStartupTimeout, "the " + *running + " is already running: the plant cannot rejoin a "
                                            "real-time run under way (its truth was lost with it)");
     }
@@ -134,6 +163,10 @@ void Node::start(const std::vector<WriterTo>& writers, const std::vector<ReaderF
       spdlog::debug("endpoints matched after {:.2f} s", std::chrono::duration<double>(Clock::now() - begin).count());
     }
     std::vector<std::string> missing = peers_->notReady();
+    if (rejoining() && missing.empty() && !peers_->boundByAll()) {
+      missing.push_back("peers that have not yet taken incarnation " + std::to_string(incarnation_) + " of the " +
+                        peers_->ownRoleName() + " in");
+    }
     checkContest();
     if (own.empty() && missing.empty()) break;
     // Own endpoints tell more only once every peer is there.
@@ -201,6 +234,33 @@ void Node::startClock(Clock::time_point deadline) {
   first_slot_ = now < kMaxLateSlots ? 0 : now + 1;
 }
 
+void Node::noteReplayed(Slot k) {
+  replayed_end_ = std::max(replayed_end_, k + 1);
+  setCounter("replayed_slots", replayed_end_);
+}
+
+void Node::resendToRestarted() {
+  for (Duty duty : peers_->takeRebound()) {
+    if (!realtime()) resend_pending_.push_back(duty);
+  }
+  for (auto it = resend_pending_.begin(); it != resend_pending_.end();) {
+    const SenderId* consumer = peers_->participantOf(*it);
+    bool matched = consumer != nullptr;
+    for (const WriterTo& w : writers_) matched = matched && (w.second != *it || w.first->matchedWith(*consumer));
+    if (!matched) {
+      ++it;
+      continue;
+    }
+    for (const WriterTo& w : writers_) {
+      if (w.second == *it && w.first->rewriteLast()) {
+        spdlog::info("re-sent the last '{}' to the restarted {} (incarnation {})", w.first->topicName(),
+                     toString(*it), peers_->incarnationOf(*it));
+      }
+    }
+    it = resend_pending_.erase(it);
+  }
+}
+
 void Node::beginSlot(Slot k) {
   slot_ = k;
   peers_->setSlot(k);
@@ -228,6 +288,7 @@ void Node::pulse() {
   if (const int signal_number = stopSignal()) throw stopped(signal_number, "at slot " + std::to_string(slot_));
   peers_->poll();
   checkContest();
+  resendToRestarted();
   const double stalled_s = std::chrono::duration<double>(peers_->takeOwnStall()).count();
   if (stalled_s > config_.run.peer_timeout_s && !realtime()) {
     throw NodeAbort(kExitPeerLost,
