@@ -220,6 +220,10 @@ void readMpc(const YamlSection& s, MpcOptions& mpc) {
   solver.max_time_ms = s.number("max_solve_time_ms", solver.max_time_ms, Range::nonNegative());
   solver.acceptance_tolerance = s.number("acceptance_tolerance", solver.acceptance_tolerance, Range::positive());
   solver.polish = s.boolean("polish", solver.polish);
+  solver.formulation = s.choice("formulation", toString(solver.formulation), {"condensed", "multiple_shooting"}) ==
+                               "condensed"
+                           ? SlsqpFormulation::kCondensed
+                           : SlsqpFormulation::kMultipleShooting;
   rejectRenamedKeys(s);
   const YamlSection warm_start = s.section("warm_start");
   mpc.warm_start.motion_primitives = warm_start.boolean("motion_primitives", mpc.warm_start.motion_primitives);

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <nlopt.hpp>
+#include <optional>
+
+#include "controller/mpc/condensed_problem.hpp"
 
 namespace ugv {
 
@@ -17,17 +20,28 @@ const char* toString(SlsqpStatus status) {
   return "?";
 }
 
+const char* toString(SlsqpFormulation formulation) {
+  switch (formulation) {
+    case SlsqpFormulation::kCondensed: return "condensed";
+    case SlsqpFormulation::kMultipleShooting: return "multiple_shooting";
+  }
+  return "?";
+}
+
 namespace {
 
+// What NLopt's callbacks evaluate: the condensed problem when there is one,
+// else the multiple-shooting problem itself.
 struct CallbackContext {
   const MpcProblem* problem;
+  CondensedProblem* condensed;
   int evaluations = 0;
 };
 
-double objective(unsigned /*n*/, const double* z, double* grad, void* data) {
+double objective(unsigned /*n*/, const double* x, double* grad, void* data) {
   auto* ctx = static_cast<CallbackContext*>(data);
   ++ctx->evaluations;
-  return ctx->problem->cost(z, grad);
+  return ctx->condensed ? ctx->condensed->cost(x, grad) : ctx->problem->cost(x, grad);
 }
 
 void dynamics(unsigned /*m*/, double* c, unsigned /*n*/, const double* z, double* jac,
@@ -35,27 +49,47 @@ void dynamics(unsigned /*m*/, double* c, unsigned /*n*/, const double* z, double
   static_cast<CallbackContext*>(data)->problem->dynamicsConstraints(z, c, jac);
 }
 
-void obstacles(unsigned /*m*/, double* g, unsigned /*n*/, const double* z, double* jac,
+void obstacles(unsigned /*m*/, double* g, unsigned /*n*/, const double* x, double* jac,
                void* data) {
-  static_cast<CallbackContext*>(data)->problem->obstacleConstraints(z, g, jac);
+  auto* ctx = static_cast<CallbackContext*>(data);
+  if (ctx->condensed) {
+    ctx->condensed->obstacleConstraints(x, g, jac);
+  } else {
+    ctx->problem->obstacleConstraints(x, g, jac);
+  }
+}
+
+// The input bounds on NLopt's variables: every variable of the condensed
+// problem is an input, (v, omega) in turn; multiple shooting bounds only the
+// inputs among its states.
+void inputBounds(const MpcProblem& problem, bool condensed, std::vector<double>& lower,
+                 std::vector<double>& upper) {
+  const int intervals = problem.data().intervals();
+  const int n = condensed ? 2 * intervals : problem.numVariables();
+  lower.assign(n, -HUGE_VAL);
+  upper.assign(n, HUGE_VAL);
+  const InputLimits& limits = problem.data().limits;
+  for (int i = 0; i < intervals; ++i) {
+    const int at = condensed ? CondensedProblem::inputOffset(i) : MpcProblem::inputOffset(i);
+    lower[at] = -limits.max_speed;
+    upper[at] = limits.max_speed;
+    lower[at + 1] = -limits.max_yaw_rate;
+    upper[at + 1] = limits.max_yaw_rate;
+  }
 }
 
 // One SLSQP run, no polish, no acceptance.
 SlsqpResult runSlsqp(const MpcProblem& problem, std::vector<double> z0, const SlsqpOptions& options,
                      const Deadline& deadline) {
   const int n = problem.numVariables();
-  const int intervals = problem.data().intervals();
-  std::vector<double> lower(n, -HUGE_VAL), upper(n, HUGE_VAL);
-  const InputLimits& limits = problem.data().limits;
-  for (int i = 0; i < intervals; ++i) {
-    lower[MpcProblem::inputOffset(i)] = -limits.max_speed;
-    upper[MpcProblem::inputOffset(i)] = limits.max_speed;
-    lower[MpcProblem::inputOffset(i) + 1] = -limits.max_yaw_rate;
-    upper[MpcProblem::inputOffset(i) + 1] = limits.max_yaw_rate;
-  }
+  const bool condensing = options.formulation == SlsqpFormulation::kCondensed;
+  std::vector<double> lower, upper;
+  inputBounds(problem, false, lower, upper);
   for (int j = 0; j < n; ++j) z0[j] = std::clamp(z0[j], lower[j], upper[j]);
 
-  CallbackContext ctx{&problem};
+  std::optional<CondensedProblem> condensed;
+  if (condensing) condensed.emplace(problem);
+  CallbackContext ctx{&problem, condensed ? &*condensed : nullptr};
   SlsqpResult result;
   const double time_left_ms = deadline.remainingMs();
   if (time_left_ms <= 0.0) {
@@ -64,14 +98,20 @@ SlsqpResult runSlsqp(const MpcProblem& problem, std::vector<double> z0, const Sl
     result.cost = problem.cost(z0.data(), nullptr);
     result.z = std::move(z0);
   } else {
+    std::vector<double> x = condensing ? condensed->inputsOf(z0) : std::move(z0);
+    // NLopt's iterate as the multiple-shooting z the rest of the MPC reads.
+    auto asZ = [&] { return condensing ? condensed->expand(x.data()) : std::move(x); };
     try {
-      nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(n));
+      nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(x.size()));
+      inputBounds(problem, condensing, lower, upper);
       opt.set_lower_bounds(lower);
       opt.set_upper_bounds(upper);
       opt.set_min_objective(objective, &ctx);
-      opt.add_equality_mconstraint(
-          dynamics, &ctx,
-          std::vector<double>(problem.numDynamicsConstraints(), options.constraint_tolerance));
+      if (!condensing) {
+        opt.add_equality_mconstraint(
+            dynamics, &ctx,
+            std::vector<double>(problem.numDynamicsConstraints(), options.constraint_tolerance));
+      }
       if (problem.numObstacleConstraints() > 0) {
         opt.add_inequality_mconstraint(
             obstacles, &ctx,
@@ -82,22 +122,22 @@ SlsqpResult runSlsqp(const MpcProblem& problem, std::vector<double> z0, const Sl
       if (deadline.isSet()) opt.set_maxtime(time_left_ms * 1e-3);
 
       double cost = 0.0;
-      const nlopt::result code = opt.optimize(z0, cost);
+      const nlopt::result code = opt.optimize(x, cost);
       result.nlopt_code = static_cast<int>(code);
       result.cost = cost;
-      result.z = std::move(z0);
+      result.z = asZ();
       switch (code) {
         case nlopt::MAXEVAL_REACHED: result.status = SlsqpStatus::kEvaluationCap; break;
         case nlopt::MAXTIME_REACHED: result.status = SlsqpStatus::kTimeCap; break;
         default: result.status = code > 0 ? SlsqpStatus::kConverged : SlsqpStatus::kFailed;
       }
     } catch (const nlopt::roundoff_limited&) {
-      // optimize() has already written its last iterate into z0; it is often
+      // optimize() has already written its last iterate into x; it is often
       // usable, so it goes through the same feasibility check as any result.
       result.status = SlsqpStatus::kRoundoffLimited;
       result.nlopt_code = static_cast<int>(nlopt::ROUNDOFF_LIMITED);
-      result.cost = problem.cost(z0.data(), nullptr);
-      result.z = std::move(z0);
+      result.z = asZ();
+      result.cost = problem.cost(result.z.data(), nullptr);
     } catch (const std::exception&) {
       // nlopt::roundoff_limited, forced_stop, std::invalid_argument, ...:
       // the caller falls back to its previous plan.

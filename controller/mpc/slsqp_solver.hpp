@@ -26,7 +26,23 @@
 
 namespace ugv {
 
+/// What SLSQP iterates on. Both have the same optimum; they differ in the
+/// path SLSQP takes to it, and in its cost.
+enum class SlsqpFormulation {
+  /// The interval inputs alone, the states rolled out from them
+  /// (condensed_problem.hpp): 2K variables, no equality constraints.
+  kCondensed,
+  /// MpcProblem as it is, the paper's multiple shooting: 5K variables, 3K
+  /// dynamics equalities. About 5 times the cost on the guided grid.
+  kMultipleShooting
+};
+
+const char* toString(SlsqpFormulation formulation);
+
 struct SlsqpOptions {
+  /// Condensed by default: it brings the guided grid's solve within the
+  /// real-time slot (README, Results; docs/design.md, "Condensed solve").
+  SlsqpFormulation formulation = SlsqpFormulation::kCondensed;
   /// Evaluation cap (objective evaluations, NLopt's maxeval). Deterministic.
   int max_evaluations = 100;
   /// Wall-clock cap in ms on the whole plan (MpcPlanner::plan: guidance,

@@ -49,3 +49,13 @@ controller:
     terminal_weights: [500, 500, 5]
     input_weights: [0.05, 0.005]
     input_rate_weights: [0.05, 0.005]
+    # The parking alignment (park_align_*) was tuned on multiple shooting's
+    # iterates (held-out seeds 21-380). Condensed, untuned, parks as well
+    # (seeds 1-60: 0.25 cm median, 0.60 worst; within 5 cm by 2.92 s median,
+    # 3.46 worst), but one of seeds 1-20 (8) starts an alignment in the last
+    # 2 s and ends 21.8 deg off at rest (the late alignment of docs/design.md,
+    # seen before on held-out seeds only). Until the alignment is tuned
+    # again on condensed iterates this run keeps the formulation it was
+    # tuned on; it plans no route and no path guide, so its grid is the
+    # coarse one either way (docs/results.md, "Condensed solve").
+    formulation: multiple_shooting

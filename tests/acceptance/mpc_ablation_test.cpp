@@ -126,15 +126,23 @@ TEST(MpcAblation, WithoutThePathGuideTheCircleLeavesAndRejoinsItsReferenceLate) 
 }
 
 // SLSQP's cost-change test stops some solves a few millimetres short of the
-// constraints; without the second pass each of them is a fallback.
+// constraints; without the second pass each of them is a fallback. Most of
+// those gaps are multiple shooting's dynamics defects, which the condensed
+// solve has none of (circle seed 1, 20 s: 12 fallbacks without the pass
+// multiple-shooting, 2 condensed, none with it either way).
 TEST(MpcAblation, WithoutThePolishPassConvergedSolvesFallBack) {
-  const std::vector<std::string> twenty_seconds{"duration_s=20"};
-  std::vector<std::string> without = twenty_seconds;
-  without.push_back("controller.mpc.polish=false");
-  const RunMetrics polished = runScenario("circle", 1, twenty_seconds);
-  const RunMetrics unpolished = runScenario("circle", 1, without);
-  EXPECT_LE(polished.solver_fallbacks, 2);
-  EXPECT_GE(unpolished.solver_fallbacks, 10);
+  for (const std::string formulation : {"multiple_shooting", "condensed"}) {
+    const std::vector<std::string> polished_run{"duration_s=20", "controller.mpc.formulation=" + formulation};
+    std::vector<std::string> unpolished_run = polished_run;
+    unpolished_run.push_back("controller.mpc.polish=false");
+    const RunMetrics polished = runScenario("circle", 1, polished_run);
+    const RunMetrics unpolished = runScenario("circle", 1, unpolished_run);
+    EXPECT_LE(polished.solver_fallbacks, 2) << formulation;
+    EXPECT_LE(polished.solver_fallbacks, unpolished.solver_fallbacks) << formulation;
+    if (formulation == "multiple_shooting") {
+      EXPECT_GE(unpolished.solver_fallbacks, 10);
+    }
+  }
 }
 
 }  // namespace

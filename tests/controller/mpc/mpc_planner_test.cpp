@@ -89,6 +89,7 @@ TEST(MpcPlanner, PointStabilisationDoesNotDeadlockAndKeepsClear) {
   options.problem.weights.terminal = {500, 500, 5};
   options.problem.weights.input = {0.05, 0.005};
   options.problem.weights.input_rate = {0.05, 0.005};
+  options.solver.formulation = SlsqpFormulation::kMultipleShooting;  // as point_stabilization.yaml
   MpcPlanner planner(options, pointGoal());
   Pose s{0.0, 0.0, 0.0};
   double closest = 1e9;

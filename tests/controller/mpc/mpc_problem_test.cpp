@@ -8,33 +8,12 @@
 #include "common/unicycle.hpp"
 #include "controller/mpc/mpc_problem.hpp"
 #include "controller/mpc/shooting_interval.hpp"
+#include "tests/controller/mpc/random_problem.hpp"
 
 namespace ugv {
 namespace {
-
-MpcProblemData randomProblem(std::mt19937_64& rng, int intervals, int slots) {
-  std::uniform_real_distribution<double> pos(-2.0, 2.0), ang(-3.0, 3.0), vel(-1.0, 1.0);
-  MpcProblemData data;
-  data.ts_s = 0.01;
-  data.interval_slots.assign(intervals, slots);
-  data.interval_slots.back() = slots + 3;  // a non-uniform grid
-  data.initial = Pose{pos(rng), pos(rng), ang(rng)};
-  data.previous_input = Input{vel(rng), vel(rng)};
-  for (int i = 0; i <= intervals; ++i) data.reference_states.push_back({pos(rng), pos(rng), ang(rng)});
-  for (int i = 0; i < intervals; ++i) data.reference_inputs.push_back({vel(rng), vel(rng)});
-  for (int i = 0; i <= intervals; ++i) data.heading_weight_scale.push_back(0.1 + 0.2 * i);
-  for (int i = 1; i <= intervals; i += 2) {
-    data.obstacles.push_back({i, pos(rng), pos(rng), 0.7});
-  }
-  return data;
-}
-
-std::vector<double> randomPoint(std::mt19937_64& rng, int n) {
-  std::uniform_real_distribution<double> u(-1.5, 1.5);
-  std::vector<double> z(n);
-  for (double& v : z) v = u(rng);
-  return z;
-}
+using testing_support::randomPoint;
+using testing_support::randomProblem;
 
 TEST(MpcProblem, CostGradientMatchesFiniteDifferences) {
   std::mt19937_64 rng(7);

@@ -39,6 +39,7 @@ TEST(SlsqpSolver, PolishClosesTheGapALooseStopLeaves) {
   std::vector<double> z0(problem.numVariables(), 0.0);
   for (int i = 0; i < 3; ++i) z0[MpcProblem::inputOffset(i)] = 1.0;
   SlsqpOptions loose;
+  loose.formulation = SlsqpFormulation::kMultipleShooting;  // condensed has no dynamics defect to close
   loose.relative_tolerance = 0.1;  // stops after a step or two
   loose.acceptance_tolerance = 1e-4;
   loose.polish = false;
