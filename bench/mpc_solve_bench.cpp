@@ -9,7 +9,9 @@
 // the host was busy. The path guide's rollouts and window solves run on its
 // planner thread: the solve time of a slot that waits for one (lock-step, at
 // its due slot) includes the wait, the slot's CPU time does not; the guide's
-// line gives the planner thread's own time per plan.
+// line gives the planner thread's own time per plan. The line "without the
+// wait" takes that wait (timing.csv's guide_wait_ms) out of each slot's
+// solve time: it is the solve a real-time slot pays, where nothing waits.
 //   mpc_solve_bench SCENARIO.yaml [MORE.yaml ...] [key=value ...]
 #include <time.h>
 
@@ -59,6 +61,21 @@ int main(int argc, char** argv) {
               ugv::plannedShootingGrid(config.controller.mpc).size());
   std::printf("solve ms: median %.3f  mean %.3f  p95 %.3f  p99 %.3f  max %.3f\n", m.solve_ms.median,
               m.solve_ms.mean, m.solve_ms.p95, m.solve_ms.p99, m.solve_ms.max);
+  // The solve proper: each slot's compute time less what it waited for a
+  // planner-thread plan at its due slot (lock-step's rule; real time does not wait).
+  std::vector<double> solve_only_ms;
+  double waited_ms = 0.0;
+  long waits = 0;
+  solve_only_ms.reserve(rows.size());
+  for (const ugv::TrajectoryRow& row : rows) {
+    solve_only_ms.push_back(row.controller.compute_ms - row.controller.guide_wait_ms);
+    waited_ms += row.controller.guide_wait_ms;
+    waits += row.controller.guide_wait_ms > 0.0;
+  }
+  const ugv::Percentiles solve = ugv::percentiles(solve_only_ms);
+  std::printf("solve ms without the wait for the planner thread: median %.3f  mean %.3f  p95 %.3f  p99 %.3f  max %.3f\n",
+              solve.median, solve.mean, solve.p95, solve.p99, solve.max);
+  std::printf("lock-step waits for the planner thread: %ld slots, %.0f ms in all\n", waits, waited_ms);
   std::printf("slot cpu ms: median %.3f  mean %.3f  p95 %.3f  p99 %.3f  max %.3f\n", cpu.median, cpu.mean, cpu.p95,
               cpu.p99, cpu.max);
   std::printf("evaluations: median %.0f  p99 %.0f  max %.0f;  fallbacks %ld\n", m.iterations.median,

@@ -68,6 +68,7 @@ struct ControllerRecord {
   int guide = 0;            ///< as ControlDecision::guide
   double compute_ms = 0.0;  ///< wall clock (timing.csv, never trajectory.csv)
   double guide_ms = 0.0;    ///< wall clock, as ControlDecision::guide_ms (timing.csv)
+  double guide_wait_ms = 0.0;  ///< wall clock, as ControlDecision::guide_wait_ms (timing.csv)
 
   template <typename Self, typename F>
   static void fields(Self& p, F&& f) {
@@ -88,6 +89,7 @@ struct ControllerRecord {
     f("controller_guide", p.guide);
     f("compute_ms", p.compute_ms);
     f("guide_ms", p.guide_ms);
+    f("guide_wait_ms", p.guide_wait_ms);
   }
 };
 

@@ -35,6 +35,10 @@ struct ControlDecision {
   int guide = 0;
   /// Wall time (ms) the planner thread spent on the plan this slot took; 0 if none.
   double guide_ms = 0.0;
+  /// Of this slot's compute time, how long it waited for that plan (ms):
+  /// lock-step adopts a plan at its due slot and waits for it there; real
+  /// time never waits.
+  double guide_wait_ms = 0.0;
   // What a viewer shows of the decision (the telemetry topics, run.mcap);
   // no decision reads them.
   /// The estimate's covariance over (x, y, theta), row-major (MPC only).

@@ -64,6 +64,7 @@ ControllerRecord controllerRecord(Slot k, const StationDecision& station, int re
   r.route = station.decision.route;
   r.guide = station.decision.guide;
   r.guide_ms = station.decision.guide_ms;
+  r.guide_wait_ms = station.decision.guide_wait_ms;
   r.compute_ms = station.compute_ms;
   return r;
 }

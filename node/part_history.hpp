@@ -24,7 +24,7 @@ namespace ugv {
 
 /// Columns measured on the wall clock: they differ between two runs of the
 /// same slot and are left out of the comparison.
-inline const std::vector<std::string> kWallClockColumns = {"compute_ms", "guide_ms"};
+inline const std::vector<std::string> kWallClockColumns = {"compute_ms", "guide_ms", "guide_wait_ms"};
 
 /// Two incarnations hold different rows for one slot.
 class PartConflict : public std::runtime_error {

@@ -15,6 +15,7 @@ ControlDecision decisionFromPlan(Slot k, const Pose& estimate, MpcPlan plan) {
   decision.route = plan.route;
   decision.guide = plan.guide_events;
   decision.guide_ms = plan.guide_work_ms;
+  decision.guide_wait_ms = plan.guide_wait_ms;
   decision.path_window = std::move(plan.path_window);
   decision.time_capped = plan.solver_status == SlsqpStatus::kTimeCap;
   decision.fallback = plan.status == MpcStatus::kFallbackShifted || plan.status == MpcStatus::kFallbackStop ||

@@ -183,6 +183,7 @@ MpcPlan MpcPlanner::plan(Slot k, const Pose& estimate, const std::vector<Obstacl
   result.max_violation = solved.max_violation;
   result.guide_events = path_.slotEvents();
   result.guide_work_ms = path_.slotWorkMs();
+  result.guide_wait_ms = path_.slotWaitMs();
   result.cost = selected.cost;
   result.slot_inputs = std::move(selected.slot_inputs);
   for (Slot j = k; j < k + static_cast<Slot>(result.slot_inputs.size()); ++j) {

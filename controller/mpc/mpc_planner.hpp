@@ -50,6 +50,7 @@ struct MpcPlan {
   int route = 0;                   ///< as ControlDecision::route
   int guide_events = 0;            ///< as ControlDecision::guide
   double guide_work_ms = 0.0;      ///< as ControlDecision::guide_ms
+  double guide_wait_ms = 0.0;      ///< as ControlDecision::guide_wait_ms
   std::vector<Pose> path_window;   ///< as ControlDecision::path_window
 };
 

@@ -21,7 +21,7 @@ RunOutputs::RunOutputs(const std::string& directory, const ScenarioConfig& confi
   trajectory_ = open("trajectory.csv");
   timing_ = open("timing.csv");
   std::fprintf(trajectory_.get(), "%s\n", trajectoryCsvHeader().c_str());
-  std::fprintf(timing_.get(), "slot,compute_ms,guide_ms\n");
+  std::fprintf(timing_.get(), "slot,compute_ms,guide_ms,guide_wait_ms\n");
 
   std::string obstacles = "id,x,y,heading,speed,radius\n";
   for (const Obstacle& o : config.obstacles) {
@@ -34,7 +34,8 @@ RunOutputs::RunOutputs(const std::string& directory, const ScenarioConfig& confi
 void RunOutputs::append(const TrajectoryRow& row) {
   std::fprintf(trajectory_.get(), "%s\n", toCsvLine(row).c_str());
   std::fprintf(timing_.get(), "%lld,%s\n", static_cast<long long>(row.slot()),
-               fmt::format("{:.4f},{:.4f}", row.controller.compute_ms, row.controller.guide_ms).c_str());
+               fmt::format("{:.4f},{:.4f},{:.4f}", row.controller.compute_ms, row.controller.guide_ms,
+                           row.controller.guide_wait_ms).c_str());
   std::fflush(trajectory_.get());
   std::fflush(timing_.get());
 }

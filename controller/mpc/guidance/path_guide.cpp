@@ -52,6 +52,7 @@ void PathGuide::update(Slot k, const Pose& robot, const std::vector<Obstacle>& o
                        const RolloutSnapshotFn& snapshot) {
   slot_events_ = 0;
   slot_work_ms_ = 0.0;
+  slot_wait_ms_ = 0.0;
   if (!options().enabled) return;
   takeDue(k, robot, obstacles_now);
   if (path_) {
@@ -75,6 +76,7 @@ void PathGuide::takeDue(Slot k, const Pose& robot, const std::vector<Obstacle>& 
   std::optional<PlannerThread<Look>::Taken> taken = thread_.take(k);
   if (!taken) return;
   slot_work_ms_ = taken->work_ms;
+  slot_wait_ms_ = taken->wait_ms;
   if (taken->late) {
     // Whatever it holds: a late look also moves the guide's next one.
     spdlog::debug("slot {}: path look of slot {} taken {} slots late", k, taken->asked_at, k - taken->due);

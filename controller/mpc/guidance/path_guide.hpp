@@ -206,6 +206,8 @@ class PathGuide final : public TargetShaper {
   /// The planner thread's wall time (ms) on the plan taken at the last
   /// update's slot; 0 when none was.
   double slotWorkMs() const { return slot_work_ms_; }
+  /// How long the last update's slot waited for that plan (lock-step), ms.
+  double slotWaitMs() const { return slot_wait_ms_; }
   bool active() const { return path_.has_value(); }
   /// A look is outstanding and its planner thread has finished it.
   bool lookReady() const { return thread_.ready(); }
@@ -256,6 +258,7 @@ class PathGuide final : public TargetShaper {
   GuideCounts counts_;
   int slot_events_ = 0;
   double slot_work_ms_ = 0.0;
+  double slot_wait_ms_ = 0.0;
 };
 
 }  // namespace ugv

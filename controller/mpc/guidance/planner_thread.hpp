@@ -66,6 +66,9 @@ class PlannerThread {
     Slot due = 0;           ///< asked_at + latency_slots
     bool late = false;      ///< taken after its due slot (real time only)
     double work_ms = 0.0;   ///< the thread's wall time on it
+    /// How long take() waited for it (lock-step, a plan not ready at its
+    /// due slot); 0 in real time, which never waits.
+    double wait_ms = 0.0;
   };
 
   explicit PlannerThread(const PlannerThreadOptions& options) : options_(options) {
@@ -104,8 +107,10 @@ class PlannerThread {
     const Slot due = asked_at_ + options_.latency_slots;
     if (k < due) return std::nullopt;
     if (!options_.wait_for_plans && !ready()) return std::nullopt;
+    const auto start = std::chrono::steady_clock::now();
     const Timed& timed = pending_.get();  // waits in lock-step
-    Taken taken{timed.result, asked_at_, due, k > due, timed.work_ms};
+    const double wait_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    Taken taken{timed.result, asked_at_, due, k > due, timed.work_ms, wait_ms};
     pending_ = {};
     return taken;
   }

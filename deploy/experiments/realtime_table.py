@@ -1,0 +1,136 @@
+#!/usr/bin/python3
+"""The guided controller in real time against its lock-step twin: for each
+scenario and seed, one `ugv_sim` run (the lock-step figure: a lock-step run
+equals it byte for byte, `ctest -R distributed.lockstep`) and one real-time
+run of the four processes on loopback (deploy/run_scenario.sh --mode
+realtime), one after the other, never two at once (real time needs the cores).
+
+  deploy/experiments/realtime_table.py [--scenarios circle eight] [--seeds 9301-9310]
+                                       [--domain 61] [--out results/realtime_table]
+                                       [--set key=value ...]
+
+Writes to --out: table.csv (a row per run pair: both mean errors and their
+ratio, the worst process's deadline-miss fraction, collisions, least true
+clearance, the path guide's windows adopted and adopted late, whether the two
+trajectory.csv files are identical), table.md (the same, and per scenario the
+median and worst), and each run's folder under lockstep/ and realtime/.
+Exit status: 0 when every run finished, 1 when one failed (its row says
+which), 2 on bad arguments.
+"""
+import argparse
+import filecmp
+import statistics
+import subprocess
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import common  # noqa: E402
+from campaign_store import metric  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def seed_range(text):
+    first, _, last = text.partition("-")
+    try:
+        seeds = list(range(int(first), int(last or first) + 1))
+    except ValueError:
+        raise argparse.ArgumentTypeError("expected N or N-M, got '%s'" % text)
+    if not seeds:
+        raise argparse.ArgumentTypeError("expected N-M with N <= M, got '%s'" % text)
+    return seeds
+
+
+def run(command, log):
+    with open(log, "w") as f:
+        return subprocess.run(command, stdout=f, stderr=subprocess.STDOUT).returncode
+
+
+def pair(scenario, seed, args):
+    config = REPO / "deploy" / "scenarios" / (scenario + ".yaml")
+    sets = [x for s in args.set for x in ("--set", s)]
+    lockstep = args.out / "lockstep" / ("%s_seed%d" % (scenario, seed))
+    realtime = args.out / "realtime" / ("%s_seed%d" % (scenario, seed))
+    for folder in (lockstep, realtime):
+        folder.parent.mkdir(parents=True, exist_ok=True)
+    sim_rc = run([str(REPO / "build" / "ugv_sim"), "--config", str(config), "--seed", str(seed), "--out", str(lockstep),
+                  "--log-level", "warn"] + sets, str(lockstep) + ".log")
+    rt_rc = run([str(REPO / "deploy" / "run_scenario.sh"), str(config), "--mode", "realtime", "--domain",
+                 str(args.domain), "--seed", str(seed), "--out", str(realtime)] + sets, str(realtime) + ".log")
+    row = {"scenario": scenario, "seed": seed, "ugv_sim_exit": sim_rc, "realtime_exit": rt_rc}
+    if sim_rc != 0 or rt_rc != 0:
+        return row
+    ls, rt = common.read_metrics(lockstep), common.read_metrics(realtime)
+    misses = metric(rt, "realtime.deadline_miss_fraction")
+    row.update({
+        "lockstep_error_cm": 100 * metric(ls, "tracking.mean_position_error_m"),
+        "realtime_error_cm": 100 * metric(rt, "tracking.mean_position_error_m"),
+        "worst_deadline_miss_fraction": max(misses.values()),
+        "worst_process": max(misses, key=misses.get),
+        "collisions": metric(rt, "safety.collisions"),
+        "min_true_clearance_m": metric(rt, "safety.min_clearance_m"),
+        "windows_adopted": metric(rt, "controller.path_guide.windows_adopted"),
+        "windows_adopted_late": metric(rt, "controller.path_guide.windows_adopted_late"),
+        "identical_to_ugv_sim": filecmp.cmp(lockstep / "trajectory.csv", realtime / "trajectory.csv", shallow=False),
+    })
+    row["error_ratio"] = row["realtime_error_cm"] / row["lockstep_error_cm"]
+    return row
+
+
+def summary(rows, scenario):
+    done = [r for r in rows if r["scenario"] == scenario and "error_ratio" in r]
+    if not done:
+        return [scenario, "—", "—", "—", "—", "—", "—", "0 of %d" % sum(r["scenario"] == scenario for r in rows)]
+    return [scenario,
+            common.median_worst([r["lockstep_error_cm"] for r in done], 2),
+            common.median_worst([r["realtime_error_cm"] for r in done], 2),
+            common.median_worst([r["error_ratio"] for r in done], 3),
+            "%.2f %%" % (100 * max(r["worst_deadline_miss_fraction"] for r in done)),
+            sum(r["collisions"] for r in done),
+            "%.3f" % min(r["min_true_clearance_m"] for r in done),
+            "%d of %d" % (sum(r["identical_to_ugv_sim"] for r in done), len(done))]
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--scenarios", nargs="+", default=["circle", "eight"], choices=["circle", "eight"])
+    parser.add_argument("--seeds", type=seed_range, default=seed_range("9301-9310"),
+                        help="N or N-M (default 9301-9310, seeds no option was tuned on)")
+    parser.add_argument("--domain", type=int, default=61, help="DDS domain of the real-time runs (default 61)")
+    parser.add_argument("--out", type=Path, default=REPO / "results" / "realtime_table")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="a key for both runs of every pair (repeatable)")
+    args = parser.parse_args()
+    if not (REPO / "build" / "ugv_sim").exists():
+        parser.error("build/ugv_sim not found: build first (deploy/setup.sh)")
+    rows, total = [], len(args.scenarios) * len(args.seeds)
+    for scenario in args.scenarios:
+        for seed in args.seeds:
+            rows.append(pair(scenario, seed, args))
+            r = rows[-1]
+            print("[%d/%d] %s seed %d: %s" % (len(rows), total, scenario, seed,
+                                             "lock-step %.2f cm, real time %.2f cm (x %.3f), worst miss %.2f %%"
+                                             % (r["lockstep_error_cm"], r["realtime_error_cm"], r["error_ratio"],
+                                                100 * r["worst_deadline_miss_fraction"])
+                                             if "error_ratio" in r else
+                                             "FAILED (ugv_sim exit %d, real time exit %d)"
+                                             % (r["ugv_sim_exit"], r["realtime_exit"])), flush=True)
+    columns = ["scenario", "seed", "ugv_sim_exit", "realtime_exit", "lockstep_error_cm", "realtime_error_cm",
+               "error_ratio", "worst_deadline_miss_fraction", "worst_process", "collisions", "min_true_clearance_m",
+               "windows_adopted", "windows_adopted_late", "identical_to_ugv_sim"]
+    table_rows = [{c: r.get(c, "") for c in columns} for r in rows]
+    header = ["scenario", "lock-step error, cm", "real-time error, cm", "real time / lock-step",
+              "worst deadline misses (a process)", "collisions", "least true clearance, m",
+              "real time identical to ugv_sim"]
+    seeds = "%d-%d" % (args.seeds[0], args.seeds[-1])
+    common.write_tables(args.out, table_rows, "Guided MPC, real time on loopback against lock-step (seeds %s)" % seeds,
+                        header, [summary(rows, s) for s in args.scenarios],
+                        notes=["Median (worst) over the seeds; lock-step is ugv_sim, which a lock-step run equals.",
+                               "Command: deploy/experiments/realtime_table.py --seeds %s" % seeds])
+    sys.exit(0 if all("error_ratio" in r for r in rows) else 1)
+
+
+if __name__ == "__main__":
+    main()
