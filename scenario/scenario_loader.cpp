@@ -154,6 +154,8 @@ void readPathGuide(const YamlSection& s, PathGuideOptions& path) {
   window.block_slots = static_cast<int>(s.integer("block_slots", window.block_slots, 1, 1000));
   window.max_evaluations = static_cast<int>(s.integer("max_evaluations", window.max_evaluations, 1, 100000));
   window.near_m = s.number("near_m", window.near_m, Range::positive());
+  window.relative_tolerance =
+      s.number("relative_tolerance", window.relative_tolerance, Range::between(1e-14, 0.1));
   s.finish();
 }
 

@@ -91,18 +91,22 @@ TEST(ControllerConfig, PathGuideKeysAreReadAndChecked) {
   const PathGuideOptions defaults = load({}).controller.mpc.guidance.path;
   EXPECT_TRUE(defaults.enabled);
   EXPECT_EQ(defaults.window.block_slots, 10);
+  EXPECT_EQ(defaults.window.relative_tolerance, 1e-8);
   EXPECT_TRUE(defaults.feed_forward);
   EXPECT_EQ(defaults.interval_slots, (std::vector<int>{5, 5, 5, 5, 10}));  // the scenario's; the code's is empty
   const PathGuideOptions set =
       load({"controller.mpc.path.enabled=false", "controller.mpc.path.lead_s=0.8",
             "controller.mpc.path.feed_forward=false",
-            "controller.mpc.path.block_slots=4", "controller.mpc.path.near_m=0.3"})
+            "controller.mpc.path.block_slots=4", "controller.mpc.path.near_m=0.3",
+            "controller.mpc.path.relative_tolerance=1e-9"})
           .controller.mpc.guidance.path;
   EXPECT_FALSE(set.enabled);
   EXPECT_FALSE(set.feed_forward);
   EXPECT_EQ(set.lead_s, 0.8);
   EXPECT_EQ(set.window.block_slots, 4);
   EXPECT_EQ(set.window.near_m, 0.3);
+  EXPECT_EQ(set.window.relative_tolerance, 1e-9);
+  EXPECT_EQ(rejectedKey({"controller.mpc.path.relative_tolerance=0"}), "controller.mpc.path.relative_tolerance");
   EXPECT_EQ(rejectedKey({"controller.mpc.path.block_slots=0"}), "controller.mpc.path.block_slots");
   EXPECT_EQ(load({"controller.mpc.path.interval_slots=8"}).controller.mpc.guidance.path.interval_slots,
             (std::vector<int>{8}));

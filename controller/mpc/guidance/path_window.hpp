@@ -31,7 +31,10 @@ struct PathWindowOptions {
   /// Slots each input is held: the problem has 2 ceil(steps / block_slots)
   /// variables, and SLSQP's work grows with their cube. With 5 slots and
   /// near_m = 0.5 (unicycle_path.py's), a window's plan in the path guide
-  /// took 3-12 s instead of tenths (circle seed 21).
+  /// took 3-12 s instead of tenths (circle seed 21). 20 slots cut the
+  /// planner's time 3-5 times (seeds 21-40: slowest look 0.6 s against
+  /// 4.7), but cost tracking: seeds 1-20, circle / eight, median 8.52 /
+  /// 14.51 cm against 8.45 / 14.46 (with relative_tolerance 1e-6).
   int block_slots = 10;
   /// SLSQP evaluations per round.
   int max_evaluations = 300;
@@ -41,7 +44,10 @@ struct PathWindowOptions {
   int constraint_rounds = 3;
   /// Smooths |error| at zero (m), so that the cost has a gradient on the reference.
   double smoothing_m = 1e-4;
-  /// Relative tolerance on the cost.
+  /// Relative tolerance on the cost (NLopt ftol_rel). 1e-6 scored alike
+  /// (seeds 21-40, circle / eight: 8.55 (8.94) / 14.46 (14.78) cm against
+  /// 8.55 (8.97) / 14.44 (14.78)) and saved no time that a loaded host
+  /// could tell from noise.
   double relative_tolerance = 1e-8;
   /// A result counts as feasible within this much (m, rad).
   double feasibility_tolerance = 1e-5;

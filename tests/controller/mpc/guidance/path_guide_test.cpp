@@ -132,13 +132,14 @@ TEST(PathGuide, CutsTheWindowFromTheRolloutAndShapesOnlyTheNodesInside) {
 
 TEST(PathGuide, HandsTheMpcThePathsInputsOnlyForIntervalsWhollyInsideTheWindow) {
   FakeRollout rollout;
-  PathGuide guide(enabled(), kCircle, kTs, kSafetyRadius, InputLimits{});
+  PathGuideOptions ten_slot_blocks = enabled();
+  ten_slot_blocks.window.block_slots = 10;
+  PathGuide guide(ten_slot_blocks, kCircle, kTs, kSafetyRadius, InputLimits{});
   guide.update(0, onCircle(0, 0.0), {}, true, rollout.snapshot());
   ASSERT_TRUE(guide.active());
   // The window runs from slot 113 to 337 in blocks of block_slots (10) from
   // 113: from k = 123 the first interval is the block 123..133, the second
   // (133..333) lies inside too, the third (333..343) straddles the end.
-  ASSERT_EQ(PathGuideOptions{}.window.block_slots, 10);
   const std::vector<int> offsets{0, 10, 210, 220};
   const Input outside{0.123, 0.456};
   std::vector<Input> inputs(3, outside);
@@ -155,7 +156,7 @@ TEST(PathGuide, HandsTheMpcThePathsInputsOnlyForIntervalsWhollyInsideTheWindow) 
   EXPECT_EQ(inputs[2].v, outside.v);
   EXPECT_EQ(inputs[2].omega, outside.omega);
 
-  PathGuideOptions positions_only = enabled();
+  PathGuideOptions positions_only = ten_slot_blocks;
   positions_only.feed_forward = false;
   PathGuide plain(positions_only, kCircle, kTs, kSafetyRadius, InputLimits{});
   plain.update(0, onCircle(0, 0.0), {}, true, rollout.snapshot());
