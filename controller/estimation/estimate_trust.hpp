@@ -11,15 +11,9 @@
 //   at least min_fused_readings readings fused since it joined, and
 //   sqrt(trace of the position covariance) <= max_position_std_m.
 //
-// The covariance bound is the guarantee; the count is a floor under it. The
-// count takes the freshest reading of each slot (`fused` of observe()); the
-// covariance also has the older readings that arrived out of order and were
-// fused as such (StateEstimatorOptions::fuse_older_readings), about as many
-// again over the S->C link's random delays. While stopped the believed input
-// is exactly the applied one (zero), so the position converges as readings
-// come in: with the paper's noise the first reading leaves a trace of
-// 0.1^2 + (0.0349 r)^2, so 5 cm takes 17 readings at r = 5 m and never fewer
-// than 4 (at the beacon). The beacon does not observe the heading, so it cannot
+// While stopped the believed input is exactly the applied one (zero), so the
+// position converges as readings come in (about 16 readings of the default
+// noise for 5 cm). The beacon does not observe the heading, so it cannot
 // converge while the vehicle stands still: the prior's heading is the last
 // one the controller's previous incarnation estimated when that is known
 // (RejoinOptions::last_heading_rad), and the EKF refines it from the motion
@@ -37,14 +31,11 @@
 namespace ugv {
 
 struct EstimateTrustOptions {
-  /// Slots whose freshest reading was fused (range and bearing, range only
-  /// or position fix) before the estimate may be trusted; >= 1. Default 5:
-  /// a floor for a sensor precise enough to meet the position bound below
-  /// with one or two readings (the first is fused unchecked, from the
-  /// uninformative prior; the later ones confirm it, and the outlier gate,
-  /// controller.ekf.outlier_gate_probability, checks them against it). With
-  /// the paper's noise the bound decides (17 readings at 5 m).
-  int min_fused_readings = 5;
+  /// Readings fused (range and bearing, range only or position fix) before
+  /// the estimate may be trusted; >= 1. Default 20: 0.2 s of readings at
+  /// Ts = 10 ms without losses, enough for the position bound below with the
+  /// paper's sensor noise.
+  int min_fused_readings = 20;
   /// Bound on sqrt(P_xx + P_yy), metres; > 0. Default 0.05 m, a quarter of
   /// the margin between the safety radius and the body (0.54 - 0.34 m).
   double max_position_std_m = 0.05;

@@ -182,9 +182,7 @@ TEST(Realtime, ARestartedControllerHoldsTheVehicleUntilItsEstimateIsTrusted) {
   }
   EXPECT_LE(held_before_kill, 10) << "only the slots before the first reading";
   const long held_after_restart = held - held_before_kill;
-  // The trust rule counts at most one reading a slot (the freshest): at
-  // least min_fused_readings - 1 = 4 held slots before the one it plans in.
-  EXPECT_GE(held_after_restart, 4) << "fewer slots than min_fused_readings";
+  EXPECT_GE(held_after_restart, 20) << "at least min_fused_readings slots";
   EXPECT_LT(held_after_restart, 200);
   EXPECT_EQ(metrics["dds"]["processes"]["controller.2"]["counters"]["held_slots"].as<long>(), held_after_restart);
   // Then it steers again: inputs other than stops after the held slots.

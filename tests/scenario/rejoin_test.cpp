@@ -7,10 +7,8 @@
 
 #include <cmath>
 #include <string>
-#include <vector>
 
 #include "common/beacon_model.hpp"
-#include "controller/controller_station.hpp"
 #include "controller/estimation/estimate_trust.hpp"
 #include "scenario/controller_factory.hpp"
 #include "scenario/scenario_config.hpp"
@@ -43,53 +41,12 @@ TEST(Rejoin, HoldsUntilTheEstimateIsTrustedThenPlans) {
   config.controller.rejoin.last_heading_rad = 2.0;
   const auto controller = makeController(config);
   // Readings at r = 5 m: variances 0.1^2 along and (5 * 0.0349)^2 across,
-  // 0.0404 m^2 in all per reading, so the trace falls under 0.05^2 after
-  // 0.0404 / 0.0025 = 16.2, i.e. 17 readings (more than the 5 of
-  // min_fused_readings): 16 held slots, planned at the 17th.
+  // about 0.04 m^2 in all per reading, so the trace falls under 0.05^2 after
+  // 17 readings; the 20 readings of min_fused_readings decide: 19 held
+  // slots, planned at the 20th.
   EXPECT_EQ(heldSlots(*controller, 300, Pose{5.0 * std::cos(2.0), 5.0 * std::sin(2.0), 2.0},
                       config.controller.mpc.problem.horizon_slots),
-            16);
-}
-
-TEST(Rejoin, TheReadingsCountCanBeTheLastCondition) {
-  ScenarioConfig config = loadScenario(kCircle, {"controller.rejoin.max_position_std_m=1"});
-  config.controller.estimator.first_slot = 50;
-  const auto controller = makeController(config);
-  // The first reading already meets 1 m; the 5 of min_fused_readings decide.
-  EXPECT_EQ(heldSlots(*controller, 50, Pose{5.0, 0.0, 1.5}, config.controller.mpc.problem.horizon_slots), 4);
-}
-
-/// As heldSlots, through a ControllerStation, with the S->C link's
-/// reordering: the reading of every other slot is late and arrives with the
-/// next one's, so only every other slot has a fresh reading; `late_too`
-/// delivers the late one (fused as an older reading), or else loses it.
-int heldSlotsReordered(ScenarioConfig config, bool late_too, const Pose& truth) {
-  const Slot first = 301;
-  config.controller.estimator.first_slot = first;
-  ControllerStation station(makeController(config));
-  for (int i = 0; i < 200; ++i) {
-    const Slot k = first + i;
-    std::vector<SensorReading> delivered;
-    for (Slot generated = k - 1; i % 2 == 1 && generated <= k; ++generated) {
-      if (generated == k - 1 && !late_too) continue;
-      SensorReading reading;
-      reading.generation_slot = generated;
-      reading.measurement = beaconRangeBearing(truth);
-      delivered.push_back(reading);
-    }
-    if (station.onSlot(k, delivered).decision.status != kHeldStatusName) return i;
-  }
-  return -1;
-}
-
-TEST(Rejoin, LateReadingsFusedOutOfOrderShortenTheHold) {
-  const ScenarioConfig config = loadScenario(kCircle);
-  const Pose truth{5.0 * std::cos(2.0), 5.0 * std::sin(2.0), 2.0};
-  // Fresh readings at slots 1, 3, 5, ...: the 17th of them (see above) at
-  // i = 33. With the late ones too, two readings at each of those slots:
-  // 18 >= 17 at i = 17, with 9 fresh ones (>= 5).
-  EXPECT_EQ(heldSlotsReordered(config, false, truth), 33);
-  EXPECT_EQ(heldSlotsReordered(config, true, truth), 17);
+            19);
 }
 
 TEST(Rejoin, TheCovarianceBoundCanBeTheLastCondition) {
