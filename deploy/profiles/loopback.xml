@@ -16,10 +16,14 @@
     participants per domain discover each other (the default, 4, is too few
     for the four processes plus tools).
 
-  * Discovery announcements every 1 s and a 4 s lease (Fast DDS: 3 s, 20 s),
-    so a restarted process (real-time mode) is discovered within a second
-    even if its first announcements are missed, and the readers of a killed
-    one stop holding back reliable writers after 4 s.
+  * Discovery announcements every 0.2 s and a 4 s lease (Fast DDS: 3 s,
+    20 s). A new participant's peers answer its first announcement at once,
+    but Fast DDS 2.9 can lose those answers (they come back within a
+    millisecond, before it listens: seen in a capture of a restart over
+    netns hosts), and a peer that knows it does not answer again: the new
+    one hears each peer at that peer's next announcement. So a restarted
+    process finds its peers within 0.2 s (1 s announcements: up to 1 s), and
+    the readers of a killed one stop holding back reliable writers after 4 s.
   Every process of a run must use this same profile: Fast DDS 2.9 does not
   match a loopback-whitelisted participant with a non-whitelisted one on the
   same host (fixed upstream only in later releases).

@@ -22,9 +22,12 @@
     carry badly. Ports are derived from the domain id as in loopback.xml,
     so every host must open UDP 7400 + 250 * domain + [10..41] (participant
     ids 0..15) in its firewall.
-  * Discovery announcements every 1 s and a 4 s lease (as loopback.xml), so
-    a restarted process is discovered within a second and the readers of a
-    killed one stop holding back reliable writers after 4 s.
+  * Discovery announcements every 0.2 s and a 4 s lease (as loopback.xml,
+    which says why), so a restarted process finds its peers within 0.2 s
+    and the readers of a killed one stop holding back reliable writers
+    after 4 s. Each announcement goes to the 16 ports of every initial peer
+    and once more to each participant found: 17 datagrams of 0.5 kB (0.9 kB
+    with DDS-Security) a peer host, five times a second.
   * Every process of the run must use this profile (Fast DDS 2.9 does not
     match whitelisted and non-whitelisted participants on one host), and
     ROS_DISCOVERY_SERVER must be unset.
