@@ -101,14 +101,16 @@ netns_merge_and_compare "$work/merged" || merge_rc=$?
 grep -q "role_contested: false" "$work/merged/metrics.yaml" || { echo "FAILED: the restart was taken for a contest" >&2; status=1; }
 # The bounds. A restart 1 s or more after the kill outlasts the actuator's
 # buffered plan (U*, 1 s): the vehicle then stands for the rest of the
-# outage, the start-up and the hold (about 2 s after a 2 s restart), falls
-# some 1.2 m behind the reference (0.63 m/s) and catches up at most at
-# 1 - 0.63 m/s (3.3 s): about 3.2 m s of error, +0.064 m over the 50 s
-# circle, 1.7 x ugv_sim's 0.093 m at best. So 1.5 x holds for the 0.3 s
+# outage, the start-up and the hold (about 1.8 s after a 2 s restart), falls
+# some 1.1 m behind the reference (0.63 m/s) and catches up at most at
+# 1 - 0.63 m/s (3.1 s): about 2.8 m s of error, +0.055 m over the 50 s
+# circle, 1.6 x ugv_sim's 0.093 m at best. So 1.5 x holds for the 0.3 s
 # restart only; the 2 s one is held to 2.5 x. Steering again takes the
-# restarted controller's start-up (0.4-0.9 s to its first slot: discovery by
-# all three peers, more with DDS-Security's handshakes) and its hold (0.45 s):
-# measured 0.92-1.47 s, held to 1.5 s.
+# restarted controller's start-up (0.21-0.39 s to its first slot, most of it
+# until every peer's status is in, bounded by the profiles' 0.2 s discovery
+# announcements) and its hold (43-55 slots): measured 0.67-0.89 s over
+# twelve runs, held to 1.5 s (the longest start-up and hold add up to 0.94 s,
+# no margin under 1 s on a loaded host).
 ratio=1.5
 awk -v d="$delay" 'BEGIN { exit !(d >= 1) }' && ratio=2.5
 python3 "$NETNS_REPO/tests/netns/check_restart_run.py" --run "$work/merged" --sim "$work/sim_rt" \
