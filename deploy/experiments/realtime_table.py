@@ -2,12 +2,15 @@
 """The guided controller in real time against its lock-step twin: for each
 scenario and seed, one `ugv_sim` run (the lock-step figure: a lock-step run
 equals it byte for byte, `ctest -R distributed.lockstep`) and one real-time
-run of the four processes on loopback (deploy/run_scenario.sh --mode
-realtime), one after the other, never two at once (real time needs the cores).
+run of the four processes, one after the other, never two at once (real
+time needs the cores). --layout loopback (the default) runs them on this
+host (deploy/run_scenario.sh --mode realtime); --layout netns as a vehicle
+and a ground station in network namespaces, 2 ms and 5 % loss each way
+(tests/netns/netns_realtime_test.sh; root).
 
-  deploy/experiments/realtime_table.py [--scenarios circle eight] [--seeds 9301-9310]
-                                       [--domain 61] [--out results/realtime_table]
-                                       [--set key=value ...]
+  deploy/experiments/realtime_table.py [--layout loopback|netns] [--scenarios circle eight]
+                                       [--seeds 9301-9310] [--domain 61]
+                                       [--out results/realtime_table] [--set key=value ...]
 
 Writes to --out: table.csv (a row per run pair: both mean errors and their
 ratio, the worst process's deadline-miss fraction, collisions, least true
@@ -19,7 +22,8 @@ which), 2 on bad arguments.
 """
 import argparse
 import filecmp
-import statistics
+import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -56,8 +60,22 @@ def pair(scenario, seed, args):
         folder.parent.mkdir(parents=True, exist_ok=True)
     sim_rc = run([str(REPO / "build" / "ugv_sim"), "--config", str(config), "--seed", str(seed), "--out", str(lockstep),
                   "--log-level", "warn"] + sets, str(lockstep) + ".log")
-    rt_rc = run([str(REPO / "deploy" / "run_scenario.sh"), str(config), "--mode", "realtime", "--domain",
-                 str(args.domain), "--seed", str(seed), "--out", str(realtime)] + sets, str(realtime) + ".log")
+    if args.layout == "loopback":
+        rt_rc = run([str(REPO / "deploy" / "run_scenario.sh"), str(config), "--mode", "realtime", "--domain",
+                     str(args.domain), "--seed", str(seed), "--out", str(realtime)] + sets, str(realtime) + ".log")
+    else:
+        kept = Path(str(realtime) + ".netns")
+        env = dict(os.environ, UGV_BUILD_DIR=str(REPO / "build"), UGV_NETNS_SEED=str(seed),
+                   UGV_NETNS_SCENARIO=str(config), UGV_NETNS_KEEP_DIR=str(kept))
+        with open(str(realtime) + ".log", "w") as f:
+            # Its exit is its own check's (2.5 x ugv_sim's error, 5 % misses);
+            # the table judges the run by its metrics, so a merged run counts.
+            subprocess.run(["bash", str(REPO / "tests" / "netns" / "netns_realtime_test.sh")], env=env,
+                           stdout=f, stderr=subprocess.STDOUT)
+        rt_rc = 0 if (kept / "merged" / "metrics.yaml").exists() else 1
+        if rt_rc == 0:
+            shutil.rmtree(realtime, ignore_errors=True)
+            shutil.move(str(kept / "merged"), str(realtime))
     row = {"scenario": scenario, "seed": seed, "ugv_sim_exit": sim_rc, "realtime_exit": rt_rc}
     if sim_rc != 0 or rt_rc != 0:
         return row
@@ -95,6 +113,7 @@ def summary(rows, scenario):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--layout", choices=["loopback", "netns"], default="loopback")
     parser.add_argument("--scenarios", nargs="+", default=["circle", "eight"], choices=["circle", "eight"])
     parser.add_argument("--seeds", type=seed_range, default=seed_range("9301-9310"),
                         help="N or N-M (default 9301-9310, seeds no option was tuned on)")
@@ -105,6 +124,10 @@ def main():
     args = parser.parse_args()
     if not (REPO / "build" / "ugv_sim").exists():
         parser.error("build/ugv_sim not found: build first (deploy/setup.sh)")
+    if args.layout == "netns" and args.set:
+        parser.error("--set: the netns layout runs the scenario as it is")
+    if args.layout == "netns" and os.geteuid() != 0:
+        parser.error("--layout netns: network namespaces need root")
     rows, total = [], len(args.scenarios) * len(args.seeds)
     for scenario in args.scenarios:
         for seed in args.seeds:
@@ -125,10 +148,11 @@ def main():
               "worst deadline misses (a process)", "collisions", "least true clearance, m",
               "real time identical to ugv_sim"]
     seeds = "%d-%d" % (args.seeds[0], args.seeds[-1])
-    common.write_tables(args.out, table_rows, "Guided MPC, real time on loopback against lock-step (seeds %s)" % seeds,
+    where = "on loopback" if args.layout == "loopback" else "vehicle / ground station, 2 ms and 5 % loss each way"
+    common.write_tables(args.out, table_rows, "Guided MPC, real time %s, against lock-step (seeds %s)" % (where, seeds),
                         header, [summary(rows, s) for s in args.scenarios],
                         notes=["Median (worst) over the seeds; lock-step is ugv_sim, which a lock-step run equals.",
-                               "Command: deploy/experiments/realtime_table.py --seeds %s" % seeds])
+                               "Command: deploy/experiments/realtime_table.py --layout %s --seeds %s" % (args.layout, seeds)])
     sys.exit(0 if all("error_ratio" in r for r in rows) else 1)
 
 

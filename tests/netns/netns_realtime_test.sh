@@ -16,16 +16,28 @@
 # 1.6 x), while the behaviour this test guards against was 98 % of the slots
 # without an input and an error of metres.
 # Set-up, isolation and clean-up: netns_lib.sh (skips with exit 77 without root).
+# UGV_NETNS_SCENARIO replaces the circle, UGV_NETNS_SEED the scenario's seed (every process and ugv_sim),
+# and UGV_NETNS_KEEP_DIR, when set, receives the merged run (merged/) and
+# the ugv_sim run (sim/) before the namespaces go: what
+# deploy/experiments/realtime_table.py --layout netns reads.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/netns_lib.sh"
 
-scenario=$NETNS_REPO/deploy/scenarios/circle.yaml
+scenario=${UGV_NETNS_SCENARIO:-$NETNS_REPO/deploy/scenarios/circle.yaml}
 delay_ms=${UGV_NETNS_DELAY_MS:-2}
 loss_percent=${UGV_NETNS_LOSS_PERCENT:-5}
 roles=(sensor actuator channel controller)
 host_of=([0]=1 [1]=1 [2]=2 [3]=2)  # vehicle: host 1, ground station: host 2
 domain=0            # the namespaces keep this run apart from any other
 process_timeout=150 # s, per process: start-up and the 50 s run
+seed_args=()
+[[ -n ${UGV_NETNS_SEED:-} ]] && seed_args=(--seed "$UGV_NETNS_SEED")
+keep_run() {  # copies what was made so far to UGV_NETNS_KEEP_DIR, if set
+  [[ -n ${UGV_NETNS_KEEP_DIR:-} ]] || return 0
+  mkdir -p "$UGV_NETNS_KEEP_DIR"
+  for made in merged sim; do [[ -d $work/$made ]] && cp -r "$work/$made" "$UGV_NETNS_KEEP_DIR/"; done
+  return 0
+}
 
 netns_init ugv_sim ugv_merge nfqueue_delay "${roles[@]/#/ugv_}"
 netns_hosts 2
@@ -42,7 +54,7 @@ pids=()
 for r in 0 1 2 3; do
   role=${roles[r]} i=${host_of[r]}
   netns_run "$i" "$process_timeout" "$work/$role.log" \
-    "$NETNS_REPO/deploy/run_node.sh" "$role" "$scenario" --mode realtime \
+    "$NETNS_REPO/deploy/run_node.sh" "$role" "$scenario" --mode realtime "${seed_args[@]}" \
     --profile "$work/multihost_$i.xml" --domain "$domain" --out "$work/parts/$role"
   pids+=($!)
 done
@@ -65,10 +77,12 @@ grep -h "link budget" "$work"/*.log || true
 mkdir "$work/merged"
 for role in "${roles[@]}"; do cp "$work/parts/$role"/* "$work/merged/"; done
 merged=0
-"$NETNS_REPO/deploy/merge_run.sh" "$scenario" "$work/merged" --mode realtime --log-level warn || merged=$?
+"$NETNS_REPO/deploy/merge_run.sh" "$scenario" "$work/merged" --mode realtime "${seed_args[@]}" --log-level warn ||
+  merged=$?
 (( merged == 0 || merged == 6 )) || { echo "FAILED: merge_run.sh exited $merged" >&2; exit 1; }
 # Real time steers with the path guide, as ugv_sim.
-"$NETNS_BUILD/ugv_sim" --config "$scenario" --out "$work/sim" --log-level warn
+"$NETNS_BUILD/ugv_sim" --config "$scenario" "${seed_args[@]}" --out "$work/sim" --log-level warn
+keep_run
 sed -n '/^realtime:/,$p' "$work/merged/metrics.yaml"
 grep -A9 -E '^  (sensor_to_controller|controller_to_actuator):' "$work/merged/metrics.yaml"
 python3 "$NETNS_REPO/tests/distributed/check_realtime_run.py" --run "$work/merged" --sim "$work/sim" \
