@@ -2,13 +2,13 @@
 # The guided controller in real time: the first 20 s of the circle on
 # loopback through deploy/run_scenario.sh, the path guide on (its planner
 # thread beside the slot loop, windows adopted at their due slot), against
-# ugv_sim's guided run of the same seed. The MPC keeps its own grid while
-# the guide is on (path.interval_slots as controller.mpc.interval_slots):
-# the guide's finer grid takes more than the 4 ms cap per solve at its p99
-# (docs/design.md, Known gaps), and a capped plan makes a run unclean. Its
+# ugv_sim's guided run of the same seed, with the circle's own
+# configuration: the guide's finer grid and the condensed solve, which fits
+# the 4 ms cap per solve (a capped plan would make the run unclean). Its
 # windows are adopted 3 s after the look (latency_slots 300, not 100): a
-# look took up to 3.7 s on the loaded 2-core host, and one taken late makes
-# the run unclean too. check_realtime_run.py fails unless
+# look took up to 3.7 s on the loaded 2-core host (the planner thread runs
+# at ordinary priority beside four real-time processes and the rest of the
+# suite), and one taken late makes the run unclean too. check_realtime_run.py fails unless
 # the guide adopted a window in real time and, when the run was clean (no
 # deadline missed, no packet late or lost, no plan capped, no window adopted
 # late), trajectory.csv is byte for byte ugv_sim's. A run the host's load made
@@ -24,8 +24,7 @@ trap '[[ -n ${KEEP_WORK:-} ]] || rm -rf "$work"' EXIT
 # A domain away from the gtest ones (20..219); realtime_circle_test.sh's
 # range, which it shares: both run serially.
 domain=$(( 220 + $$ % 12 ))
-short=(--set duration_s=20 --set "controller.mpc.path.interval_slots=[5, 5, 10, 20]"
-       --set controller.mpc.path.latency_slots=300)
+short=(--set duration_s=20 --set controller.mpc.path.latency_slots=300)
 
 "$build/ugv_sim" --config "$scenario" "${short[@]}" --out "$work/sim" --log-level warn
 for attempt in 1 2; do

@@ -107,9 +107,13 @@ class PlannerThread {
     const Slot due = asked_at_ + options_.latency_slots;
     if (k < due) return std::nullopt;
     if (!options_.wait_for_plans && !ready()) return std::nullopt;
-    const auto start = std::chrono::steady_clock::now();
-    const Timed& timed = pending_.get();  // waits in lock-step
-    const double wait_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    double wait_ms = 0.0;
+    if (!ready()) {  // lock-step only: real time has returned above
+      const auto start = std::chrono::steady_clock::now();
+      pending_.wait();
+      wait_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    }
+    const Timed& timed = pending_.get();
     Taken taken{timed.result, asked_at_, due, k > due, timed.work_ms, wait_ms};
     pending_ = {};
     return taken;

@@ -48,6 +48,7 @@ TEST(PlannerThread, AReadyPlanIsTakenAtItsDueSlotNeverSooner) {
     EXPECT_EQ(taken->due, 15);
     EXPECT_FALSE(taken->late);
     EXPECT_GE(taken->work_ms, 0.0);
+    EXPECT_EQ(taken->wait_ms, 0.0);  // ready: nothing waited for it
     EXPECT_FALSE(thread.busy());
     EXPECT_FALSE(thread.take(16).has_value());
   }
@@ -84,6 +85,7 @@ TEST(PlannerThread, RealTimeTakesALatePlanAtTheFirstSlotItIsReadyAndSaysSo) {
   EXPECT_EQ(taken->asked_at, 100);
   EXPECT_EQ(taken->due, 102);
   EXPECT_TRUE(taken->late);
+  EXPECT_EQ(taken->wait_ms, 0.0);  // real time never waits
   EXPECT_FALSE(thread.busy());
 }
 
