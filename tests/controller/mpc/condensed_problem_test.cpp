@@ -13,6 +13,7 @@
 
 namespace ugv {
 namespace {
+using testing_support::expectJacobianMatchesCentralDifferences;
 using testing_support::randomPoint;
 using testing_support::randomProblem;
 
@@ -46,17 +47,9 @@ TEST(CondensedProblem, AdjointGradientMatchesFiniteDifferences) {
   for (int trial = 0; trial < 5; ++trial) {
     const MpcProblem problem(randomProblem(rng, 6, 10));
     CondensedProblem condensed(problem);
-    const int n = condensed.numVariables();
-    std::vector<double> w = randomPoint(rng, n), grad(n);
-    condensed.cost(w.data(), grad.data());
-    for (int j = 0; j < n; ++j) {
-      const double h = 1e-6;
-      std::vector<double> wp = w, wm = w;
-      wp[j] += h;
-      wm[j] -= h;
-      const double fd = (condensed.cost(wp.data(), nullptr) - condensed.cost(wm.data(), nullptr)) / (2 * h);
-      EXPECT_NEAR(grad[j], fd, 1e-5 * std::max(1.0, std::abs(fd))) << "trial " << trial << ", variable " << j;
-    }
+    expectJacobianMatchesCentralDifferences(
+        [&](const double* w, double* value, double* grad) { *value = condensed.cost(w, grad); }, 1,
+        randomPoint(rng, condensed.numVariables()), 1e-5);
   }
 }
 
@@ -68,24 +61,17 @@ TEST(CondensedProblem, ObstacleJacobianMatchesFiniteDifferences) {
     const int n = condensed.numVariables();
     const int rows = condensed.numObstacleConstraints();
     ASSERT_GT(rows, 0);
-    std::vector<double> w = randomPoint(rng, n), g(rows), jac(rows * n);
+    const std::vector<double> w = randomPoint(rng, n);
+    expectJacobianMatchesCentralDifferences(
+        [&](const double* point, double* g, double* jac) { condensed.obstacleConstraints(point, g, jac); }, rows, w,
+        1e-5);
+    // A node's position does not depend on the inputs after it.
+    std::vector<double> g(rows), jac(static_cast<size_t>(rows) * n);
     condensed.obstacleConstraints(w.data(), g.data(), jac.data());
-    for (int j = 0; j < n; ++j) {
-      const double h = 1e-6;
-      std::vector<double> wp = w, wm = w, gp(rows), gm(rows);
-      wp[j] += h;
-      wm[j] -= h;
-      condensed.obstacleConstraints(wp.data(), gp.data(), nullptr);
-      condensed.obstacleConstraints(wm.data(), gm.data(), nullptr);
-      for (int r = 0; r < rows; ++r) {
-        const double fd = (gp[r] - gm[r]) / (2 * h);
-        EXPECT_NEAR(jac[r * n + j], fd, 1e-5 * std::max(1.0, std::abs(fd)))
-            << "trial " << trial << ", row " << r << ", variable " << j;
-        // A node's position does not depend on the inputs after it.
-        const int node = problem.data().obstacles[r].node;
-        if (j >= CondensedProblem::inputOffset(node)) {
-          EXPECT_EQ(jac[r * n + j], 0.0);
-        }
+    for (int r = 0; r < rows; ++r) {
+      const int node = problem.data().obstacles[r].node;
+      for (int j = CondensedProblem::inputOffset(node); j < n; ++j) {
+        EXPECT_EQ(jac[r * n + j], 0.0) << "trial " << trial << ", row " << r << ", variable " << j;
       }
     }
   }

@@ -12,6 +12,7 @@
 
 namespace ugv {
 namespace {
+using testing_support::expectJacobianMatchesCentralDifferences;
 using testing_support::randomPoint;
 using testing_support::randomProblem;
 
@@ -19,38 +20,17 @@ TEST(MpcProblem, CostGradientMatchesFiniteDifferences) {
   std::mt19937_64 rng(7);
   for (int trial = 0; trial < 5; ++trial) {
     const MpcProblem problem(randomProblem(rng, 6, 10));
-    const int n = problem.numVariables();
-    std::vector<double> z = randomPoint(rng, n), grad(n);
-    problem.cost(z.data(), grad.data());
-    for (int j = 0; j < n; ++j) {
-      const double h = 1e-6;
-      std::vector<double> zp = z, zm = z;
-      zp[j] += h;
-      zm[j] -= h;
-      const double fd = (problem.cost(zp.data(), nullptr) - problem.cost(zm.data(), nullptr)) / (2 * h);
-      EXPECT_NEAR(grad[j], fd, 1e-5 * std::max(1.0, std::abs(fd))) << "variable " << j;
-    }
+    expectJacobianMatchesCentralDifferences(
+        [&](const double* z, double* value, double* grad) { *value = problem.cost(z, grad); }, 1,
+        randomPoint(rng, problem.numVariables()), 1e-5);
   }
 }
 
-void expectJacobianMatches(const MpcProblem& problem, int rows, std::vector<double> z,
+void expectJacobianMatches(const MpcProblem& problem, int rows, const std::vector<double>& z,
                            void (MpcProblem::*eval)(const double*, double*, double*) const) {
-  const int n = problem.numVariables();
-  std::vector<double> values(rows), jac(rows * n);
-  (problem.*eval)(z.data(), values.data(), jac.data());
-  for (int j = 0; j < n; ++j) {
-    const double h = 1e-6;
-    std::vector<double> zp = z, zm = z, vp(rows), vm(rows);
-    zp[j] += h;
-    zm[j] -= h;
-    (problem.*eval)(zp.data(), vp.data(), nullptr);
-    (problem.*eval)(zm.data(), vm.data(), nullptr);
-    for (int r = 0; r < rows; ++r) {
-      const double fd = (vp[r] - vm[r]) / (2 * h);
-      EXPECT_NEAR(jac[r * n + j], fd, 1e-6 * std::max(1.0, std::abs(fd)))
-          << "row " << r << " column " << j;
-    }
-  }
+  expectJacobianMatchesCentralDifferences(
+      [&](const double* point, double* values, double* jac) { (problem.*eval)(point, values, jac); }, rows, z,
+      1e-6);
 }
 
 TEST(MpcProblem, DynamicsJacobianMatchesFiniteDifferences) {

@@ -3,6 +3,10 @@
 // term of the cost and every constraint has a gradient to check.
 #pragma once
 
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -33,6 +37,32 @@ inline std::vector<double> randomPoint(std::mt19937_64& rng, int n) {
   std::vector<double> z(n);
   for (double& v : z) v = u(rng);
   return z;
+}
+
+/// Checks an analytic Jacobian against central differences (step 1e-6) at
+/// z: eval(point, values, jac) fills `rows` values and, when jac is
+/// non-null, their Jacobian (rows x z.size(), row-major). A gradient is the
+/// one-row case. Each entry must agree within relative_tolerance of
+/// max(1, |difference quotient|).
+template <class Eval>
+void expectJacobianMatchesCentralDifferences(Eval&& eval, int rows, const std::vector<double>& z,
+                                             double relative_tolerance) {
+  const int n = static_cast<int>(z.size());
+  std::vector<double> values(rows), jac(static_cast<size_t>(rows) * n);
+  eval(z.data(), values.data(), jac.data());
+  for (int j = 0; j < n; ++j) {
+    const double h = 1e-6;
+    std::vector<double> zp = z, zm = z, vp(rows), vm(rows);
+    zp[j] += h;
+    zm[j] -= h;
+    eval(zp.data(), vp.data(), nullptr);
+    eval(zm.data(), vm.data(), nullptr);
+    for (int r = 0; r < rows; ++r) {
+      const double fd = (vp[r] - vm[r]) / (2 * h);
+      EXPECT_NEAR(jac[r * n + j], fd, relative_tolerance * std::max(1.0, std::abs(fd)))
+          << "row " << r << " column " << j;
+    }
+  }
 }
 
 }  // namespace testing_support
