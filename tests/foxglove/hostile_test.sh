@@ -34,14 +34,8 @@ for _ in $(seq 200); do [[ -e $work/hostile.json.ready ]] && break; sleep 0.1; d
 "$build/ugv_sim" --config "$scenario" "${short[@]}" --out "$work/sim" --log-level warn
 cmp "$work/sim/trajectory.csv" "$work/run/trajectory.csv" || fail "the run's trajectory.csv differs from ugv_sim's"
 
-# The run's last messages may still be queued in the monitor or unread in
-# the clients' sockets when the run ends: a second for each to drain before
-# it is stopped (without it the ten came up 18-38 messages short in two of
-# four runs). It only orders the shutdown; nothing is timed.
-sleep 1
 kill -TERM "$monitor"
 wait "$monitor" || { cat "$work/monitor.log" >&2; fail "the monitor exited $?"; }
-sleep 1
 kill -TERM "$clients"
 wait "$clients" || true
 summary=$(grep '^foxglove:' "$work/monitor.log" | tail -n 1)
