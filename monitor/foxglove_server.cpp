@@ -36,6 +36,8 @@ using WsServer = websocketpp::server<websocketpp::config::asio>;
 using Hdl = websocketpp::connection_hdl;
 
 constexpr const char* kSubprotocol = "foxglove.websocket.v1";
+/// How long a stopping server waits for its clients to read what is queued.
+constexpr std::chrono::milliseconds kCloseGrace{1000};
 constexpr std::uint8_t kMessageDataOpcode = 0x01;
 enum StatusLevel { kInfo = 0, kWarning = 1, kError = 2 };
 
@@ -83,8 +85,13 @@ class FoxgloveServer::Impl {
       server_.stop_listening(ec);
       for (auto& [hdl, client] : clients_) server_.close(hdl, websocketpp::close::status::going_away, "server stopping", ec);
     });
-    // Let the close frames go out, then stop whatever is left.
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    // A close frame goes out behind everything already queued to its
+    // client, so a client that reads gets every message published before the
+    // server stopped; one that does not read is cut off after kCloseGrace.
+    const auto deadline = std::chrono::steady_clock::now() + kCloseGrace;
+    while (clients_now_.load() > 0 && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
     server_.stop();
     thread_.join();
   }
@@ -248,24 +255,29 @@ class FoxgloveServer::Impl {
     }
   }
 
+  /// Judged once per batch, on what the client has not yet read of the
+  /// batches before: a batch larger than the limit (the publisher caught up
+  /// after a stall) goes whole to a client that keeps up, and a client's
+  /// queue never holds more than the limit plus one batch.
   void deliver(const std::vector<FoxgloveMessage>& batch) {
     for (auto& [hdl, client] : clients_) {
       asio::error_code ec;
       WsServer::connection_ptr con = server_.get_con_from_hdl(hdl, ec);
       if (ec || !con) continue;
+      const bool keeps_up = con->get_buffered_amount() <= options_.send_buffer_limit;
+      if (!keeps_up && client.dropped == 0) {
+        spdlog::warn("foxglove: client {} does not keep up: dropping its messages while more than {} bytes are queued",
+                     client.peer, options_.send_buffer_limit);
+      }
       for (const FoxgloveMessage& m : batch) {
         for (const auto& [subscription, channel] : client.subscriptions) {
           if (channel != channelId(m.channel)) continue;
-          const std::string frame = messageData(subscription, m.log_time_ns, m.data);
-          if (con->get_buffered_amount() + frame.size() > options_.send_buffer_limit) {
-            if (client.dropped++ == 0) {
-              spdlog::warn("foxglove: client {} does not keep up: dropping its messages beyond {} bytes queued",
-                           client.peer, options_.send_buffer_limit);
-            }
+          if (!keeps_up) {
+            ++client.dropped;
             ++dropped_;
             continue;
           }
-          con->send(frame, websocketpp::frame::opcode::binary);
+          con->send(messageData(subscription, m.log_time_ns, m.data), websocketpp::frame::opcode::binary);
           ++sent_;
         }
       }

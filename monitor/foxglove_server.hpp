@@ -7,12 +7,15 @@
 //
 // Bad clients never hurt the caller: publish() only hands a batch to the
 // server's own thread and returns; a client that does not read loses the
-// messages that would take its send buffer over Options::send_buffer_limit
-// (counted per client and in Stats::messages_dropped, warned about once per
-// client), as foxglove_bridge does; malformed or unknown requests get a
+// batches that come while more than Options::send_buffer_limit is queued to
+// it (counted per client and in Stats::messages_dropped, warned about once
+// per client), as foxglove_bridge does, while a client that reads gets
+// every message, however large a batch; malformed or unknown requests get a
 // status message and are counted; incoming messages, subscriptions per
 // client and clients are capped, so no client can grow the server's memory
-// without bound. Not copyable; the destructor closes every connection.
+// without bound. Not copyable; the destructor closes every connection
+// behind what is queued to it, and waits up to a second for the clients to
+// read it.
 #pragma once
 
 #include <cstdint>
@@ -39,7 +42,8 @@ class FoxgloveServer {
   struct Options {
     HostPort address;
     std::string name = "ugv_monitor";  ///< serverInfo's name
-    /// Bytes queued to one client beyond which its messages are dropped.
+    /// Bytes queued to one client beyond which the batches that come are
+    /// dropped for it; its queue stays under this plus one batch.
     std::size_t send_buffer_limit = kDefaultSendBufferLimit;
     int max_clients = 32;            ///< further connections are refused
     int max_subscriptions = 256;     ///< per client; further subscribes get an error

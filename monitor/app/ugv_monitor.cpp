@@ -12,7 +12,7 @@
 // to Foxglove over its WebSocket protocol (monitor/foxglove_server.hpp) on
 // HOST:PORT (default 127.0.0.1:8765), and at the end prints what it served;
 // a client with more than --foxglove-buffer-kb queued loses the messages
-// beyond (counted).
+// that come until it has read below that (counted).
 //
 // Without --once it prints a snapshot every second until Ctrl-C. With --once
 // it listens --listen-s seconds (default 2), prints one snapshot and exits 0,
@@ -265,7 +265,7 @@ int main(int argc, char** argv) {
                      "without a value 127.0.0.1:8765")
           ->expected(0, 1);
   app.add_option("--foxglove-buffer-kb", options.foxglove_buffer_kb,
-                 "--foxglove: bytes queued to one client (KiB) beyond which its messages are dropped")
+                 "--foxglove: bytes queued to one client (KiB) beyond which the messages that come are dropped for it")
       ->check(CLI::Range(16, 1 << 20))
       ->capture_default_str();
   std::string log_level = "warn";

@@ -14,7 +14,7 @@
 // sent it creates OUT.ready. It runs until SIGTERM or until every
 // connection is closed, then writes to
 // OUT (JSON) the status errors the bad clients got and the messages each of
-// the ten received. hostile_test.sh judges it with the monitor's own counts.
+// the ten received, per channel. hostile_test.sh judges it with the monitor's own counts.
 // Usage: hostile_clients.js URL OUT
 "use strict";
 const fs = require("fs");
@@ -95,18 +95,21 @@ churn.on("advertise", (channels) => {
 
 // Ten clients at once.
 for (let i = 0; i < 10; ++i) {
-  const counts = { messages: 0, bytes: 0, first: null, last: null };
+  // channels: per channel id, how many messages and the first and last log time (ns)
+  const counts = { messages: 0, bytes: 0, channels: {} };
   result.ten.push(counts);
+  const channelOf = new Map();  // subscription id -> channel id
   const client = new FoxgloveClient({ ws: raw([SUB]) });
   client.on("advertise", (channels) => {
-    channels.forEach((c) => client.subscribe(c.id));
+    channels.forEach((c) => channelOf.set(client.subscribe(c.id), c.id));
     ready();
   });
-  client.on("message", ({ timestamp, data }) => {
+  client.on("message", ({ subscriptionId, timestamp, data }) => {
     counts.messages += 1;
     counts.bytes += data.byteLength;
-    counts.first ??= timestamp.toString();
-    counts.last = timestamp.toString();
+    const channel = (counts.channels[channelOf.get(subscriptionId)] ??= { n: 0, first: timestamp.toString() });
+    channel.n += 1;
+    channel.last = timestamp.toString();
   });
 }
 

@@ -6,9 +6,12 @@
 # of the circle (15 s). Checked: the run's trajectory.csv equals ugv_sim's
 # byte for byte; the monitor exits 0 and counts the bad requests, the
 # refused handshake and the slow client's dropped messages; each of the ten
-# got every message the monitor published, and it published at least 99 %
-# of the run's (best effort loses those of the first slot or two, before
-# the run's writers have matched the monitor's readers); the monitor's
+# got every message the monitor published; on every channel the monitor
+# published each slot's messages from the first slot it heard to the run's
+# last, with no gap, and it heard each channel within the run's first 2 s
+# (best effort loses the slots before the run's writers have matched the
+# monitor's readers, up to a discovery announcement, 0.2 s, which the
+# lock-step run may take far less than 2 s of its time to pass); the monitor's
 # resident memory never grew by more than 12 MB over what it held before
 # the clients came, although each client was sent more than twice that.
 set -euo pipefail
@@ -47,10 +50,15 @@ import json, re, sys
 got = json.load(open(sys.argv[1]))
 summary, baseline, peak = sys.argv[2], int(sys.argv[3]), int(sys.argv[4])
 slots = sum(1 for _ in open(sys.argv[5])) - 1
+ts_ns, last_ns = 10_000_000, (slots - 1) * 10_000_000
 served, refused, published, sent, dropped, bad = map(int, re.search(
     r"(\d+) served, (\d+) refused; (\d+) messages published, (\d+) sent, (\d+) dropped \(slow clients\), "
     r"(\d+) bad requests", summary).groups())
 per_slot = 11  # messages of one slot over the nine channels (foxglove/encode.hpp)
+channels = got["ten"][0]["channels"]
+# A channel's messages per slot (one, or two on /tf and /ugv/scene) over the slots it was heard.
+per_channel = {c: v["n"] / ((int(v["last"]) - int(v["first"])) // ts_ns + 1) for c, v in channels.items()}
+heard_late = {c: int(v["first"]) / 1e9 for c, v in channels.items() if int(v["first"]) >= 2_000_000_000}
 checks = [
     (got["refused"] and refused >= 1, f"the handshake without the subprotocol refused ({refused})"),
     (got["garbage_errors"] == 28, f"each of the 28 garbage frames answered with an error ({got['garbage_errors']})"),
@@ -58,7 +66,11 @@ checks = [
     (got["unknown_op_errors"] == 4, f"each unknown op answered with an error ({got['unknown_op_errors']})"),
     (got["unknown_channel_errors"] == 7, f"each bad subscription and unsubscription answered ({got['unknown_channel_errors']})"),
     (got["churn_pairs"] == 1000 and got["churn_errors"] == 0, f"1000 subscribe / unsubscribe pairs, none refused ({got['churn_errors']})"),
-    (published >= 0.99 * slots * per_slot, f"the monitor published {published} of the run's {slots * per_slot} messages"),
+    (len(channels) == 9 and all(int(v["last"]) == last_ns for v in channels.values()) and not heard_late,
+     f"each of the nine channels heard within the first 2 s and to the last slot (late: {heard_late})"),
+    (sorted(per_channel.values()) == [1] * 7 + [2] * 2,
+     f"no slot missing on any channel after its first (messages per slot: {per_channel})"),
+    (published >= 0.9 * slots * per_slot, f"the monitor published {published} of the run's {slots * per_slot} messages"),
     (all(c["messages"] == published for c in got["ten"]),
      f"each of the ten got all {published} published: {[c['messages'] for c in got['ten']]}"),
     (bad >= 28 + 4 + 7, f"the monitor counted the bad requests ({bad})"),
