@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 
 #include "common/dds/endpoints.hpp"
@@ -31,6 +32,20 @@ class Rogue {
 
   /// Waits until every role of the run announced RUNNING.
   bool waitUntilRunning(std::chrono::seconds timeout) { return status_in_.waitUntilRunning(timeout); }
+
+  /// Waits until the run's readers have acknowledged every bad sample. Fast
+  /// DDS 2.9.1 can deadlock a writer whose matched reader leaves while its
+  /// flow controller's thread still sends (seen here: the test hung when the
+  /// run's processes exited mid-flood; fixed upstream after 2.9,
+  /// eProsima/Fast-DDS#5432), so the run must not end while any is pending.
+  bool quiesce(std::chrono::milliseconds timeout) {
+    bool acknowledged = true;
+    for (const detail::WriterBase* writer : std::initializer_list<const detail::WriterBase*>{
+             &sensor_out_, &frame_out_, &control_out_, &control_frame_out_, &applied_out_, &status_out_}) {
+      acknowledged = writer->waitForAcknowledgments(timeout) && acknowledged;
+    }
+    return acknowledged;
+  }
 
   /// One round of bad packets on every topic.
   void attack() {
@@ -118,15 +133,17 @@ TEST(Rogue, FloodedRunStillEqualsSimAndCountsWhatItRefused) {
   Children children;
   test::startRoles(children, test::kRoles, "circle", sets, domain, dir);
   ASSERT_TRUE(rogue.waitUntilRunning(30s));
-  // Attack until the last slot, or a minute.
+  // Attack until slot 900 of the 1000, or a minute; then every bad sample is
+  // let through to its readers while the run's last tenth goes on.
   const auto deadline = std::chrono::steady_clock::now() + 60s;
   int rounds = 0;
-  while (test::rowsIn(dir + "/actuator.csv") < 1000 && std::chrono::steady_clock::now() < deadline) {
+  while (test::rowsIn(dir + "/actuator.csv") < 900 && std::chrono::steady_clock::now() < deadline) {
     rogue.attack();
     ++rounds;
     std::this_thread::sleep_for(2ms);
   }
   EXPECT_GT(rounds, 10) << "the run was over before the rogue got going";
+  EXPECT_TRUE(rogue.quiesce(5000ms)) << "the run's readers did not acknowledge the rogue's samples";
   for (const std::string& role : test::kRoles) {
     ASSERT_EQ(children.wait(role, 60s), 0) << test::readText(dir + "/" + role + ".log");
   }
