@@ -37,15 +37,26 @@ MpcOptions withoutPathGuide(MpcOptions mpc) {
 
 namespace {
 
-/// The MPC of a controller joining a run under way: an uninformative prior at
-/// the beacon (the first reading is fused as a position fix), held until
-/// the estimate is trusted (estimate_trust.hpp).
+/// The MPC of a controller joining a run under way, held until the estimate
+/// is trusted (estimate_trust.hpp): from its predecessor's filter carried
+/// forward when that is known (rejoin_prior.hpp), with the uninformative
+/// prior at the beacon (the first reading is fused as a position fix) as
+/// the fallback, or from that prior alone.
 std::unique_ptr<Controller> rejoiningMpc(const ControllerConfig& c, const ReferenceTrajectory& reference) {
-  StateEstimatorOptions estimator = c.estimator;
-  estimator.ekf.initial_pose = Pose{0.0, 0.0, c.rejoin.last_heading_rad.value_or(c.estimator.ekf.initial_pose.theta)};
-  estimator.ekf.initial_std = {c.rejoin.position_std_m, c.rejoin.position_std_m,
-                               c.rejoin.last_heading_rad ? c.rejoin.heading_std_rad : kPi};
-  return std::make_unique<MpcController>(estimator, c.mpc, c.uncertainty_margin, reference, c.rejoin.trust);
+  StateEstimatorOptions uninformed = c.estimator;
+  uninformed.ekf.initial_pose = Pose{0.0, 0.0, c.rejoin.last_heading_rad.value_or(c.estimator.ekf.initial_pose.theta)};
+  uninformed.ekf.initial_std = {c.rejoin.position_std_m, c.rejoin.position_std_m,
+                                c.rejoin.last_heading_rad ? c.rejoin.heading_std_rad : kPi};
+  if (!c.rejoin.informed_prior) {
+    return std::make_unique<MpcController>(uninformed, c.mpc, c.uncertainty_margin, reference,
+                                           RejoinHold{c.rejoin.trust, std::nullopt, {}});
+  }
+  StateEstimatorOptions informed = c.estimator;
+  informed.ekf.initial_pose = c.rejoin.informed_prior->pose;
+  informed.ekf.initial_std = c.rejoin.informed_prior->std;
+  const EstimateTrustOptions informed_trust{c.rejoin.informed_min_fused_readings, c.rejoin.trust.max_position_std_m};
+  return std::make_unique<MpcController>(informed, c.mpc, c.uncertainty_margin, reference,
+                                         RejoinHold{informed_trust, uninformed, c.rejoin.trust});
 }
 
 }  // namespace

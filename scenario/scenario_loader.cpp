@@ -57,6 +57,8 @@ void readRejoin(const YamlSection& s, RejoinOptions& rejoin) {
   rejoin.trust.min_fused_readings =
       static_cast<int>(s.integer("min_fused_readings", rejoin.trust.min_fused_readings, 1, 1000000));
   rejoin.trust.max_position_std_m = s.number("max_position_std_m", rejoin.trust.max_position_std_m, Range::positive());
+  rejoin.informed_min_fused_readings = static_cast<int>(
+      s.integer("informed_min_fused_readings", rejoin.informed_min_fused_readings, 1, 1000000));
   rejoin.position_std_m = s.number("prior_position_std_m", rejoin.position_std_m, Range::positive());
   rejoin.heading_std_rad =
       s.number("known_heading_std_deg", rejoin.heading_std_rad * 180.0 / kPi, Range::positive()) * kPi / 180.0;

@@ -7,16 +7,21 @@
 // (controller.mpc.max_solve_time_ms, default 0.4 Ts) and publishes; a packet
 // published after 0.7 Ts (kControlDeadline) is a deadline miss (a controller
 // behind the clock catches up: its frames are already in), and a plan the cap
-// cut short counts in time_capped_plans. A restarted controller joining a run
-// under way starts its MPC at the next slot from an uninformative prior and holds the vehicle
-// with stop sequences until its estimate is trustworthy
-// (controller.rejoin.*, controller/estimation/estimate_trust.hpp), counting
-// the held slots (counter held_slots); it writes controller.<n>.csv
+// cut short counts in time_capped_plans. In real time it also writes, each
+// slot, the estimate and the plan it sent to controller.plan_checkpoint
+// (controller/estimation/rejoin_prior.hpp). A restarted controller joining a
+// run under way starts its MPC at the next slot from its predecessor's
+// checkpoint carried forward (or, without one, from an uninformative prior)
+// and holds the vehicle with stop sequences until its estimate is
+// trustworthy (controller.rejoin.*, controller/estimation/estimate_trust.hpp),
+// counting the held slots (counter held_slots; rejoined_from_plan 1 when it
+// started from the checkpoint); it writes controller.<n>.csv
 // (node/incarnation.hpp). Options and exit statuses: node/node.hpp,
 // node_error.hpp; --help.
 #include <spdlog/spdlog.h>
 
 #include "scenario/controller_factory.hpp"
+#include "common/atomic_file.hpp"
 #include "common/dds/converters.hpp"
 #include "node/csv_part.hpp"
 #include "node/inbox.hpp"
@@ -25,11 +30,41 @@
 #include "node/run_parts.hpp"
 #include "node/telemetry_publisher.hpp"
 #include "controller/controller_station.hpp"
+#include "controller/estimation/rejoin_prior.hpp"
+
+#include <fstream>
+#include <sstream>
 
 namespace ugv {
 namespace {
 
 using FrameInbox = Inbox<ugv_msgs::SensorFrame>;
+
+/// Beside the parts in --out: the real-time controller's last decision, for
+/// its next incarnation (rejoin_prior.hpp).
+std::string planCheckpointPath(const Node& node) { return node.outDir() + "/controller.plan_checkpoint"; }
+
+/// The prior of a controller joining at `join_slot`: its predecessor's
+/// checkpoint carried forward, if there is a valid one from before.
+std::optional<InformedPrior> informedPrior(const Node& node, Slot join_slot, const EkfOptions& ekf) {
+  std::ifstream in(planCheckpointPath(node));
+  if (!in) return std::nullopt;
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::optional<PlanCheckpoint> checkpoint = parsePlanCheckpoint(text.str());
+  std::optional<InformedPrior> prior;
+  if (checkpoint && checkpoint->run_id == node.runId()) prior = carryForward(*checkpoint, join_slot, ekf);
+  if (!prior) {
+    spdlog::warn("rejoining: {} is not a checkpoint of this run from before slot {}: ignored",
+                 planCheckpointPath(node), join_slot);
+    return std::nullopt;
+  }
+  spdlog::info("rejoining: prior from the plan sent at slot {}, carried {} slots: ({:.3f}, {:.3f}) m, {:.1f} deg, "
+               "std ({:.3f}, {:.3f}) m, {:.1f} deg",
+               checkpoint->slot, join_slot - checkpoint->slot, prior->pose.x, prior->pose.y,
+               prior->pose.theta * 180.0 / kPi, prior->std[0], prior->std[1], prior->std[2] * 180.0 / kPi);
+  return prior;
+}
 
 /// The frames to use at slot k: lock-step the one of slot k; real time every
 /// frame in by the wait (all of them for slots up to k).
@@ -46,7 +81,7 @@ std::vector<ugv_msgs::SensorFrame> framesAt(Node& node, FrameInbox& frames, Slot
 /// The scenario's controller; in real time the MPC gets its wall-clock cap,
 /// its path guide adopts a window late rather than wait for it (counted in
 /// metrics.yaml), and it starts at the slot this process joins the run.
-std::unique_ptr<Controller> controllerFor(const Node& node) {
+std::unique_ptr<Controller> controllerFor(Node& node) {
   ScenarioConfig c = node.config();
   if (node.realtime() && c.controller.mpc.solver.max_time_ms == 0.0) {
     c.controller.mpc.solver.max_time_ms = kSolveBudget * c.ts_s * 1e3;
@@ -65,6 +100,8 @@ std::unique_ptr<Controller> controllerFor(const Node& node) {
       spdlog::info("rejoining: prior heading {:.1f} deg, the last estimate of slot {}",
                    *c.controller.rejoin.last_heading_rad * 180.0 / kPi, earlier.rows.rbegin()->first);
     }
+    c.controller.rejoin.informed_prior = informedPrior(node, node.firstSlot(), c.controller.estimator.ekf);
+    node.setCounter("rejoined_from_plan", c.controller.rejoin.informed_prior ? 1 : 0);
   }
   return makeController(c);
 }
@@ -96,6 +133,11 @@ void runController(Node& node) {
     const ugv_msgs::ControlPacket packet = toMsg(decision.decision.sequence, stamper.next(k), solver);
     if (part.publishes(k)) out.writeOrThrow(packet, "the control packet of slot " + std::to_string(k));
     if (node.realtime() && systemClockNs() > node.clock().at(k, kControlDeadline)) node.figures().countMiss(k, "control");
+    if (node.realtime() && part.publishes(k) && decision.decision.covariance) {
+      writeFileAtomically(planCheckpointPath(node),
+                          formatPlanCheckpoint({node.runId(), k, decision.decision.estimate,
+                                                *decision.decision.covariance, decision.decision.sequence.inputs}));
+    }
     const ControllerRecord row = controllerRecord(k, decision, delivered);
     part.write(k, row);
     if (k >= part.finished()) {

@@ -1,14 +1,17 @@
 // When a controller that joins a run under way (a restart) may steer.
 //
-// Such a controller knows nothing of where the vehicle went while it was
-// away; steering from a stale prior drives the vehicle blind (measured: 2.4 m
-// and 63 degrees off, into an obstacle). So it starts from an uninformative
-// prior (RejoinOptions: at the beacon, with a huge standard deviation, which
-// makes the EKF fuse the first reading as a linear position fix, free of
-// linearisation error), keeps the vehicle stopped, and only steers once the
-// estimate is trustworthy:
+// Such a controller does not see where the vehicle went while it was away;
+// steering from a stale prior drives the vehicle blind (measured: 2.4 m and
+// 63 degrees off, into an obstacle). So it starts from its predecessor's
+// filter carried forward along the plan the vehicle went on applying
+// (RejoinOptions::informed_prior, rejoin_prior.hpp) when that is known, or
+// else from an uninformative prior (RejoinOptions: at the beacon, with a
+// huge standard deviation, which makes the EKF fuse the first reading as a
+// linear position fix, free of linearisation error), keeps the vehicle
+// stopped, and only steers once the estimate is trustworthy:
 //
-//   at least min_fused_readings readings fused since it joined, and
+//   at least min_fused_readings readings fused since it joined
+//   (informed_min_fused_readings from an informed prior), and
 //   sqrt(trace of the position covariance) <= max_position_std_m.
 //
 // While stopped the believed input is exactly the applied one (zero), so the
@@ -27,6 +30,7 @@
 #include <Eigen/Core>
 
 #include "common/angles.hpp"
+#include "controller/estimation/rejoin_prior.hpp"
 
 namespace ugv {
 
@@ -43,6 +47,16 @@ struct EstimateTrustOptions {
 
 struct RejoinOptions {
   EstimateTrustOptions trust;
+  /// The predecessor's filter carried forward to the slot this controller
+  /// joins (rejoin_prior.hpp), when its checkpoint is at hand: the prior
+  /// then, held under informed_trust instead of trust. It takes precedence
+  /// over position_std_m and last_heading_rad, which a reading contradicting
+  /// it falls back on.
+  std::optional<InformedPrior> informed_prior;
+  /// trust.min_fused_readings for an informed prior, whose position is known
+  /// already: a few readings to confirm it (the position bound stays
+  /// trust's); >= 1. Default 5.
+  int informed_min_fused_readings = 5;
   /// Standard deviation of the rejoining controller's prior position, at
   /// the beacon, metres; > 0. Default 100 m: uninformative on any arena.
   double position_std_m = 100.0;

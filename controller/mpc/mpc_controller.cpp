@@ -19,19 +19,35 @@ std::array<double, 9> covarianceOf(const Eigen::Matrix3d& p) {
 MpcController::MpcController(const StateEstimatorOptions& estimator, const MpcOptions& mpc,
                              const UncertaintyMarginOptions& uncertainty_margin,
                              const ReferenceTrajectory& reference,
-                             const std::optional<EstimateTrustOptions>& hold_until_trusted)
-    : estimator_(estimator), planner_(mpc, reference), uncertainty_margin_(uncertainty_margin) {
-  if (hold_until_trusted) trust_.emplace(*hold_until_trusted);
+                             const std::optional<RejoinHold>& rejoin)
+    : estimator_(estimator), planner_(mpc, reference), rejoin_(rejoin), uncertainty_margin_(uncertainty_margin) {
+  if (rejoin_) trust_.emplace(rejoin_->trust);
+}
+
+bool MpcController::discardContradictedPrior(Slot k) {
+  if (!rejoin_ || !rejoin_->fallback || trust_->trusted()) return false;
+  if (estimator_.counters().rejected_outlier == outliers_seen_) return false;
+  StateEstimatorOptions fallback = *rejoin_->fallback;
+  fallback.first_slot = k;
+  estimator_ = StateEstimator(fallback);
+  trust_.emplace(rejoin_->fallback_trust);
+  rejoin_->fallback.reset();
+  outliers_seen_ = 0;
+  prior_discarded_ = true;
+  return true;
 }
 
 ControlDecision MpcController::step(Slot k, const SensorReading* fresh) {
+  discardContradictedPrior(k);  // by a reading observeOlder fused
   bool fused = false;
   if (fresh) {
-    const FuseResult result = estimator_.fuseMeasurement(fresh->measurement, fresh->generation_slot, k);
+    FuseResult result = estimator_.fuseMeasurement(fresh->measurement, fresh->generation_slot, k);
+    if (discardContradictedPrior(k)) result = estimator_.fuseMeasurement(fresh->measurement, fresh->generation_slot, k);
     fused = result.update.has_value() && *result.update != UpdateStatus::kRejectedNonFinite;
     observed_obstacles_ = fresh->obstacles;
     obstacles_observed_at_ = fresh->generation_slot;
   }
+  outliers_seen_ = estimator_.counters().rejected_outlier;
   if (trust_ && !trust_->observe(fused, estimator_.covariance())) return hold(k);
   if (!obstacles_observed_at_) return hold(k);
   const double age_s = static_cast<double>(k - *obstacles_observed_at_) * planner_.options().problem.ts_s;

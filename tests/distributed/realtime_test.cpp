@@ -182,7 +182,10 @@ TEST(Realtime, ARestartedControllerHoldsTheVehicleUntilItsEstimateIsTrusted) {
   }
   EXPECT_LE(held_before_kill, 10) << "only the slots before the first reading";
   const long held_after_restart = held - held_before_kill;
-  EXPECT_GE(held_after_restart, 20) << "at least min_fused_readings slots";
+  // It started from its predecessor's plan checkpoint, so it held at least
+  // informed_min_fused_readings (5) slots, not min_fused_readings (20).
+  EXPECT_EQ(metrics["dds"]["processes"]["controller.2"]["counters"]["rejoined_from_plan"].as<long>(), 1);
+  EXPECT_GE(held_after_restart, 5) << "at least informed_min_fused_readings slots";
   EXPECT_LT(held_after_restart, 200);
   EXPECT_EQ(metrics["dds"]["processes"]["controller.2"]["counters"]["held_slots"].as<long>(), held_after_restart);
   // Then it steers again: inputs other than stops after the held slots.

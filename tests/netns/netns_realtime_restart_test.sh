@@ -10,10 +10,10 @@
 # (netns_lib.sh); the controller is killed at a quarter of the run and
 # started again DELAY_S later. Every process must exit 0, and
 # check_restart_run.py holds the merge to: no collision, least true
-# clearance >= 0.15 m, steering again within 1.5 s of the restart, the
+# clearance >= 0.15 m, steering again within 1 s of the restart, the
 # heading estimate within 10 deg of the truth from 0.5 s after that on, mean
-# error <= 1.5 x ugv_sim's uninterrupted run (path guide off, as real time
-# runs; 2.5 x after a restart of 1 s or more: see the bounds below).
+# error <= 1.5 x ugv_sim's uninterrupted run (the same guided controller
+# real time runs).
 # second: a second controller (same command, same --out: the next
 # incarnation) is started a quarter into the run while the first one runs:
 # processes must exit 5, the actuator among them, its stats say
@@ -95,25 +95,20 @@ grep -h "takes over\|restarted:" "$work"/*.log | head -n 4
 merge_rc=0
 netns_merge_and_compare "$work/merged" || merge_rc=$?
 (( merge_rc == 0 )) || { echo "FAILED: ugv_merge exited $merge_rc" >&2; exit 1; }
-# The uninterrupted run: ugv_sim as real time steers (no path guide).
-"$NETNS_BUILD/ugv_sim" --config "$NETNS_SCENARIO" --set duration_s="$duration" \
-  --set controller.mpc.path.enabled=false --out "$work/sim_rt" --log-level warn
+# The uninterrupted run: ugv_sim, the controller real time runs (path guide on).
+"$NETNS_BUILD/ugv_sim" --config "$NETNS_SCENARIO" --set duration_s="$duration" --out "$work/sim_rt" --log-level warn
 grep -q "role_contested: false" "$work/merged/metrics.yaml" || { echo "FAILED: the restart was taken for a contest" >&2; status=1; }
-# The bounds. A restart 1 s or more after the kill outlasts the actuator's
-# buffered plan (U*, 1 s): the vehicle then stands for the rest of the
-# outage, the start-up and the hold (about 1.8 s after a 2 s restart), falls
-# some 1.1 m behind the reference (0.63 m/s) and catches up at most at
-# 1 - 0.63 m/s (3.1 s): about 2.8 m s of error, +0.055 m over the 50 s
-# circle, 1.6 x ugv_sim's 0.093 m at best. So 1.5 x holds for the 0.3 s
-# restart only; the 2 s one is held to 2.5 x. Steering again takes the
-# restarted controller's start-up (0.21-0.39 s to its first slot, most of it
-# until every peer's status is in, bounded by the profiles' 0.2 s discovery
-# announcements) and its hold (43-55 slots): measured 0.67-0.89 s over
-# twelve runs, held to 1.5 s (the longest start-up and hold add up to 0.94 s,
-# no margin under 1 s on a loaded host).
-ratio=1.5
-awk -v d="$delay" 'BEGIN { exit !(d >= 1) }' && ratio=2.5
+# The bounds: steering again within 1 s, mean error <= 1.5 x. A restart 1 s
+# or more after the kill outlasts the actuator's buffered plan (U*, 1 s):
+# the vehicle then stands T s (the rest of the outage, the restarted
+# controller's start-up and its hold), falls behind the 0.63 m/s reference
+# and catches up at 1 - 0.63 m/s, about 0.85 T^2 m s of error, 0.017 T^2 m
+# over the 50 s circle, so 1.5 x needs T under about 1.6 s. The restarted
+# controller starts from its predecessor's plan checkpoint carried forward,
+# holds a few slots instead of some fifty, and steered again 0.27-0.50 s
+# after a 2 s restart (T 1.3-1.5 s, 1.28-1.43 x); most of the rest is its
+# start-up, discovery's (docs/distributed.md, "Restarts").
 python3 "$NETNS_REPO/tests/netns/check_restart_run.py" --run "$work/merged" --sim "$work/sim_rt" \
-  --restart-slot "$restart_slot" --max-error-ratio "$ratio" --resume-within-s 1.5 || status=1
+  --restart-slot "$restart_slot" --max-error-ratio 1.5 --resume-within-s 1 || status=1
 (( status == 0 )) && echo "PASSED: the controller killed at slot $kill_slot and restarted $delay s later is taken in${secure:+ (--secure)}"
 exit $status

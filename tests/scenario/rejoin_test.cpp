@@ -1,8 +1,10 @@
 // A controller joining a run under way (estimator.first_slot > 0): the
 // factory gives it an uninformative prior and holds the vehicle (zero
 // sequences of the horizon's length, status "held") until EstimateTrust
-// trusts the estimate, then it plans; a controller from slot 0 holds only
-// until its first reading, which tells it the obstacles.
+// trusts the estimate, then it plans (from its predecessor's plan carried
+// forward, after a few readings, unless they contradict it); a controller
+// from slot 0 holds only until its first reading, which tells it the
+// obstacles.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +12,7 @@
 
 #include "common/beacon_model.hpp"
 #include "controller/estimation/estimate_trust.hpp"
+#include "controller/mpc/mpc_controller.hpp"
 #include "scenario/controller_factory.hpp"
 #include "scenario/scenario_config.hpp"
 
@@ -57,6 +60,38 @@ TEST(Rejoin, TheCovarianceBoundCanBeTheLastCondition) {
   // 0.04 / n <= 0.01 from n = 5 on (the first reading, a position fix at
   // range 5.2 m, a little above 0.04): 4 held slots.
   EXPECT_EQ(heldSlots(*controller, 50, Pose{5.0, 0.0, 1.5}, config.controller.mpc.problem.horizon_slots), 4);
+}
+
+TEST(Rejoin, APriorFromThePredecessorsPlanIsTrustedAfterAFewReadings) {
+  ScenarioConfig config = loadScenario(kCircle);
+  config.controller.estimator.first_slot = 300;
+  const Pose truth{5.0 * std::cos(2.0), 5.0 * std::sin(2.0), 2.0};
+  config.controller.rejoin.informed_prior = InformedPrior{truth, {0.03, 0.03, 0.02}};
+  const auto controller = makeController(config);
+  // The prior is inside the position bound already (0.03^2 * 2 < 0.05^2):
+  // informed_min_fused_readings (5) decide, planned at the 5th reading.
+  EXPECT_EQ(heldSlots(*controller, 300, truth, config.controller.mpc.problem.horizon_slots), 4);
+  EXPECT_FALSE(dynamic_cast<const MpcController&>(*controller).informedPriorDiscarded());
+}
+
+TEST(Rejoin, APriorTheReadingsContradictIsDiscardedForTheUninformativeOne) {
+  ScenarioConfig config = loadScenario(kCircle);
+  config.controller.estimator.first_slot = 300;
+  config.controller.rejoin.last_heading_rad = 2.0;
+  const Pose truth{5.0 * std::cos(2.0), 5.0 * std::sin(2.0), 2.0};
+  // A metre off, 3 cm sure of itself: the gate (0.999, chi-square 13.8 for 2
+  // dof) rejects the first reading, whose innovation is 0.41 m along the ray
+  // (sigma 0.1) and 0.91 m across it (sigma 0.17), squared and scaled 44.
+  config.controller.rejoin.informed_prior = InformedPrior{Pose{truth.x + 1.0, truth.y, 2.0}, {0.03, 0.03, 0.02}};
+  const auto controller = makeController(config);
+  // The filter starts again at slot 300 from the beacon and fuses that
+  // reading as its first: from there as HoldsUntilTheEstimateIsTrustedThenPlans.
+  EXPECT_EQ(heldSlots(*controller, 300, truth, config.controller.mpc.problem.horizon_slots), 19);
+  const auto& mpc = dynamic_cast<const MpcController&>(*controller);
+  EXPECT_TRUE(mpc.informedPriorDiscarded());
+  // On the truth from the exact readings, but for the slot of the first
+  // plan (predicted at up to 1 m/s).
+  EXPECT_LT(std::hypot(mpc.estimator().estimate().x - truth.x, mpc.estimator().estimate().y - truth.y), 0.0101);
 }
 
 TEST(Rejoin, AControllerFromSlotZeroHoldsOnlyUntilItsFirstReading) {
