@@ -45,6 +45,7 @@ class ControllerStation {
   StationDecision onSlot(Slot k, std::vector<SensorReading> delivered);
 
   const SmartReceiver<SensorReading>& receiver() const { return receiver_; }
+  const Controller& controller() const { return *controller_; }
   /// Readings rejected for non-finite or out-of-range content.
   long invalidReadings() const { return invalid_readings_; }
 

@@ -15,7 +15,8 @@
 // and holds the vehicle with stop sequences until its estimate is
 // trustworthy (controller.rejoin.*, controller/estimation/estimate_trust.hpp),
 // counting the held slots (counter held_slots; rejoined_from_plan 1 when it
-// started from the checkpoint); it writes controller.<n>.csv
+// started from the checkpoint, rejoin_prior_discarded 1 when a reading then
+// contradicted it); it writes controller.<n>.csv
 // (node/incarnation.hpp). Options and exit statuses: node/node.hpp,
 // node_error.hpp; --help.
 #include <spdlog/spdlog.h>
@@ -31,6 +32,7 @@
 #include "node/telemetry_publisher.hpp"
 #include "controller/controller_station.hpp"
 #include "controller/estimation/rejoin_prior.hpp"
+#include "controller/mpc/mpc_controller.hpp"
 
 #include <fstream>
 #include <sstream>
@@ -120,6 +122,9 @@ void runController(Node& node) {
   TelemetryPublisher<ugv_msgs::ControllerTelemetry> telemetry(node);
   node.start({sink}, {frames.source()});
   ControllerStation station(controllerFor(node));
+  // A restarted MPC, whose prior from the checkpoint a reading may discard.
+  const auto* rejoining = node.firstSlot() > 0 ? dynamic_cast<const MpcController*>(&station.controller()) : nullptr;
+  bool prior_discarded = false;
   long held_slots = 0;
   long time_capped_plans = 0;
   node.runSlots({sink}, [&](Slot k) {
@@ -147,6 +152,12 @@ void runController(Node& node) {
     node.setCounter("held_slots", held_slots);
     time_capped_plans += decision.decision.time_capped ? 1 : 0;
     node.setCounter("time_capped_plans", time_capped_plans);
+    if (rejoining && rejoining->informedPriorDiscarded() && !prior_discarded) {
+      prior_discarded = true;
+      node.setCounter("rejoin_prior_discarded", 1);
+      spdlog::warn("rejoining: a reading at slot {} contradicted the prior from the checkpoint: starting again from "
+                   "the uninformative prior", k);
+    }
     node.setReceiverCounters("readings", station.invalidReadings(), station.receiver());
   });
 }

@@ -13,8 +13,11 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <fstream>
+#include <functional>
 
 #include "node/csv_part.hpp"
+#include "controller/estimation/rejoin_prior.hpp"
 #include "tests/distributed/harness.hpp"
 
 namespace ugv {
@@ -120,14 +123,17 @@ TEST(Realtime, RestartedControllerTakesOverAfterTheOutage) {
 /// Kills `victim` of a real-time circle run of `sets` once the plant has
 /// `kill_at` rows and starts it again (same command) at `restart_at`; every
 /// process must finish and the merge succeed. The merged metrics.
+/// `while_down` runs between the kill and the restart.
 YAML::Node killAndRestart(const std::string& victim, long kill_at, long restart_at,
-                          const std::vector<std::string>& sets, const std::string& dir) {
+                          const std::vector<std::string>& sets, const std::string& dir,
+                          const std::function<void()>& while_down = [] {}) {
   const int domain = test::claimDomain();
   Children children;
   test::startRoles(children, test::kRoles, "circle", sets, domain, dir);
   awaitRows(dir, kill_at, "sensor.csv");  // the plant's part: it is never the one killed
   children.signal(victim, SIGKILL);
   EXPECT_EQ(children.wait(victim, 5s), 128 + SIGKILL);
+  while_down();
   awaitRows(dir, restart_at, "sensor.csv");
   std::vector<std::string> args = test::scenarioArgs("circle", sets);
   args.insert(args.end(), {"--domain", std::to_string(domain), "--out", dir});
@@ -194,6 +200,32 @@ TEST(Realtime, ARestartedControllerHoldsTheVehicleUntilItsEstimateIsTrusted) {
   ASSERT_GT(last_held, 300);
   for (std::size_t k = static_cast<std::size_t>(last_held) + 1; k < v.size(); ++k) moving_after += v[k] != 0.0;
   EXPECT_GT(moving_after, 100) << "control did not resume";
+}
+
+TEST(Realtime, ARestartedControllerWhoseCheckpointLiesStartsAgainFromTheBeacon) {
+  // As above, but while the controller is down its checkpoint is moved 1.5 m
+  // off where the vehicle went, as sure of itself as before: the first
+  // readings contradict it, the prior is discarded for the uninformative
+  // one, which then holds for its 20 readings, and the run goes on safely.
+  const std::string dir = test::freshDir("realtime_lying_checkpoint");
+  const std::string path = dir + "/controller.plan_checkpoint";
+  const YAML::Node metrics = killAndRestart(
+      "controller", 300, 430, {"run.mode=realtime", "duration_s=8", "run.peer_timeout_s=1"}, dir, [&] {
+        std::optional<PlanCheckpoint> checkpoint = parsePlanCheckpoint(test::readText(path));
+        ASSERT_TRUE(checkpoint) << "no checkpoint of the killed controller";
+        checkpoint->estimate.x += 1.5;
+        std::ofstream(path) << formatPlanCheckpoint(*checkpoint);
+      });
+  const YAML::Node counters = metrics["dds"]["processes"]["controller.2"]["counters"];
+  EXPECT_EQ(counters["rejoined_from_plan"].as<long>(), 1);
+  EXPECT_EQ(counters["rejoin_prior_discarded"].as<long>(), 1);
+  EXPECT_GE(counters["held_slots"].as<long>(), 20) << "at least min_fused_readings slots";
+  EXPECT_EQ(metrics["safety"]["collisions"].as<long>(), 0);
+  EXPECT_GE(metrics["safety"]["min_clearance_m"].as<double>(), 0.10);
+  EXPECT_EQ(metrics["dds"]["processes"]["controller.2"]["exit_code"].as<int>(), 0);
+  const std::vector<double> v = column(dir, "v");
+  EXPECT_GT(std::count_if(v.begin() + 500, v.end(), [](double x) { return x != 0.0; }), 100)
+      << "control did not resume";
 }
 
 }  // namespace
