@@ -62,13 +62,13 @@ void CondensedProblem::obstacleConstraints(const double* w, double* g, double* j
   }
   const int n = numVariables();
   const int full_n = problem_.numVariables();
-  std::vector<double> full_jacobian(static_cast<size_t>(count) * full_n);
-  problem_.obstacleConstraints(z_.data(), g, full_jacobian.data());
+  full_jacobian_.resize(static_cast<size_t>(count) * full_n);
+  problem_.obstacleConstraints(z_.data(), g, full_jacobian_.data());
   std::fill(jac, jac + count * n, 0.0);
   for (int j = 0; j < count; ++j) {
     const int node = problem_.data().obstacles[j].node;
     // Row vector d g_j / d s_node, carried back one interval at a time.
-    Eigen::RowVector3d r = Eigen::Map<const Eigen::RowVector3d>(full_jacobian.data() + j * full_n +
+    Eigen::RowVector3d r = Eigen::Map<const Eigen::RowVector3d>(full_jacobian_.data() + j * full_n +
                                                                MpcProblem::stateOffset(node));
     for (int i = node - 1; i >= 0; --i) {
       const Eigen::RowVector2d du = r * b_[i];

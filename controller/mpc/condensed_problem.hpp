@@ -63,6 +63,8 @@ class CondensedProblem {
   std::vector<double> z_;
   std::vector<Eigen::Matrix3d> a_;
   std::vector<Eigen::Matrix<double, 3, 2>> b_;
+  /// The multiple-shooting problem's obstacle Jacobian, reused across evaluations.
+  std::vector<double> full_jacobian_;
   std::vector<double> full_gradient_;
 };
 
