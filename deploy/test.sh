@@ -10,7 +10,7 @@
 #                            of tests on 2 cores
 #   deploy/test.sh --full    every test (what CI runs): the quick tier plus the
 #                            acceptance statistics over seeds 1-20, the long
-#                            fault drills and the experiments; about 18 min
+#                            fault drills and the experiments; about 21 min
 #
 # Extra arguments after -- go to ctest (e.g. -- -R Lockstep).
 set -euo pipefail
