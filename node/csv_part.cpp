@@ -2,10 +2,10 @@
 
 #include <cerrno>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <sstream>
 #include <stdexcept>
+
+#include "common/file_text.hpp"
 
 namespace ugv {
 
@@ -38,9 +38,9 @@ void CsvWriter::writeRow(const std::vector<std::string>& fields) {
 }
 
 CsvTable readCsv(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw std::runtime_error("cannot read " + path);
-  const std::string text{std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+  const std::optional<std::string> contents = readFileText(path);
+  if (!contents) throw std::runtime_error("cannot read " + path);
+  const std::string& text = *contents;
   CsvTable table;
   std::size_t start = 0;
   bool header = true;

@@ -6,10 +6,9 @@
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <stdexcept>
 
+#include "common/file_text.hpp"
 #include "common/random_streams.hpp"
 #include "node/incarnation.hpp"
 
@@ -36,8 +35,7 @@ bool get(const std::string& in, std::size_t& at, Int& value) {
 }  // namespace
 
 std::map<Slot, JournalRecord> InputJournal::readFile(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  const std::string text{std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+  const std::string text = readFileText(path).value_or("");
   std::map<Slot, JournalRecord> records;
   std::size_t at = 0;
   while (at < text.size()) {

@@ -3,26 +3,15 @@
 #include <fmt/format.h>
 
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <regex>
 
+#include "common/file_text.hpp"
 #include "scenario/config_error.hpp"
 #include "common/dds/packet_header.hpp"
 #include "common/dds/security.hpp"
 #include "node/profile_check.hpp"
 
 namespace ugv {
-
-namespace {
-
-std::string readText(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) return {};
-  return {std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
-}
-
-}  // namespace
 
 void addNodeOptions(CLI::App& app, NodeOptions& options) {
   addScenarioOptions(app, options.scenario)->required();
@@ -82,7 +71,7 @@ std::optional<std::string> resolveProfile(const std::string& path) {
 }
 
 std::string firstParticipantProfile(const std::string& profile_file) {
-  const std::string text = readText(profile_file);
+  const std::string text = readFileText(profile_file).value_or("");
   std::smatch match;
   if (std::regex_search(text, match, std::regex(R"re(<participant\s+profile_name\s*=\s*"([^"]+)")re"))) {
     return match[1].str();

@@ -8,10 +8,9 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <fstream>
-#include <iterator>
 #include <regex>
 
+#include "common/file_text.hpp"
 #include "common/dds/participant.hpp"
 #include "scenario/config_error.hpp"
 
@@ -79,8 +78,7 @@ void checkDdsSetup(const std::string& profile_file) {
                           "'): Fast DDS would make this process a client of that discovery server whatever the "
                           "profile says; use deploy/profiles/discovery_server.xml for a discovery server");
   }
-  std::ifstream file(profile_file, std::ios::binary);
-  const std::string text{std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+  const std::string text = readFileText(profile_file).value_or("");
   if (const std::optional<std::string> placeholder = unfilledPlaceholder(text)) {
     throw ConfigError(profile_file, "--profile",
                       "a filled-in profile, but the template placeholder " + *placeholder +

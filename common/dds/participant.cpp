@@ -4,8 +4,6 @@
 
 #include <spdlog/spdlog.h>
 
-#include <fstream>
-#include <iterator>
 #include <regex>
 #include <stdexcept>
 
@@ -16,6 +14,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "common/file_text.hpp"
 #include "common/dds/endpoints.hpp"
 
 namespace ugv {
@@ -69,14 +68,14 @@ fdds::DomainParticipant* createParticipant(const ParticipantOptions& options,
     throw std::runtime_error("DDS domain id " + std::to_string(options.domain_id) +
                              " is outside 0.." + std::to_string(kMaxDomainId));
   }
-  std::ifstream file(options.profile_file);
-  if (!file) {
+  const std::optional<std::string> contents = readFileText(options.profile_file);
+  if (!contents) {
     throw std::runtime_error("DDS profiles file '" + options.profile_file +
                              "' cannot be read");
   }
   // Refuse a template (multihost.xml) whose placeholders were not filled in:
   // Fast DDS would take "@HOST_IP@" for a host name and query DNS for it.
-  const std::string text{std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+  const std::string& text = *contents;
   if (const std::optional<std::string> placeholder = unfilledPlaceholder(text)) {
     throw std::runtime_error("DDS profiles file '" + options.profile_file +
                              "' still has the template placeholder " + *placeholder);

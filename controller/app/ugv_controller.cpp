@@ -23,6 +23,7 @@
 
 #include "scenario/controller_factory.hpp"
 #include "common/atomic_file.hpp"
+#include "common/file_text.hpp"
 #include "common/dds/converters.hpp"
 #include "node/csv_part.hpp"
 #include "node/inbox.hpp"
@@ -33,9 +34,6 @@
 #include "controller/controller_station.hpp"
 #include "controller/estimation/rejoin_prior.hpp"
 #include "controller/mpc/mpc_controller.hpp"
-
-#include <fstream>
-#include <sstream>
 
 namespace ugv {
 namespace {
@@ -49,11 +47,9 @@ std::string planCheckpointPath(const Node& node) { return node.outDir() + "/cont
 /// The prior of a controller joining at `join_slot`: its predecessor's
 /// checkpoint carried forward, if there is a valid one from before.
 std::optional<InformedPrior> informedPrior(const Node& node, Slot join_slot, const EkfOptions& ekf) {
-  std::ifstream in(planCheckpointPath(node));
-  if (!in) return std::nullopt;
-  std::stringstream text;
-  text << in.rdbuf();
-  const std::optional<PlanCheckpoint> checkpoint = parsePlanCheckpoint(text.str());
+  const std::optional<std::string> text = readFileText(planCheckpointPath(node));
+  if (!text) return std::nullopt;
+  const std::optional<PlanCheckpoint> checkpoint = parsePlanCheckpoint(*text);
   std::optional<InformedPrior> prior;
   if (checkpoint && checkpoint->run_id == node.runId()) prior = carryForward(*checkpoint, join_slot, ekf);
   if (!prior) {
