@@ -95,7 +95,7 @@ churn.on("advertise", (channels) => {
 
 // Ten clients at once.
 for (let i = 0; i < 10; ++i) {
-  // channels: per channel id, how many messages and the first and last log time (ns)
+  // channels: per channel id, how many messages at each log time (ns)
   const counts = { messages: 0, bytes: 0, channels: {} };
   result.ten.push(counts);
   const channelOf = new Map();  // subscription id -> channel id
@@ -107,9 +107,9 @@ for (let i = 0; i < 10; ++i) {
   client.on("message", ({ subscriptionId, timestamp, data }) => {
     counts.messages += 1;
     counts.bytes += data.byteLength;
-    const channel = (counts.channels[channelOf.get(subscriptionId)] ??= { n: 0, first: timestamp.toString() });
-    channel.n += 1;
-    channel.last = timestamp.toString();
+    const perSlot = (counts.channels[channelOf.get(subscriptionId)] ??= {});
+    const t = timestamp.toString();
+    perSlot[t] = (perSlot[t] ?? 0) + 1;
   });
 }
 

@@ -7,8 +7,10 @@
 # byte for byte; the monitor exits 0 and counts the bad requests, the
 # refused handshake and the slow client's dropped messages; each of the ten
 # got every message the monitor published; on every channel the monitor
-# published each slot's messages from the first slot it heard to the run's
-# last, with no gap, and it heard each channel within the run's first 2 s
+# published each slot's messages from the first slot it heard of each of
+# the channel's sources (the plant and the controller both write /tf and
+# /ugv/scene, and each is matched in its own time) to the run's last, with
+# no gap, and it heard each source within the run's first 2 s
 # (best effort loses the slots before the run's writers have matched the
 # monitor's readers, up to a discovery announcement, 0.2 s, which the
 # lock-step run may take far less than 2 s of its time to pass); the monitor's
@@ -55,10 +57,31 @@ served, refused, published, sent, dropped, bad = map(int, re.search(
     r"(\d+) served, (\d+) refused; (\d+) messages published, (\d+) sent, (\d+) dropped \(slow clients\), "
     r"(\d+) bad requests", summary).groups())
 per_slot = 11  # messages of one slot over the nine channels (foxglove/encode.hpp)
-channels = got["ten"][0]["channels"]
-# A channel's messages per slot (one, or two on /tf and /ugv/scene) over the slots it was heard.
-per_channel = {c: v["n"] / ((int(v["last"]) - int(v["first"])) // ts_ns + 1) for c, v in channels.items()}
-heard_late = {c: int(v["first"]) / 1e9 for c, v in channels.items() if int(v["first"]) >= 2_000_000_000}
+
+
+def judge(channels):
+    """Per channel: its messages per slot at the end (one, or two on /tf and /ugv/scene,
+    which the plant and the controller both write), the channels with a gap (a missing
+    slot, or a slot with fewer messages than one before it: a source that was heard and
+    then lost), and the channels whose every source was first heard after 2 s or that
+    stop before the run's last slot."""
+    full, gaps, late = {}, [], {}
+    for c, per_slot_count in channels.items():
+        times = sorted(int(t) for t in per_slot_count)
+        counts = [per_slot_count[str(t)] for t in times]
+        full[c] = counts[-1]
+        if len(times) != (times[-1] - times[0]) // ts_ns + 1 or any(b < a for a, b in zip(counts, counts[1:])):
+            gaps.append(c)
+        complete = next(t for t, n in zip(times, counts) if n == counts[-1])
+        if complete >= 2_000_000_000 or times[-1] != last_ns:
+            late[c] = (complete / 1e9, times[-1] / 1e9)
+    return full, gaps, late
+
+
+judged = [judge(client["channels"]) for client in got["ten"]]
+full, _, _ = judged[0]
+gaps = sorted({c for _, g, _ in judged for c in g})
+late = {c: v for _, _, l in judged for c, v in l.items()}
 checks = [
     (got["refused"] and refused >= 1, f"the handshake without the subprotocol refused ({refused})"),
     (got["garbage_errors"] == 28, f"each of the 28 garbage frames answered with an error ({got['garbage_errors']})"),
@@ -66,10 +89,11 @@ checks = [
     (got["unknown_op_errors"] == 4, f"each unknown op answered with an error ({got['unknown_op_errors']})"),
     (got["unknown_channel_errors"] == 7, f"each bad subscription and unsubscription answered ({got['unknown_channel_errors']})"),
     (got["churn_pairs"] == 1000 and got["churn_errors"] == 0, f"1000 subscribe / unsubscribe pairs, none refused ({got['churn_errors']})"),
-    (len(channels) == 9 and all(int(v["last"]) == last_ns for v in channels.values()) and not heard_late,
-     f"each of the nine channels heard within the first 2 s and to the last slot (late: {heard_late})"),
-    (sorted(per_channel.values()) == [1] * 7 + [2] * 2,
-     f"no slot missing on any channel after its first (messages per slot: {per_channel})"),
+    (all(len(client["channels"]) == 9 for client in got["ten"]) and not late,
+     f"each of the ten heard every source of the nine channels within the first 2 s and to the last slot "
+     f"(late: {late})"),
+    (sorted(full.values()) == [1] * 7 + [2] * 2 and not gaps,
+     f"no slot missing on any channel after each source's first (messages per slot: {full}, gaps: {gaps})"),
     (published >= 0.9 * slots * per_slot, f"the monitor published {published} of the run's {slots * per_slot} messages"),
     (all(c["messages"] == published for c in got["ten"]),
      f"each of the ten got all {published} published: {[c['messages'] for c in got['ten']]}"),
