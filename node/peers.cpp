@@ -133,14 +133,16 @@ void PeerSet::announce(ugv_msgs::PeerState state) {
   }
 }
 
-void PeerSet::poll() {
-  stall_detector_.tick();
-  if (const Clock::duration frozen = stall_detector_.takeFrozen(); frozen > Clock::duration::zero()) {
+void PeerSet::absorbOwnStall(Clock::time_point now) {
+  if (const Clock::duration frozen = stall_detector_.takeFrozen(now); frozen > Clock::duration::zero()) {
     // Nothing was heard while this process could not listen: not the peers' silence.
-    const auto now = Clock::now();
     for (Peer& peer : peers_) peer.last_heard = std::min(now, peer.last_heard + frozen);
     own_stall_ += frozen;
   }
+}
+
+void PeerSet::poll() {
+  absorbOwnStall(Clock::now());
   for (std::size_t i = 0; i < readers_.size(); ++i) {
     for (const Received<ugv_msgs::PeerStatus>& status : readers_[i]->takeAllWithSenders()) {
       accept(status, readers_[i]->topicName(), roleIdentities()[i]);
@@ -347,8 +349,9 @@ std::optional<std::string> PeerSet::runningPeer() const {
   return std::nullopt;
 }
 
-std::optional<std::string> PeerSet::lostPeer() const {
+std::optional<std::string> PeerSet::lostPeer() {
   const auto now = Clock::now();
+  absorbOwnStall(now);  // a freeze since the last poll() is not the peers' silence either
   for (const Peer& peer : peers_) {
     const auto silence = std::chrono::duration<double>(now - peer.last_heard).count();
     if (isLost(peer, now)) return fmt::format("{} (silent for {:.1f} s)", peer.role, silence);
@@ -358,6 +361,7 @@ std::optional<std::string> PeerSet::lostPeer() const {
 
 std::vector<std::string> PeerSet::newlyLost() {
   const auto now = Clock::now();
+  absorbOwnStall(now);
   std::vector<std::string> lost;
   for (Peer& peer : peers_) {
     if (peer.reported_lost || !isLost(peer, now)) continue;

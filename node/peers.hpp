@@ -152,14 +152,15 @@ class PeerSet {
   /// what is known about it, e.g. "controller (no status heard)".
   std::vector<std::string> notReady() const;
   /// How long this process was frozen since the last call (zero if it was
-  /// not), as found by poll().
+  /// not), as found by poll(), lostPeer() and newlyLost().
   std::chrono::steady_clock::duration takeOwnStall();
   /// A bound peer already RUNNING (or DONE), named; nullopt if none. Seen
   /// before this process is READY, the run started without it.
   std::optional<std::string> runningPeer() const;
   /// A bound peer that is not DONE and silent for over the silence limit, named
-  /// with its duty and silence; nullopt if none.
-  std::optional<std::string> lostPeer() const;
+  /// with its duty and silence; nullopt if none. Time this process was
+  /// frozen up to the moment of judging is taken off the silences first.
+  std::optional<std::string> lostPeer();
   /// The lost peers (as lostPeer()) not returned by an earlier call.
   std::vector<std::string> newlyLost();
   /// True when `sender` belongs to the participant bound to `duty`.
@@ -241,8 +242,12 @@ class PeerSet {
   std::map<std::string, ForeignRun> foreign_runs_;
   std::vector<Duty> rebound_;  ///< not yet taken
   bool answer_ = false;        ///< a peer bound by this poll(): publish at its end
+  /// Takes the time this process was frozen up to `now` off every peer's
+  /// silence and adds it to own_stall_.
+  void absorbOwnStall(Clock::time_point now);
+
   StallDetector stall_detector_{kStallThreshold};
-  Clock::duration own_stall_{0};  ///< found by poll(), not yet taken
+  Clock::duration own_stall_{0};  ///< found by absorbOwnStall(), not yet taken
   Writer<ugv_msgs::PeerStatus> writer_;
   /// One per identity, in roleIdentities() order.
   std::vector<std::unique_ptr<Reader<ugv_msgs::PeerStatus>>> readers_;

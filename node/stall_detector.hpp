@@ -30,20 +30,29 @@ class StallDetector {
   /// and slightly out of order; an earlier `now` than the last is ignored.
   void tick(Clock::time_point now = Clock::now()) {
     const std::lock_guard<std::mutex> lock(mutex_);
-    if (now <= last_tick_) return;
-    if (now - last_tick_ > threshold_) frozen_ += now - last_tick_;
-    last_tick_ = now;
+    tickLocked(now);
   }
 
-  /// The frozen time found since the previous call (zero if none); resets it.
-  Clock::duration takeFrozen() {
+  /// The frozen time up to `now` found since the previous call (zero if
+  /// none); resets it. It ticks at `now` first, under the same lock: a
+  /// caller that ticked just before a freeze and asks after it still learns
+  /// of the freeze, although no other thread has ticked since, and what it
+  /// then judges at `now` (a peer's silence) is judged with the freeze known.
+  Clock::duration takeFrozen(Clock::time_point now = Clock::now()) {
     const std::lock_guard<std::mutex> lock(mutex_);
+    tickLocked(now);
     const Clock::duration frozen = frozen_;
     frozen_ = Clock::duration::zero();
     return frozen;
   }
 
  private:
+  void tickLocked(Clock::time_point now) {
+    if (now <= last_tick_) return;
+    if (now - last_tick_ > threshold_) frozen_ += now - last_tick_;
+    last_tick_ = now;
+  }
+
   std::mutex mutex_;
   Clock::duration threshold_;
   Clock::time_point last_tick_;

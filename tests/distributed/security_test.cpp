@@ -104,7 +104,11 @@ TEST_F(SecureRun, LockstepEqualsSimAndAPlainParticipantSeesNothing) {
 TEST_F(SecureRun, TheSensorsCertificateCannotClaimTheController) {
   const std::string dir = test::freshDir("secure_claim");
   const int domain = test::claimDomain();
-  const std::uint64_t run_id = runIdOf(kShort);
+  // Longer than kShort: the rogue's handshake with the actuator completes
+  // about 0.85 s after the actuator starts on a quiet host, and a 3 s run
+  // took only 2.4 s on a loaded one, over before any claim reached it.
+  const std::vector<std::string> run = {"duration_s=10"};
+  const std::uint64_t run_id = runIdOf(run);
   ParticipantOptions options = loopback(domain);
   options.security = securityFilesFor(pki(), "sensor");
   DdsParticipant rogue(options);
@@ -122,17 +126,20 @@ TEST_F(SecureRun, TheSensorsCertificateCannotClaimTheController) {
   std::uint32_t sequence = 1;
   const auto claim = [&] { claims.write(test::claimOf("controller", run_id, sequence++, ugv_msgs::STARTING)); };
   for (int i = 0; i < 10; ++i, std::this_thread::sleep_for(20ms)) claim();
-  test::startRoles(children, test::kRoles, "circle", kShort, domain, dir, {"--secure", pki()});
-  const std::string expected = test::simTrajectory("circle", kShort, dir);
+  test::startRoles(children, test::kRoles, "circle", run, domain, dir, {"--secure", pki()});
+  const std::string expected = test::simTrajectory("circle", run, dir);
   for (const auto deadline = std::chrono::steady_clock::now() + 60s;
-       test::rowsIn(dir + "/actuator.csv") < 300 && std::chrono::steady_clock::now() < deadline;
+       test::rowsIn(dir + "/actuator.csv") < 1000 && std::chrono::steady_clock::now() < deadline;
        std::this_thread::sleep_for(20ms)) {
     claim();
   }
-  ASSERT_TRUE(test::finishAndMerge(children, "circle", kShort, dir));
+  ASSERT_TRUE(test::finishAndMerge(children, "circle", run, dir));
   EXPECT_TRUE(test::readText(dir + "/trajectory.csv") == expected) << "the rogue changed the run";
   const NodeStats actuator = readNodeStats(dir + "/actuator.stats.yaml");
-  EXPECT_GT(actuator.rejected.at(statusTopic("sensor")).at("not_permitted"), 0);
+  const auto refused = actuator.rejected.find(statusTopic("sensor"));
+  ASSERT_NE(refused, actuator.rejected.end()) << "no claim reached the actuator:\n"
+                                              << test::readText(dir + "/actuator.log");
+  EXPECT_GT(refused->second.count("not_permitted") ? refused->second.at("not_permitted") : 0, 0);
   EXPECT_FALSE(actuator.role_contested);
   EXPECT_NE(test::readText(dir + "/actuator.log").find("a claim to be the controller on the sensor's status topic"),
             std::string::npos);

@@ -124,13 +124,26 @@ TEST(StallDetector, CountsOnlyGapsInWhichNoThreadTicked) {
   detector.tick(t0 + 200ms);
   detector.tick(t0 + 400ms);
   detector.tick(t0 + 300ms);  // another thread, slightly behind: ignored
-  EXPECT_EQ(detector.takeFrozen(), StallDetector::Clock::duration::zero());
+  EXPECT_EQ(detector.takeFrozen(t0 + 400ms), StallDetector::Clock::duration::zero());
   detector.tick(t0 + 3400ms);  // nothing ran for 3 s
   detector.tick(t0 + 3500ms);
-  EXPECT_EQ(detector.takeFrozen(), 3000ms);
-  EXPECT_EQ(detector.takeFrozen(), StallDetector::Clock::duration::zero());
+  EXPECT_EQ(detector.takeFrozen(t0 + 3500ms), 3000ms);
+  EXPECT_EQ(detector.takeFrozen(t0 + 3500ms), StallDetector::Clock::duration::zero());
   detector.tick(t0 + 4000ms);  // exactly the threshold: not a stall
-  EXPECT_EQ(detector.takeFrozen(), StallDetector::Clock::duration::zero());
+  EXPECT_EQ(detector.takeFrozen(t0 + 4000ms), StallDetector::Clock::duration::zero());
+}
+
+TEST(StallDetector, AFreezeBetweenATickAndTheTakeIsFound) {
+  // The slot loop ticks, the process is frozen for 2.5 s, and the same
+  // thread asks first when it runs again, before any other thread ticks:
+  // judged at its `now`, a peer's silence must not include the freeze (a
+  // CI run's stalled channel blamed a peer this way).
+  const StallDetector::Clock::time_point t0{};
+  StallDetector detector(500ms, t0);
+  detector.tick(t0 + 100ms);
+  EXPECT_EQ(detector.takeFrozen(t0 + 2600ms), 2500ms);
+  detector.tick(t0 + 2550ms);  // the heartbeat thread's tick, its time read before the freeze
+  EXPECT_EQ(detector.takeFrozen(t0 + 2700ms), StallDetector::Clock::duration::zero());
 }
 
 }  // namespace
