@@ -27,28 +27,33 @@ namespace ugv {
 /// plant itself never waits on the network:
 ///
 ///   0    the plant publishes its sensor packet      --- network --->
-///   0.28 the channel forwards the S->C frame by now, with or without the
+///   0.31 the channel forwards the S->C frame by now, with or without the
 ///        slot's sensor packet
-///   0.3  the controller starts solving as soon as the frame is in, at the
-///        latest now (the local hop from the channel gets 0.02: a frame
-///        sent at 0.28 because the network lost the sensor packet still
+///   0.35 the controller starts solving as soon as the frame is in, at the
+///        latest now (the local hop from the channel gets 0.04: a frame
+///        sent at 0.31 because the network lost the sensor packet still
 ///        brings the packets the emulator delayed to this slot in time)
-///   0.7  the controller has published (0.3 + solve budget 0.4)
+///   0.7  the controller has published (0.35 + solve budget 0.35)
 ///                                                   --- network --->
 ///   0.9  the actuator has applied its freshest sequence and published the
 ///        input: as soon as the C->A frame of k is in, at the latest now
 ///   1    the plant steps with the input of k (local hop), or stops
 ///
-/// With Ts = 10 ms that leaves 2.8 ms for the sensor packet's crossing (and
-/// 0.2 ms for its frame's local hop), 2 ms for the C->A
+/// With Ts = 10 ms that leaves 3.1 ms for the sensor packet's crossing (and
+/// 0.4 ms for its frame's local hop), 2 ms for the C->A
 /// path after a solve that used its whole budget, and for the local hop the
 /// rest of the slot after the frame's arrival, at least 1 ms.
+/// Why these splits (measured over 2 ms and 5 % loss each way, 2-core host,
+/// docs/distributed.md): the sensor packet's crossing took up to 2.65 ms on
+/// a quiet host and more on a loaded one (0.28 missed 0.3-1 % of the
+/// slots); the frame's local hop up to 0.58 ms (0.02 held 5 % of the
+/// frames sent at the wait's end a slot); the solve's p99 is 1.2-1.6 ms.
 /// The channel waits this long for the slot's sensor packet:
-inline constexpr double kSensorWait = 0.28;
+inline constexpr double kSensorWait = 0.31;
 /// The controller waits this long for the slot's S->C frame:
-inline constexpr double kFrameWait = 0.3;
+inline constexpr double kFrameWait = 0.35;
 /// The MPC's wall-clock budget (SlsqpOptions::max_time_ms), unless set.
-inline constexpr double kSolveBudget = 0.4;
+inline constexpr double kSolveBudget = 0.35;
 /// The controller's deadline: its packet of k published by then.
 inline constexpr double kControlDeadline = kFrameWait + kSolveBudget;
 /// The actuator applies its freshest sequence by here, when the C->A frame

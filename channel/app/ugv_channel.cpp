@@ -4,8 +4,8 @@
 // ChannelLink (same link names "s2c"/"c2a" and seed as ugv_sim, so the same
 // fates), and publishes the frame of everything due at k, possibly empty.
 // Packets are forwarded as received, headers included. In real time a link
-// waits for its producer's packet of slot k until its deadline (S->C: 0.28 Ts
-// into the slot; C->A: the slot's end), forwards the frame as soon as the
+// waits for its producer's packet of slot k until its deadline (S->C:
+// kSensorWait into the slot, node/slot_clock.hpp; C->A: the slot's end), forwards the frame as soon as the
 // packet is in, and otherwise sends the frame at the deadline without it;
 // the packet enters the link late, at the slot it arrives in, if at most
 // kMaxLateSlots late (a deadline miss of its slot), or never (a network

@@ -2,10 +2,10 @@
 // waits for the channel's SensorFrame of slot k, runs ControllerStation::onSlot
 // (smart receiver + the scenario's controller, as ugv_sim) and publishes the
 // ControlPacket of slot k. In real time it starts slot k on the clock, takes
-// every frame in by 0.3 Ts (kFrameWait; returning as soon as the one of slot
-// k is in), plans within a wall-clock cap on the whole plan
-// (controller.mpc.max_solve_time_ms, default 0.4 Ts) and publishes; a packet
-// published after 0.7 Ts (kControlDeadline) is a deadline miss (a controller
+// every frame in by kFrameWait (node/slot_clock.hpp; returning as soon as
+// the one of slot k is in), plans within a wall-clock cap on the whole plan
+// (controller.mpc.max_solve_time_ms, default kSolveBudget) and publishes; a
+// packet published after kControlDeadline is a deadline miss (a controller
 // behind the clock catches up: its frames are already in), and a plan the cap
 // cut short counts in time_capped_plans. In real time it also writes, each
 // slot, the estimate and the plan it sent to controller.plan_checkpoint
