@@ -191,9 +191,16 @@ netns_expect_exit_0() {
   return $failed
 }
 
-# netns_kill_host I SIGNAL: sends SIGNAL to every process in host I.
+# netns_kill_host I SIGNAL: sends SIGNAL to every process in host I. A
+# process that ends between the listing and its signal (a campaign worker's
+# short ugv_sim run did, failing a CI run) is not an error; one that is still
+# there and cannot be signalled is.
 netns_kill_host() {
-  ip netns pids "${NETNS_HOSTS[$1 - 1]}" | xargs -r kill "-$2"
+  local pid
+  for pid in $(ip netns pids "${NETNS_HOSTS[$1 - 1]}"); do
+    kill "-$2" "$pid" 2>/dev/null || [[ ! -e /proc/$pid ]] ||
+      { echo "FAILED: cannot send SIG$2 to process $pid of host $1" >&2; return 1; }
+  done
 }
 
 # netns_loss I PERCENT: host I drops PERCENT % of the frames it receives
