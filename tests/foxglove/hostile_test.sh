@@ -40,8 +40,9 @@ for _ in $(seq 200); do [[ -e $work/hostile.json.ready ]] && break; sleep 0.1; d
 cmp "$work/sim/trajectory.csv" "$work/run/trajectory.csv" || fail "the run's trajectory.csv differs from ugv_sim's"
 
 kill -TERM "$monitor"
-wait "$monitor" || { cat "$work/monitor.log" >&2; fail "the monitor exited $?"; }
-kill -TERM "$clients"
+wait "$monitor" || { rc=$?; cat "$work/monitor.log" >&2; fail "the monitor exited $rc"; }
+# The clients end by themselves once the monitor has closed every connection.
+kill -TERM "$clients" 2> /dev/null || true
 wait "$clients" || true
 summary=$(grep '^foxglove:' "$work/monitor.log" | tail -n 1)
 echo "$summary"
