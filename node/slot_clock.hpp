@@ -44,10 +44,10 @@ namespace ugv {
 /// path after a solve that used its whole budget, and for the local hop the
 /// rest of the slot after the frame's arrival, at least 1 ms.
 /// Why these splits (measured over 2 ms and 5 % loss each way, 2-core host,
-/// docs/distributed.md): the sensor packet's crossing took up to 2.65 ms on
-/// a quiet host and more on a loaded one (0.28 missed 0.3-1 % of the
-/// slots); the frame's local hop up to 0.58 ms (0.02 held 5 % of the
-/// frames sent at the wait's end a slot); the solve's p99 is 1.2-1.6 ms.
+/// docs/distributed.md): the sensor packet's crossing has a p99 of
+/// 2.2-2.5 ms but a maximum of 2.8-4.8 ms a run (0.28 missed 0.3-1 % of the
+/// slots); the frame's local hop took up to 0.58 ms (0.02 held 5 % of the
+/// frames sent at the wait's end a slot); the solve's p99 is 1.2-2.1 ms.
 /// The channel waits this long for the slot's sensor packet:
 inline constexpr double kSensorWait = 0.31;
 /// The controller waits this long for the slot's S->C frame:
