@@ -49,11 +49,14 @@ echo "$summary"
 peak=$(sort -n "$work/rss.txt" | tail -n 1)
 echo "monitor resident memory: $((baseline / 1024)) MB before the clients, at most $((peak / 1024)) MB during the run"
 python3 - "$work/hostile.json" "$summary" "$baseline" "$peak" "$work/sim/trajectory.csv" <<'PY'
-import json, re, sys
+import csv, json, re, sys
 got = json.load(open(sys.argv[1]))
 summary, baseline, peak = sys.argv[2], int(sys.argv[3]), int(sys.argv[4])
-slots = sum(1 for _ in open(sys.argv[5])) - 1
-ts_ns, last_ns = 10_000_000, (slots - 1) * 10_000_000
+trajectory = list(csv.DictReader(open(sys.argv[5])))
+slots = len(trajectory)
+# A slot's log time is k * round(Ts in ns) (foxglove/encode.hpp); Ts is slot 1's t_s.
+ts_ns = round(float(trajectory[1]["t_s"]) * 1e9)
+last_ns = (slots - 1) * ts_ns
 served, refused, published, sent, dropped, bad = map(int, re.search(
     r"(\d+) served, (\d+) refused; (\d+) messages published, (\d+) sent, (\d+) dropped \(slow clients\), "
     r"(\d+) bad requests", summary).groups())
