@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/types.hpp"
+#include "controller/deadline.hpp"
 
 namespace ugv {
 
@@ -67,6 +68,14 @@ class Controller {
   /// StateEstimatorOptions::fuse_older_readings). The default ignores them,
   /// as the paper's receiver does.
   virtual void observeOlder(Slot /*k*/, const std::vector<SensorReading>& /*older*/) {}
+
+  /// Called before each step() (ControllerStation::onSlot) with the
+  /// wall-clock time by which that step must have decided: in real time the
+  /// slot's point for its packet, in lock-step none (no clock decides
+  /// there). A method whose work can be cut short (the MPC) stops there and
+  /// says so (ControlDecision::time_capped); the default ignores it, as
+  /// methods of fixed, tiny cost may.
+  virtual void setSlotDeadline(const Deadline& /*deadline*/) {}
 };
 
 }  // namespace ugv

@@ -11,7 +11,7 @@ namespace ugv {
 ControllerStation::ControllerStation(std::unique_ptr<Controller> controller)
     : controller_(std::move(controller)) {}
 
-StationDecision ControllerStation::onSlot(Slot k, std::vector<SensorReading> delivered) {
+StationDecision ControllerStation::onSlot(Slot k, std::vector<SensorReading> delivered, const Deadline& deadline) {
   // Passed over: stale on arrival, or accepted and then superseded by a
   // fresher one of the same slot's delivery.
   std::vector<SensorReading> passed_over;
@@ -40,6 +40,7 @@ StationDecision ControllerStation::onSlot(Slot k, std::vector<SensorReading> del
   out.sensor_age = receiver_.ageOfInformation(k);
   const auto start = std::chrono::steady_clock::now();
   controller_->observeOlder(k, passed_over);
+  controller_->setSlotDeadline(deadline);
   out.decision = controller_->step(k, out.accepted);
   out.compute_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

@@ -41,8 +41,9 @@ class ControllerStation {
   /// Slot k: offers every valid reading delivered at k to the smart receiver,
   /// hands the controller those it passed over (Controller::observeOlder),
   /// then runs it with the freshest one if it is new. Invalid readings are
-  /// counted and never applied.
-  StationDecision onSlot(Slot k, std::vector<SensorReading> delivered);
+  /// counted and never applied. `deadline` (real time): when the controller
+  /// must have decided (Controller::setSlotDeadline); none in lock-step.
+  StationDecision onSlot(Slot k, std::vector<SensorReading> delivered, const Deadline& deadline = Deadline());
 
   const SmartReceiver<SensorReading>& receiver() const { return receiver_; }
   const Controller& controller() const { return *controller_; }

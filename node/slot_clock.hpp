@@ -27,35 +27,40 @@ namespace ugv {
 /// plant itself never waits on the network:
 ///
 ///   0    the plant publishes its sensor packet      --- network --->
-///   0.31 the channel forwards the S->C frame by now, with or without the
+///   0.4  the channel forwards the S->C frame by now, with or without the
 ///        slot's sensor packet
-///   0.35 the controller starts solving as soon as the frame is in, at the
+///   0.44 the controller starts solving as soon as the frame is in, at the
 ///        latest now (the local hop from the channel gets 0.04: a frame
-///        sent at 0.31 because the network lost the sensor packet still
+///        sent at 0.4 because the network lost the sensor packet still
 ///        brings the packets the emulator delayed to this slot in time)
-///   0.7  the controller has published (0.35 + solve budget 0.35)
-///                                                   --- network --->
+///   0.68 the plan ends, however late the frame came (a solve that starts
+///        at 0.44 still has 2.4 ms; most frames are in by 0.25)
+///   0.7  the controller has published             --- network --->
 ///   0.9  the actuator has applied its freshest sequence and published the
 ///        input: as soon as the C->A frame of k is in, at the latest now
 ///   1    the plant steps with the input of k (local hop), or stops
 ///
-/// With Ts = 10 ms that leaves 3.1 ms for the sensor packet's crossing (and
-/// 0.4 ms for its frame's local hop), 2 ms for the C->A
-/// path after a solve that used its whole budget, and for the local hop the
-/// rest of the slot after the frame's arrival, at least 1 ms.
+/// With Ts = 10 ms that leaves 4 ms for the sensor packet's crossing (and
+/// 0.4 ms for its frame's local hop), 2 ms for the C->A path after a solve
+/// that used all it had, and for the local hop the rest of the slot after
+/// the frame's arrival, at least 1 ms.
 /// Why these splits (measured over 2 ms and 5 % loss each way, 2-core host,
 /// docs/distributed.md): the sensor packet's crossing has a p99 of
-/// 2.2-2.5 ms but a maximum of 2.8-4.8 ms a run (0.28 missed 0.3-1 % of the
-/// slots); the frame's local hop took up to 0.58 ms (0.02 held 5 % of the
-/// frames sent at the wait's end a slot); the solve's p99 is 1.2-2.1 ms.
+/// 2.2-2.5 ms but a maximum of 2.8-4.8 ms a run (a wait of 0.31 missed up to
+/// 0.3 % of the slots, 0.28 up to 1 %); the frame's local hop took up to
+/// 0.58 ms (0.02 held 5 % of the frames sent at the wait's end a slot); the
+/// solve's p99 is 1.2-2.1 ms. The plan's end is a point of the slot, not a
+/// budget from the frame's arrival: the frames that come late (the ones the
+/// wait is long for) are few, and the solve of an early one keeps its time.
 /// The channel waits this long for the slot's sensor packet:
-inline constexpr double kSensorWait = 0.31;
+inline constexpr double kSensorWait = 0.4;
 /// The controller waits this long for the slot's S->C frame:
-inline constexpr double kFrameWait = 0.35;
-/// The MPC's wall-clock budget (SlsqpOptions::max_time_ms), unless set.
-inline constexpr double kSolveBudget = 0.35;
+inline constexpr double kFrameWait = 0.44;
+/// The controller's plan ends by here (Controller::setSlotDeadline); the
+/// 0.02 Ts after it build and publish the packet.
+inline constexpr double kPlanDeadline = 0.68;
 /// The controller's deadline: its packet of k published by then.
-inline constexpr double kControlDeadline = kFrameWait + kSolveBudget;
+inline constexpr double kControlDeadline = 0.7;
 /// The actuator applies its freshest sequence by here, when the C->A frame
 /// of k has not come; frames arriving later count for k+1.
 inline constexpr double kActuationPoint = 0.9;

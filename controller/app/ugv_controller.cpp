@@ -3,8 +3,8 @@
 // (smart receiver + the scenario's controller, as ugv_sim) and publishes the
 // ControlPacket of slot k. In real time it starts slot k on the clock, takes
 // every frame in by kFrameWait (node/slot_clock.hpp; returning as soon as
-// the one of slot k is in), plans within a wall-clock cap on the whole plan
-// (controller.mpc.max_solve_time_ms, default kSolveBudget) and publishes; a
+// the one of slot k is in), plans by kPlanDeadline (and within
+// controller.mpc.max_solve_time_ms of the plan's start, if set) and publishes; a
 // packet published after kControlDeadline is a deadline miss (a controller
 // behind the clock catches up: its frames are already in), and a plan the cap
 // cut short counts in time_capped_plans. In real time it also writes, each
@@ -76,14 +76,19 @@ std::vector<ugv_msgs::SensorFrame> framesAt(Node& node, FrameInbox& frames, Slot
   return out;
 }
 
-/// The scenario's controller; in real time the MPC gets its wall-clock cap,
-/// its path guide adopts a window late rather than wait for it (counted in
-/// metrics.yaml), and it starts at the slot this process joins the run.
+/// When the controller must have decided at slot k: in real time the slot's
+/// kPlanDeadline, however late its frame came (a frame in at kFrameWait leaves
+/// (kPlanDeadline - kFrameWait) Ts); none in lock-step.
+Deadline slotDeadline(Node& node, Slot k) {
+  if (!node.realtime()) return Deadline();
+  return Deadline::within(static_cast<double>(node.clock().at(k, kPlanDeadline) - systemClockNs()) * 1e-6);
+}
+
+/// The scenario's controller; in real time its path guide adopts a window
+/// late rather than wait for it (counted in metrics.yaml), and it starts at
+/// the slot this process joins the run.
 std::unique_ptr<Controller> controllerFor(Node& node) {
   ScenarioConfig c = node.config();
-  if (node.realtime() && c.controller.mpc.solver.max_time_ms == 0.0) {
-    c.controller.mpc.solver.max_time_ms = kSolveBudget * c.ts_s * 1e3;
-  }
   if (node.realtime()) c.controller.mpc.guidance.path.planner.wait_for_plans = false;
   if (node.firstSlot() > 0 && c.controller.algorithm != ControllerAlgorithm::kMpc) {
     throw std::runtime_error(std::string("joining a run under way needs controller.algorithm mpc, not ") +
@@ -129,7 +134,7 @@ void runController(Node& node) {
       for (const ugv_msgs::DelayedSensorPacket& delayed : frame.packets()) readings.push_back(fromMsg(delayed.packet()));
     }
     const int delivered = static_cast<int>(readings.size());
-    const StationDecision decision = station.onSlot(k, std::move(readings));
+    const StationDecision decision = station.onSlot(k, std::move(readings), slotDeadline(node, k));
     const SolverInfo solver{decision.compute_ms, decision.decision.status_code, decision.decision.iterations};
     const ugv_msgs::ControlPacket packet = toMsg(decision.decision.sequence, stamper.next(k), solver);
     if (part.publishes(k)) out.writeOrThrow(packet, "the control packet of slot " + std::to_string(k));

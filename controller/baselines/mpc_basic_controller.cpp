@@ -26,7 +26,7 @@ ControlDecision MpcBasicController::step(Slot k, const SensorReading* fresh) {
     obstacles_ = fresh->obstacles;
   }
   const Pose estimate = localizer_.pose();
-  ControlDecision decision = decisionFromPlan(k, estimate, planner_.plan(k, estimate, obstacles_));
+  ControlDecision decision = decisionFromPlan(k, estimate, planner_.plan(k, estimate, obstacles_, planner_.deadlineWithin(slot_deadline_)));
   // The planner never returns an empty plan (a failed first solve stops).
   localizer_.commit(k, decision.sequence.inputs.front());
   return decision;

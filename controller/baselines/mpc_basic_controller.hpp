@@ -29,6 +29,8 @@ class MpcBasicController final : public Controller {
   MpcBasicController(const Pose& initial_pose, const MpcOptions& mpc, const ReferenceTrajectory& reference);
 
   ControlDecision step(Slot k, const SensorReading* fresh) override;
+  /// The next step's plan ends by `deadline` (MpcPlanner::deadlineWithin).
+  void setSlotDeadline(const Deadline& deadline) override { slot_deadline_ = deadline; }
 
   const RawLocalizer& localizer() const { return localizer_; }
   const MpcPlanner& planner() const { return planner_; }
@@ -37,6 +39,7 @@ class MpcBasicController final : public Controller {
   RawLocalizer localizer_;
   MpcPlanner planner_;
   std::vector<Obstacle> obstacles_;  // of the freshest reading, taken as current
+  Deadline slot_deadline_;  ///< none until real time sets one
 };
 
 }  // namespace ugv

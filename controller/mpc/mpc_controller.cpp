@@ -59,7 +59,7 @@ ControlDecision MpcController::step(Slot k, const SensorReading* fresh) {
   const std::vector<Obstacle> kept_clear = inflateByUncertainty(
       obstacles_now, estimate, estimator_.covariance().topLeftCorner<2, 2>(), planner_.options().problem.safety_radius,
       uncertainty_margin_);
-  ControlDecision decision = decisionFromPlan(k, estimate, planner_.plan(k, estimate, kept_clear));
+  ControlDecision decision = decisionFromPlan(k, estimate, planner_.plan(k, estimate, kept_clear, planner_.deadlineWithin(slot_deadline_)));
   decision.covariance = covarianceOf(estimator_.covariance());
   decision.kept_clear = kept_clear;
   estimator_.commitPlan(k, decision.sequence);

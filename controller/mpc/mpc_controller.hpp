@@ -58,6 +58,8 @@ class MpcController final : public Controller {
   /// (StateEstimatorOptions::fuse_older_readings, compensation paper), or
   /// ignores them all.
   void observeOlder(Slot k, const std::vector<SensorReading>& older) override;
+  /// The next step's plan ends by `deadline` (MpcPlanner::deadlineWithin).
+  void setSlotDeadline(const Deadline& deadline) override { slot_deadline_ = deadline; }
 
   const StateEstimator& estimator() const { return estimator_; }
   const MpcPlanner& planner() const { return planner_; }
@@ -84,6 +86,7 @@ class MpcController final : public Controller {
   std::vector<Obstacle> observed_obstacles_;
   /// Generation slot of the reading the obstacles came from; none before the first.
   std::optional<Slot> obstacles_observed_at_;
+  Deadline slot_deadline_;  ///< none until real time sets one
 };
 
 }  // namespace ugv

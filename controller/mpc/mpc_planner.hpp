@@ -30,7 +30,7 @@
 
 #include "common/reference.hpp"
 #include "common/types.hpp"
-#include "controller/mpc/deadline.hpp"
+#include "controller/deadline.hpp"
 #include "controller/mpc/guidance/detour_guide.hpp"
 #include "controller/mpc/guidance/path_guide.hpp"
 #include "controller/mpc/guidance/route_planner.hpp"
@@ -64,6 +64,13 @@ class MpcPlanner {
   /// whole call is to end within it: see the overload.
   MpcPlan plan(Slot k, const Pose& estimate, const std::vector<Obstacle>& obstacles_now) {
     return plan(k, estimate, obstacles_now, Deadline::in(options_.solver.max_time_ms));
+  }
+
+  /// The deadline of a plan starting now for a slot that must have decided
+  /// by `slot_deadline` (none in lock-step): the earlier of that and
+  /// options.solver.max_time_ms from now, if set.
+  Deadline deadlineWithin(const Deadline& slot_deadline) const {
+    return Deadline::earliest(Deadline::in(options_.solver.max_time_ms), slot_deadline);
   }
 
   /// As above, by `deadline`. Guidance and the warm start always run (they

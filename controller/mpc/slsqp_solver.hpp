@@ -21,7 +21,7 @@
 
 #include <vector>
 
-#include "controller/mpc/deadline.hpp"
+#include "controller/deadline.hpp"
 #include "controller/mpc/mpc_problem.hpp"
 
 namespace ugv {

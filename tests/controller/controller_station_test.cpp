@@ -17,6 +17,7 @@ namespace {
 struct Seen {
   std::vector<Slot> older;
   std::optional<Slot> fresh;
+  bool deadline_set = false;  ///< the step's deadline, handed before it
 };
 
 /// Records what it is handed; decides nothing.
@@ -27,6 +28,7 @@ class RecordingController final : public Controller {
     log_->emplace_back();
     for (const SensorReading& r : older) log_->back().older.push_back(r.generation_slot);
   }
+  void setSlotDeadline(const Deadline& deadline) override { log_->back().deadline_set = deadline.isSet(); }
   ControlDecision step(Slot k, const SensorReading* fresh) override {
     if (fresh) log_->back().fresh = fresh->generation_slot;
     ControlDecision d;
@@ -65,6 +67,18 @@ TEST(ControllerStation, HandsTheControllerThePassedOverReadingsOldestFirst) {
   EXPECT_FALSE(log[3].fresh.has_value());
   EXPECT_EQ(station.invalidReadings(), 1);
   EXPECT_EQ(station.receiver().duplicates(), 1);
+}
+
+TEST(ControllerStation, HandsEachStepItsOwnDeadline) {
+  // Real time hands every slot its deadline; a slot without one (lock-step)
+  // must not inherit the last one's, which has passed.
+  std::vector<Seen> log;
+  ControllerStation station(std::make_unique<RecordingController>(&log));
+  station.onSlot(0, {}, Deadline::within(5.0));
+  station.onSlot(1, {});
+  ASSERT_EQ(log.size(), 2u);
+  EXPECT_TRUE(log[0].deadline_set);
+  EXPECT_FALSE(log[1].deadline_set);
 }
 
 }  // namespace

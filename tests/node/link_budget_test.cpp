@@ -1,5 +1,5 @@
 // The link budget: which paths a process can judge, what each needs, what
-// the schedule leaves it (Ts = 10 ms: S->C 3.1 ms, C->A 2 ms, actuator to
+// the schedule leaves it (Ts = 10 ms: S->C 4 ms, C->A 2 ms, actuator to
 // plant 1 ms).
 #include <gtest/gtest.h>
 
@@ -17,7 +17,7 @@ TEST(LinkBudget, TheChannelJudgesBothLinksOfTheGroundStation) {
   ASSERT_EQ(budgets.size(), 2u);
   EXPECT_EQ(budgets[0].path, "sensor_to_controller");
   EXPECT_DOUBLE_EQ(budgets[0].need_ms, 2.3);
-  EXPECT_NEAR(budgets[0].allowed_ms, 3.1, 1e-9);
+  EXPECT_NEAR(budgets[0].allowed_ms, 4.0, 1e-9);
   EXPECT_TRUE(budgets[0].fits());
   EXPECT_EQ(budgets[1].path, "controller_to_actuator");
   EXPECT_DOUBLE_EQ(budgets[1].need_ms, 2.3);

@@ -109,6 +109,18 @@ TEST(SlsqpSolver, ADeadlineAlreadyPastRunsNeitherPass) {
   EXPECT_FALSE(unfixed.accepted);
 }
 
+TEST(Deadline, TheEarlierOfTwoHoldsAndOneUnsetGivesWay) {
+  const Deadline passed = Deadline::within(-1.0);  // a slot's point already behind
+  ASSERT_TRUE(passed.isSet());
+  EXPECT_LE(passed.remainingMs(), -1.0);
+  const Deadline later = Deadline::within(1e6);
+  EXPECT_LE(Deadline::earliest(passed, later).remainingMs(), 0.0);
+  EXPECT_LE(Deadline::earliest(later, passed).remainingMs(), 0.0);
+  EXPECT_GT(Deadline::earliest(Deadline(), later).remainingMs(), 1e5);
+  EXPECT_GT(Deadline::earliest(later, Deadline()).remainingMs(), 1e5);
+  EXPECT_FALSE(Deadline::earliest(Deadline(), Deadline()).isSet());
+}
+
 TEST(SlsqpSolver, NoDeadlineIsTheDeterministicSolve) {
   // max_time_ms = 0 (lock-step) makes no deadline, and an unset one changes
   // nothing against the evaluation cap alone.
