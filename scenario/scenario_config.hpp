@@ -7,6 +7,7 @@
 // freely.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -56,6 +57,16 @@ struct RobotConfig {
   /// robot.max_speed_mps, robot.max_yaw_rate_dps: copied into every
   /// component that plans, clamps or checks inputs.
   InputLimits limits;
+  /// robot.command_timeout_ms: how long the vehicle's base drives on with its
+  /// last input when none came for a slot (SensorStation; in real time an
+  /// input that reached the plant after its step), before it stops, as a
+  /// base's command timeout does (ROS's diff-drive controller holds its last
+  /// command for 0.5 s). 0 stops at once. A stop costs the estimate what the
+  /// vehicle would have driven (1 cm a slot at 1 m/s), which the controller,
+  /// expecting its input applied, takes seconds to see. Default 100 ms.
+  double command_timeout_ms = 100.0;
+  /// The timeout in whole slots of `ts_s`.
+  int commandHoldSlots(double ts_s) const { return static_cast<int>(std::floor(command_timeout_ms / (ts_s * 1e3) + 1e-9)); }
 };
 
 /// Every algorithm's options are read (and validated) whichever is selected,

@@ -17,6 +17,7 @@ robot:
   safety_radius_m: 0.54
   max_speed_mps: 1.0
   max_yaw_rate_dps: 140
+  command_timeout_ms: 100   # the base drives on with its last input this long when none comes, then stops
 
 noise:
   input_speed_std_mps: 0.005

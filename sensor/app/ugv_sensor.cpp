@@ -33,7 +33,7 @@ std::optional<ugv_msgs::AppliedInputPacket> appliedInTime(Node& node, AppliedInb
 
 void runSensor(Node& node) {
   const ScenarioConfig& c = node.config();
-  SensorStation station(c.plant, c.sensor, c.obstacles, c.seed);
+  SensorStation station(c.plant, c.sensor, c.obstacles, c.seed, c.robot.commandHoldSlots(c.ts_s));
   const ReferenceTrajectory reference(c.reference);
   Writer<ugv_msgs::SensorPacket> out(node.participant(), node.writerOptions());
   PacketStamper stamper(node.runId());

@@ -43,6 +43,7 @@ TEST(ScenarioFiles, CircleHasThePapersNominalParameters) {
   EXPECT_DOUBLE_EQ(c.robot.safety_radius_m, 0.54);
   EXPECT_DOUBLE_EQ(c.robot.limits.max_speed, 1.0);
   EXPECT_NEAR(c.robot.limits.max_yaw_rate, degToRad(140.0), 1e-12);
+  EXPECT_EQ(c.robot.commandHoldSlots(c.ts_s), 10);  // 100 ms
   EXPECT_DOUBLE_EQ(c.plant.initial_pose.x, 5.0);
   EXPECT_NEAR(c.plant.initial_pose.theta, kPi / 2, 1e-12);
   ASSERT_EQ(c.obstacles.size(), 8u);
@@ -108,6 +109,7 @@ TEST(ScenarioErrors, EachBadInputNamesFileKeyAndExpectation) {
   expectError(circle, {"controller.mpc.state_weights=[1,2]"}, "controller.mpc.state_weights", "list of 3");
   expectError(circle, {"obstacles.static=[{x: 1, y: 2}]"}, "obstacles.static[0].radius_m", "required");
   expectError(circle, {"robot.safety_radius_m=0.2"}, "robot.safety_radius_m", ">= robot.radius_m");
+  expectError(circle, {"robot.command_timeout_ms=-5"}, "robot.command_timeout_ms", "a number in [0, 10000]");
   expectError(circle, {"controller.mpc.park_align_off_m=0.02"}, "controller.mpc.park_align_off_m",
               "less than park_align_on_m");
   expectError(circle, {"run.mode=fast"}, "run.mode", "one of {lockstep, realtime}");
