@@ -116,8 +116,9 @@ Part rowOrGap(const PartHistory<Part>& history, Slot k, Absent absent) {
 /// Slot k of the run: the five parts' records side by side. No controller:
 /// the last estimate held, status no_controller (`previous`: the row of
 /// slot k - 1). No channel: the packet of the slot lost, nothing delivered.
-/// No actuator: v = omega = 0, what the plant applies without an input,
-/// counted as a safe stop.
+/// No actuator: counted as a safe stop (the plant's row says what it
+/// applied without an input: its last one up to its command timeout, then a
+/// stop).
 TrajectoryRow rowAt(const Parts& p, Slot k, const ControllerRecord* previous) {
   const ControllerPart c = rowOrGap(p.controller, k, [&](ControllerPart& gap) {
     if (previous != nullptr) gap.estimate = previous->estimate;

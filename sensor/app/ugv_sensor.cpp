@@ -2,8 +2,9 @@
 // and the obstacles (SensorStation, as ugv_sim), publishes the SensorPacket,
 // waits for the actuator's AppliedInputPacket of slot k and steps the plant
 // with it. In real time it publishes at the start of slot k and steps at its
-// end with the input of slot k received by then; if none came it applies the
-// actuator's safe stop (v = omega = 0) and counts a deadline miss. Writes
+// end with the input of slot k received by then; if none came it counts a
+// deadline miss and drives on with the last input it applied, up to the
+// base's command timeout, then stops (SensorStation, robot.command_timeout_ms). Writes
 // sensor.csv (truth and reference per slot). Options and exit statuses:
 // node/node.hpp, node_error.hpp; --help.
 #include "common/dds/converters.hpp"
@@ -52,8 +53,8 @@ void runSensor(Node& node) {
     if (part.publishes(k)) out.writeOrThrow(packet, "the sensor packet of slot " + std::to_string(k));
     const std::optional<ugv_msgs::AppliedInputPacket> input =
         node.realtime() ? appliedInTime(node, applied, k) : applied.await(k).packet;
-    // A refused (or, in real time, missing) applied input stops the vehicle
-    // for the slot; never applied.
+    // A refused (or, in real time, missing) applied input is never applied:
+    // the slot is driven as SensorStation::step drives a slot without one.
     invalid_inputs += input || node.realtime() ? 0 : 1;
     station.step(input ? std::optional<Input>(Input{input->v(), input->omega()}) : std::nullopt, row);
     part.write(k, row);

@@ -4,7 +4,7 @@
 # thread beside the slot loop, windows adopted at their due slot), against
 # ugv_sim's guided run of the same seed, with the circle's own
 # configuration: the guide's finer grid and the condensed solve, which fits
-# the real-time cap per solve (kSolveBudget, node/slot_clock.hpp; a capped
+# the slot's plan deadline (kPlanDeadline, node/slot_clock.hpp; a capped
 # plan would make the run unclean). Its
 # windows are adopted 3 s after the look (latency_slots 300, not 100): a
 # look took up to 3.7 s on the loaded 2-core host (the planner thread runs
