@@ -34,24 +34,25 @@ if(NETFILTER_QUEUE_FOUND)
   target_link_libraries(nfqueue_delay PRIVATE PkgConfig::NETFILTER_QUEUE)
   set_target_properties(nfqueue_delay PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
   # The vehicle / ground-station layout in real time over a link with 2 ms
-  # one-way delay and 5 % loss (netns_realtime_test.sh), and a fresh run of
-  # it over 50 % loss each way starting every process at slot 0
-  # (netns_realtime_start_test.sh): NAME:SCRIPT:TIMEOUT.
-  foreach(variant realtime_vehicle_ground_station:netns_realtime_test.sh:300
-                  realtime_start_over_heavy_loss:netns_realtime_start_test.sh:600)
-    string(REPLACE ":" ";" fields ${variant})
-    list(GET fields 0 name)
-    list(GET fields 1 script)
-    list(GET fields 2 timeout)
-    add_test(NAME netns.${name}
-             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script}
-             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-    set_tests_properties(netns.${name} PROPERTIES
-                         ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
-                         SKIP_RETURN_CODE 77
-                         RUN_SERIAL TRUE LABELS "full;netns;serial"
-                         TIMEOUT ${timeout})
-  endforeach()
+  # one-way delay and 5 % loss (netns_realtime_test.sh).
+  add_test(NAME netns.realtime_vehicle_ground_station
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_realtime_test.sh
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(netns.realtime_vehicle_ground_station PROPERTIES
+                       ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
+                       SKIP_RETURN_CODE 77
+                       RUN_SERIAL TRUE LABELS "full;netns;serial"
+                       TIMEOUT 300)
+  # A fresh real-time run over 50 % loss each way starts every process at
+  # slot 0 (netns_realtime_start_test.sh).
+  add_test(NAME netns.realtime_start_over_heavy_loss
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_realtime_start_test.sh
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(netns.realtime_start_over_heavy_loss PROPERTIES
+                       ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
+                       SKIP_RETURN_CODE 77
+                       RUN_SERIAL TRUE LABELS "full;netns;serial"
+                       TIMEOUT 600)
 else()
   message(STATUS "libnetfilter_queue not found: no nfqueue_delay, no real-time network-namespace test")
 endif()
