@@ -169,14 +169,6 @@ void Node::start(const std::vector<WriterTo>& writers, const std::vector<ReaderF
     }
     checkContest();
     if (own.empty() && missing.empty()) break;
-    // The plant announces the start epoch only once it has heard every peer
-    // READY, and the clock does not wait after that. A real-time process
-    // whose own endpoints are all matched (so it has heard every peer it
-    // exchanges packets with) starts on it, rather than wait to hear the
-    // others itself: over a lossy link a status reader can match seconds late
-    // (a lost discovery announcement waits for the next one), and a process
-    // that waited joined its fresh run as a restart.
-    if (realtime() && !plant_ && own.empty() && peers_->startEpochNs() != 0) break;
     // Own endpoints tell more only once every peer is there.
     if (missing.empty()) missing = own;
     if (const int signal_number = stopSignal()) throw stopped(signal_number, "while waiting for peers");

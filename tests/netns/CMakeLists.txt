@@ -43,16 +43,6 @@ if(NETFILTER_QUEUE_FOUND)
                        SKIP_RETURN_CODE 77
                        RUN_SERIAL TRUE LABELS "full;netns;serial"
                        TIMEOUT 300)
-  # A fresh real-time run over 50 % loss each way starts every process at
-  # slot 0 (netns_realtime_start_test.sh).
-  add_test(NAME netns.realtime_start_over_heavy_loss
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_realtime_start_test.sh
-           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(netns.realtime_start_over_heavy_loss PROPERTIES
-                       ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
-                       SKIP_RETURN_CODE 77
-                       RUN_SERIAL TRUE LABELS "full;netns;serial"
-                       TIMEOUT 600)
 else()
   message(STATUS "libnetfilter_queue not found: no nfqueue_delay, no real-time network-namespace test")
 endif()
