@@ -66,7 +66,9 @@ struct RobotConfig {
   /// expecting its input applied, takes seconds to see. Default 100 ms.
   double command_timeout_ms = 100.0;
   /// The timeout in whole slots of `ts_s`.
-  int commandHoldSlots(double ts_s) const { return static_cast<int>(std::floor(command_timeout_ms / (ts_s * 1e3) + 1e-9)); }
+  int commandHoldSlots(double ts_s) const {
+    return static_cast<int>(std::floor(command_timeout_ms / (ts_s * 1e3) + 1e-9));
+  }
 };
 
 /// Every algorithm's options are read (and validated) whichever is selected,

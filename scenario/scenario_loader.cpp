@@ -339,7 +339,8 @@ ScenarioConfig readScenario(const std::vector<std::string>& files, const std::ve
   InputLimits& limits = c.robot.limits;
   limits.max_speed = robot.number("max_speed_mps", limits.max_speed, Range::positive());
   limits.max_yaw_rate = degToRad(robot.number("max_yaw_rate_dps", radToDeg(limits.max_yaw_rate), Range::positive()));
-  c.robot.command_timeout_ms = robot.number("command_timeout_ms", c.robot.command_timeout_ms, Range::between(0.0, 1e4));
+  c.robot.command_timeout_ms =
+      robot.number("command_timeout_ms", c.robot.command_timeout_ms, Range::between(0.0, 1e4));
   robot.finish();
   if (c.robot.safety_radius_m < c.robot.radius_m) {
     throw robot.error("safety_radius_m", "expected >= robot.radius_m (" + std::to_string(c.robot.radius_m) + ")");

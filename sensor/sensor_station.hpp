@@ -35,8 +35,8 @@ class SensorStation {
   /// start; step() fills in what was applied.
   SensorRecord record(const ReferenceTrajectory& reference) const;
   /// Applies `applied` for the current slot; without one, the last input
-  /// applied while fewer than command_hold_slots slots in a row have missed
-  /// theirs, else a stop (v = omega = 0). `record` (this slot's) says what was
+  /// applied, for at most command_hold_slots slots in a row without their
+  /// input, then a stop (v = omega = 0). `record` (this slot's) says what was
   /// applied and whether the slot's own input was missing; returns the
   /// disturbed input.
   Input step(const std::optional<Input>& applied, SensorRecord& record);

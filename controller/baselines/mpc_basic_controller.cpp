@@ -1,5 +1,7 @@
 #include "controller/baselines/mpc_basic_controller.hpp"
 
+#include <utility>
+
 #include "controller/mpc/mpc_decision.hpp"
 
 namespace ugv {
@@ -26,7 +28,8 @@ ControlDecision MpcBasicController::step(Slot k, const SensorReading* fresh) {
     obstacles_ = fresh->obstacles;
   }
   const Pose estimate = localizer_.pose();
-  ControlDecision decision = decisionFromPlan(k, estimate, planner_.plan(k, estimate, obstacles_, planner_.deadlineWithin(slot_deadline_)));
+  MpcPlan plan = planner_.plan(k, estimate, obstacles_, planner_.deadlineWithin(slot_deadline_));
+  ControlDecision decision = decisionFromPlan(k, estimate, std::move(plan));
   // The planner never returns an empty plan (a failed first solve stops).
   localizer_.commit(k, decision.sequence.inputs.front());
   return decision;

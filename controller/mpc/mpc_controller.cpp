@@ -1,5 +1,7 @@
 #include "controller/mpc/mpc_controller.hpp"
 
+#include <utility>
+
 #include "common/obstacle_motion.hpp"
 #include "controller/mpc/mpc_decision.hpp"
 
@@ -59,7 +61,8 @@ ControlDecision MpcController::step(Slot k, const SensorReading* fresh) {
   const std::vector<Obstacle> kept_clear = inflateByUncertainty(
       obstacles_now, estimate, estimator_.covariance().topLeftCorner<2, 2>(), planner_.options().problem.safety_radius,
       uncertainty_margin_);
-  ControlDecision decision = decisionFromPlan(k, estimate, planner_.plan(k, estimate, kept_clear, planner_.deadlineWithin(slot_deadline_)));
+  MpcPlan plan = planner_.plan(k, estimate, kept_clear, planner_.deadlineWithin(slot_deadline_));
+  ControlDecision decision = decisionFromPlan(k, estimate, std::move(plan));
   decision.covariance = covarianceOf(estimator_.covariance());
   decision.kept_clear = kept_clear;
   estimator_.commitPlan(k, decision.sequence);

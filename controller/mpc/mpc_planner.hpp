@@ -63,7 +63,7 @@ class MpcPlanner {
   /// over the horizon. With options.solver.max_time_ms set (real time), the
   /// whole call is to end within it: see the overload.
   MpcPlan plan(Slot k, const Pose& estimate, const std::vector<Obstacle>& obstacles_now) {
-    return plan(k, estimate, obstacles_now, Deadline::in(options_.solver.max_time_ms));
+    return plan(k, estimate, obstacles_now, deadlineWithin(Deadline()));
   }
 
   /// The deadline of a plan starting now for a slot that must have decided

@@ -9,7 +9,8 @@ namespace ugv {
 Simulation::Simulation(const ScenarioConfig& config)
     : config_(config),
       reference_(config.reference),
-      sensor_(config.plant, config.sensor, config.obstacles, config.seed, config.robot.commandHoldSlots(config.ts_s)),
+      sensor_(config.plant, config.sensor, config.obstacles, config.seed,
+              config.robot.commandHoldSlots(config.ts_s)),
       sensor_to_controller_(config.sensor_to_controller, config.seed, "s2c"),
       controller_(makeController(config)),
       controller_to_actuator_(config.controller_to_actuator, config.seed, "c2a"),
