@@ -154,6 +154,8 @@ void readPathGuide(const YamlSection& s, PathGuideOptions& path) {
   path.interval_slots = grid ? std::vector<int>(grid->begin(), grid->end()) : std::vector<int>{};
   PathWindowOptions& window = path.window;
   window.block_slots = static_cast<int>(s.integer("block_slots", window.block_slots, 1, 1000));
+  window.constraint_stride_slots =
+      static_cast<int>(s.integer("constraint_stride_slots", window.constraint_stride_slots, 1, 1000));
   window.max_evaluations = static_cast<int>(s.integer("max_evaluations", window.max_evaluations, 1, 100000));
   window.near_m = s.number("near_m", window.near_m, Range::positive());
   window.relative_tolerance =

@@ -124,9 +124,16 @@ struct PathGuideOptions {
   /// (rollout_fine_grid false): 8.52, 8.55 / 14.35, 14.64 cm, 1.6-8 s.
   int rollout_stride_slots = 5;
   /// The rollout's MPC solves over interval_slots (the guided grid), as the
-  /// MPC it predicts; false: over controller.mpc.interval_slots (a solve
-  /// 4.6 times cheaper).
-  bool rollout_fine_grid = true;
+  /// MPC it predicts; false (the default): over controller.mpc.interval_slots,
+  /// a solve 4.6 times cheaper. The rollout only finds where the unguided
+  /// robot leaves its reference and seeds the window's solve, and the
+  /// coarse grid's rollout seeded it as well: seeds 21-28 (5-slot
+  /// constraint stride, relative_tolerance 1e-6), circle / eight, 8.45
+  /// (8.59) / 14.44 (14.79) cm against 8.57 (8.99) / 14.47 (14.77) on the
+  /// guided grid, lock-step waits 0.65 / 0.37 s a run against 0.71 / 0.52;
+  /// seeds 29-36, 8.59 (8.72) / 14.43 (14.59) against 8.60 (8.74) / 14.44
+  /// (14.67) (relative_tolerance 1e-8 there).
+  bool rollout_fine_grid = false;
   /// The window's solver.
   PathWindowOptions window;
   /// Slots from the look that asks for a window to the slot that adopts it

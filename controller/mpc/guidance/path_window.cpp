@@ -140,19 +140,29 @@ class WindowProblem {
   }
 
   /// Adds a constraint for every unconstrained pair within `near` of its
-  /// disc along a path (`at(m)`: its position after step m); returns how many.
+  /// disc along a path (`at(m)`: its position after step m), at every
+  /// constraint_stride_slots-th step and the last; returns how many.
   template <class PositionAt>
   int constrainNear(const PositionAt& at, double near) {
     int added = 0;
     for (int m = 0; m < steps_; ++m) {
+      if (!sampled(m)) continue;
       const Pose p = at(m);
       for (const GuideDisc& d : p_.discs[m]) {
-        if (std::hypot(p.x - d.x, p.y - d.y) - d.radius >= near) continue;
-        const bool known = std::any_of(pairs_.begin(), pairs_.end(),
-                                       [&](const Pair& q) { return q.step == m && q.disc.id == d.id; });
-        if (known) continue;
-        pairs_.push_back(Pair{m, d});
-        ++added;
+        if (std::hypot(p.x - d.x, p.y - d.y) - d.radius < near) added += constrain(m, d);
+      }
+    }
+    return added;
+  }
+
+  /// Adds a constraint for every unconstrained pair, sampled or not, that
+  /// the path at z breaches; returns how many.
+  int constrainBreaches(const double* z) {
+    rollout(z);
+    int added = 0;
+    for (int m = 0; m < steps_; ++m) {
+      for (const GuideDisc& d : p_.discs[m]) {
+        if (std::hypot(x_[m] - d.x, y_[m] - d.y) < d.radius) added += constrain(m, d);
       }
     }
     return added;
@@ -180,6 +190,22 @@ class WindowProblem {
   int pairs() const { return static_cast<int>(pairs_.size()); }
 
  private:
+  bool sampled(int m) const { return (m + 1) % o_.constraint_stride_slots == 0 || m == steps_ - 1; }
+
+  // The pair's disc, widened by how far the path between two samples can
+  // bow into it: over T = stride * ts at speed <= V and turn rate <= W, the
+  // chord between the samples passes within (V T)^2 / (8 R) of a circle
+  // of radius R they both clear, and the arc bows V W T^2 / 8 off its chord.
+  int constrain(int m, GuideDisc d) {
+    const bool known =
+        std::any_of(pairs_.begin(), pairs_.end(), [&](const Pair& q) { return q.step == m && q.disc.id == d.id; });
+    if (known) return 0;
+    const double t = o_.constraint_stride_slots * p_.ts_s, v = p_.limits.max_speed, w = p_.limits.max_yaw_rate;
+    d.radius += (v * t) * (v * t) / (8.0 * d.radius) + v * w * t * t / 8.0;
+    pairs_.push_back(Pair{m, d});
+    return 1;
+  }
+
   const PathWindowProblem& p_;
   const PathWindowOptions& o_;
   int steps_, blocks_;
@@ -247,7 +273,9 @@ PathWindowResult solvePathWindow(const PathWindowProblem& problem, const PathWin
     } catch (const std::exception&) {
       // z holds the last iterate; the feasibility check below judges it.
     }
-    if (!finite() || window.constrainNearPathAt(z.data(), options.near_m / 2) == 0) break;
+    if (!finite()) break;
+    const int added = window.constrainNearPathAt(z.data(), options.near_m / 2) + window.constrainBreaches(z.data());
+    if (added == 0) break;
   }
   result.evaluations = counted.evaluations;
   if (!finite()) {

@@ -12,8 +12,10 @@
 // local optimum on the same side of every obstacle.
 //
 // Constraints are only posted where the initial path or the reference comes
-// within near_m of a disc; where a result comes within near_m / 2 of a disc
-// elsewhere, those pairs are added and the window solved again from that
+// within near_m of a disc, and only at every constraint_stride_slots-th step
+// (on a disc widened by how far the path can bow in between); where a result
+// comes within near_m / 2 of a disc elsewhere, or breaches one between two
+// such steps, those pairs are added and the window solved again from that
 // result, at most constraint_rounds times. The result is then checked
 // against every disc at every slot (PathWindowResult::worst_violation).
 //
@@ -36,6 +38,16 @@ struct PathWindowOptions {
   /// 4.7), but cost tracking: seeds 1-20, circle / eight, median 8.52 /
   /// 14.51 cm against 8.45 / 14.46 (with relative_tolerance 1e-6).
   int block_slots = 10;
+  /// Constraints are posted at every constraint_stride_slots-th step (and
+  /// the last), on discs widened by how far the path between two such steps
+  /// can bow in (1.3 mm at 5 slots, 1 m/s, 140 deg/s and a 0.54 m disc); a
+  /// breach between them adds its own pair in the next round. SLSQP's work
+  /// per iteration grows with the pairs: 5 slots post a fifth of them and
+  /// halve a window's solve (seeds 21-28, median of a run's waits in
+  /// lock-step, circle / eight: 1.02 / 0.73 s against 2.39 / 1.69 s with
+  /// 1), scoring alike (8.58 (8.95) / 14.48 (14.77) cm against 8.57 (8.96)
+  /// / 14.45 (14.79)). 10 slots (5.3 mm) saved no more.
+  int constraint_stride_slots = 5;
   /// SLSQP evaluations per round.
   int max_evaluations = 300;
   /// Pairs within this distance (m) of a disc get a constraint.
@@ -44,11 +56,13 @@ struct PathWindowOptions {
   int constraint_rounds = 3;
   /// Smooths |error| at zero (m), so that the cost has a gradient on the reference.
   double smoothing_m = 1e-4;
-  /// Relative tolerance on the cost (NLopt ftol_rel). 1e-6 scored alike
+  /// Relative tolerance on the cost (NLopt ftol_rel). 1e-6 scored as 1e-8
   /// (seeds 21-40, circle / eight: 8.55 (8.94) / 14.46 (14.78) cm against
-  /// 8.55 (8.97) / 14.44 (14.78)) and saved no time that a loaded host
-  /// could tell from noise.
-  double relative_tolerance = 1e-8;
+  /// 8.55 (8.97) / 14.44 (14.78); seeds 21-28 with the 5-slot stride,
+  /// 8.57 (8.99) / 14.47 (14.77) against 8.58 (8.95) / 14.48 (14.77)) in
+  /// about 0.7 times the solve (lock-step waits 0.71 / 0.52 s against
+  /// 1.02 / 0.73).
+  double relative_tolerance = 1e-6;
   /// A result counts as feasible within this much (m, rad).
   double feasibility_tolerance = 1e-5;
 };

@@ -4,6 +4,7 @@
 // an end state it cannot reach is reported infeasible, not hidden.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/unicycle.hpp"
@@ -57,11 +58,11 @@ TEST(PathWindow, StaysOnAFreeReference) {
   EXPECT_LT(summedDistance(r.states, p.reference), 1e-3);
 }
 
-TEST(PathWindow, GoesRoundADiscOnItsStartingSideAndCostsLess) {
-  // Reference through a disc of radius 0.2 at (0.75, 0). The start is an S
-  // detour above it: heading +w, -w, -w, +w for a quarter of the window
-  // each, which peaks about 0.34 m up at mid-window and comes back to y = 0
-  // with heading 0.
+// Reference through a disc of radius `radius` at (0.75, 0). The start is an
+// S detour above it: heading +w, -w, -w, +w for a quarter of the window
+// each, which peaks about 0.34 m up at mid-window and comes back to y = 0
+// with heading 0.
+PathWindowProblem detourRoundADisc(double radius) {
   const int steps = 300;
   PathWindowProblem p = straightLine(steps, 0.5);
   const double w = 1.0 / (0.25 * steps * kTs);
@@ -69,11 +70,24 @@ TEST(PathWindow, GoesRoundADiscOnItsStartingSideAndCostsLess) {
     const int quarter = 4 * m / steps;
     p.initial[m].omega = (quarter == 0 || quarter == 3) ? w : -w;
   }
-  const GuideDisc disc{3, 0.75, 0.0, 0.2};
-  for (auto& discs : p.discs) discs.push_back(disc);
-  const std::vector<Pose> start_path = rollOut(p.start, p.initial, kTs);
-  p.end = start_path.back();
-  for (const Pose& s : start_path) ASSERT_GE(std::hypot(s.x - disc.x, s.y - disc.y), disc.radius);
+  for (auto& discs : p.discs) discs.push_back(GuideDisc{3, 0.75, 0.0, radius});
+  p.end = rollOut(p.start, p.initial, kTs).back();
+  return p;
+}
+
+double leastClearance(const PathWindowResult& r, const GuideDisc& disc) {
+  double least = HUGE_VAL;
+  for (const Pose& s : r.states) least = std::min(least, std::hypot(s.x - disc.x, s.y - disc.y) - disc.radius);
+  return least;
+}
+
+TEST(PathWindow, GoesRoundADiscOnItsStartingSideAndCostsLess) {
+  const PathWindowProblem p = detourRoundADisc(0.2);
+  const int steps = p.steps();
+  const GuideDisc disc = p.discs[0][0];
+  for (const Pose& s : rollOut(p.start, p.initial, kTs)) {
+    ASSERT_GE(std::hypot(s.x - disc.x, s.y - disc.y), disc.radius);
+  }
 
   const PathWindowResult r = solvePathWindow(p);
   ASSERT_TRUE(r.feasible) << r.worst_violation;
@@ -100,6 +114,33 @@ TEST(PathWindow, GoesRoundADiscOnItsStartingSideAndCostsLess) {
   EXPECT_NEAR(r.states.back().x, p.end.x, 1e-5);
   EXPECT_NEAR(r.states.back().y, p.end.y, 1e-5);
   EXPECT_NEAR(r.states.back().theta, p.end.theta, 1e-5);
+}
+
+TEST(PathWindow, ConstraintsEveryFewSlotsKeepEverySlotClearAtLittleCost) {
+  // Constraints posted every `stride` slots on a widened disc: every slot
+  // still clears the disc (the widening covers the bow between samples, and
+  // a breach would get its own constraint). Round discs of the guide's size
+  // (0.2 m and up) 5 slots widen by 2.3 mm or less, which adds under 2 % to
+  // the summed distance; small discs widen more ((V T)^2 / 8R), and 25
+  // slots by centimetres.
+  for (const double radius : {0.05, 0.1, 0.2, 0.25}) {
+    const PathWindowProblem p = detourRoundADisc(radius);
+    PathWindowOptions every_slot;
+    every_slot.constraint_stride_slots = 1;
+    const PathWindowResult exact = solvePathWindow(p, every_slot);
+    ASSERT_TRUE(exact.feasible) << radius;
+    for (const int stride : {5, 10, 25}) {
+      PathWindowOptions strided;
+      strided.constraint_stride_slots = stride;
+      const PathWindowResult r = solvePathWindow(p, strided);
+      ASSERT_TRUE(r.feasible) << radius << " " << stride << ": " << r.worst_violation;
+      EXPECT_GE(leastClearance(r, p.discs[0][0]), -strided.feasibility_tolerance) << radius << " " << stride;
+      EXPECT_LT(r.cost_m, r.initial_cost_m) << radius << " " << stride;
+      if (stride == 5 && radius >= 0.2) {
+        EXPECT_LT(r.cost_m, 1.02 * exact.cost_m) << radius;
+      }
+    }
+  }
 }
 
 TEST(PathWindow, AnUnreachableEndIsInfeasible) {
