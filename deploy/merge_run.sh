@@ -13,8 +13,8 @@
 # 2 bad arguments or another run's parts, 10 no slot merged, 11 conflicting
 # parts; see docs/distributed.md), or 6 when merged but the real-time run was
 # degraded (a process missed more than run.max_deadline_miss_fraction of its
-# deadlines): the reason is printed and in metrics.yaml
-# (realtime.degraded_reason).
+# deadlines, or one had no rows for some slots: it joined late or was down):
+# the reason is printed and in metrics.yaml (realtime.degraded_reason).
 # Binaries come from ${UGV_BUILD_DIR:-<repo>/build}.
 set -euo pipefail
 

@@ -25,8 +25,8 @@
 # succeeded; 5 if a role was contested (the finished slots are merged,
 # metrics.yaml has dds.role_contested: true); 6 if the real-time run was
 # degraded (a process missed more than run.max_deadline_miss_fraction of its
-# deadlines; the reason is printed and in metrics.yaml,
-# realtime.degraded_reason); 2 if a process refused its configuration or
+# deadlines, or one had no rows for some slots: it joined late or was down;
+# the reason is printed and in metrics.yaml, realtime.degraded_reason); 2 if a process refused its configuration or
 # security material; otherwise 1, after naming each process that failed and
 # why.
 set -uo pipefail

@@ -28,7 +28,8 @@ LinkNetwork linkNetwork(const std::vector<NodeStats>& stats, Duty producer) {
   return network;
 }
 
-RealtimeVerdict judgeRealtime(const std::vector<NodeStats>& stats, double max_miss_fraction) {
+RealtimeVerdict judgeRealtime(const std::vector<NodeStats>& stats, double max_miss_fraction,
+                              const std::vector<PartAbsence>& absences) {
   RealtimeVerdict verdict;
   for (const NodeStats& s : stats) {
     const auto it = s.figures.find("deadline_miss_fraction");
@@ -39,6 +40,19 @@ RealtimeVerdict judgeRealtime(const std::vector<NodeStats>& stats, double max_mi
   }
   if (verdict.degraded) {
     verdict.reason += fmt::format(" (run.max_deadline_miss_fraction {:.2f} %)", max_miss_fraction * 100.0);
+  }
+  for (const PartAbsence& absence : absences) {
+    if (absence.slots.empty()) continue;
+    Slot total = 0;
+    std::string ranges;
+    for (const auto& [first, last] : absence.slots) {
+      total += last - first + 1;
+      ranges += fmt::format("{}{}..{}", ranges.empty() ? "" : ", ", first, last);
+    }
+    const bool late = absence.slots.front().first == 0;
+    verdict.reason += fmt::format("{}{} has no rows for {} slots ({}{})", verdict.degraded ? "; " : "", absence.part,
+                                  total, ranges, late ? ": it joined late" : "");
+    verdict.degraded = true;
   }
   return verdict;
 }

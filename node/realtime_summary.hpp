@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "node/node_stats.hpp"
+#include "node/part_history.hpp"
 #include "node/peers.hpp"
 
 namespace ugv {
@@ -26,12 +27,24 @@ LinkNetwork linkNetwork(const std::vector<NodeStats>& stats, Duty producer);
 
 struct RealtimeVerdict {
   bool degraded = false;
-  /// Empty unless degraded: each process over the threshold and its fraction.
+  /// Empty unless degraded: each process over the threshold and its
+  /// fraction, then each part with slots it has no row for.
   std::string reason;
 };
 
+/// The slots of the run a part (sensor, controller, ...) has no row for:
+/// its process joined late, or was down.
+struct PartAbsence {
+  std::string part;
+  SlotRanges slots;
+};
+
 /// Degraded when a process missed more than `max_miss_fraction` of its slots
-/// (run.max_deadline_miss_fraction).
-RealtimeVerdict judgeRealtime(const std::vector<NodeStats>& stats, double max_miss_fraction);
+/// (run.max_deadline_miss_fraction), or when a part has no row for some slot
+/// of the run (a process that joined late, or crashed and rejoined: the
+/// vehicle went without it, so the run is not what its configuration
+/// describes, however well it ended).
+RealtimeVerdict judgeRealtime(const std::vector<NodeStats>& stats, double max_miss_fraction,
+                              const std::vector<PartAbsence>& absences = {});
 
 }  // namespace ugv

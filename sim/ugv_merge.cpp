@@ -319,7 +319,9 @@ int merge(ScenarioArgs args, const std::string& run_dir) {
   }
   recorder.finish();
   RunMetrics metrics = computeMetrics(rows, config);
-  const RealtimeVerdict verdict = judgeRealtime(stats, config.run.max_deadline_miss_fraction);
+  std::vector<PartAbsence> absences;
+  parts.forEach([&](const char* name, const auto& history) { absences.push_back({name, history.gaps(parts.seen())}); });
+  const RealtimeVerdict verdict = judgeRealtime(stats, config.run.max_deadline_miss_fraction, absences);
   if (realtime) {
     for (auto [link, producer] : {std::pair{&metrics.sensor_to_controller, Duty::kSensor},
                                   std::pair{&metrics.controller_to_actuator, Duty::kController}}) {
@@ -332,9 +334,9 @@ int merge(ScenarioArgs args, const std::string& run_dir) {
   outputs.writeMetrics(metricsYaml(metrics, config) +
                        ddsSection(stats, run_id, complete, static_cast<std::size_t>(slots), parts) +
                        (realtime ? realtimeSection(stats, controller, verdict) : ""));
-  parts.forEach([&](const char* name, const auto& history) {
-    for (const auto& [first, last] : history.gaps(parts.seen())) spdlog::warn("{}: no rows for slots {}..{}", name, first, last);
-  });
+  for (const PartAbsence& absence : absences) {
+    for (const auto& [first, last] : absence.slots) spdlog::warn("{}: no rows for slots {}..{}", absence.part, first, last);
+  }
   if (slots == 0) {
     // metrics.yaml is written all the same: its dds: section tells how the
     // processes ended (e.g. a role contested at start-up).

@@ -118,6 +118,10 @@ TEST(Realtime, RestartedControllerTakesOverAfterTheOutage) {
   const YAML::Node metrics = YAML::LoadFile(dir + "/metrics.yaml");
   EXPECT_GT(metrics["realtime"]["controller_absent_slots"].as<long>(), 100);
   EXPECT_GT(metrics["actuator"]["safe_stop_slots"].as<long>(), 50);
+  // The run went without its controller for a while: degraded, and it says so.
+  EXPECT_TRUE(metrics["realtime"]["degraded"].as<bool>());
+  EXPECT_NE(metrics["realtime"]["degraded_reason"].as<std::string>().find("controller has no rows for"),
+            std::string::npos);
 }
 
 /// Kills `victim` of a real-time circle run of `sets` once the plant has

@@ -8,7 +8,8 @@
 #
 # restart: the circle (DURATION_S, default 50) over the four-host layout
 # (netns_lib.sh); the controller is killed at a quarter of the run and
-# started again DELAY_S later. Every process must exit 0, and
+# started again DELAY_S later. Every process must exit 0, the merge must
+# call the run degraded (exit 6) for the controller's absence, and
 # check_restart_run.py holds the merge to: no collision, least true
 # clearance >= 0.15 m, steering again within 1 s of the restart, the
 # heading estimate within 10 deg of the truth from 0.5 s after that on, mean
@@ -94,7 +95,10 @@ netns_expect_exit_0 "${pids[@]}" || status=1
 grep -h "takes over\|restarted:" "$work"/*.log | head -n 4
 merge_rc=0
 netns_merge_and_compare "$work/merged" || merge_rc=$?
-(( merge_rc == 0 )) || { echo "FAILED: ugv_merge exited $merge_rc" >&2; exit 1; }
+# A run the controller was absent from is degraded (exit 6), and says why.
+(( merge_rc == 6 )) || { echo "FAILED: merge_run.sh exited $merge_rc, not 6 (degraded)" >&2; exit 1; }
+grep -q '^  degraded_reason: ".*controller has no rows for' "$work/merged/metrics.yaml" ||
+  { echo "FAILED: the degraded reason does not name the controller's absence" >&2; grep degraded "$work/merged/metrics.yaml" >&2; status=1; }
 # The uninterrupted run: ugv_sim, the controller real time runs (path guide on).
 "$NETNS_BUILD/ugv_sim" --config "$NETNS_SCENARIO" --set duration_s="$duration" --out "$work/sim_rt" --log-level warn
 grep -q "role_contested: false" "$work/merged/metrics.yaml" || { echo "FAILED: the restart was taken for a contest" >&2; status=1; }

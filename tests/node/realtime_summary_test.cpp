@@ -1,6 +1,7 @@
 // ugv_merge's conclusions from the processes' real-time figures: the network
 // figures of a link are its two hops' sums, and a run is degraded exactly
-// when a process's miss fraction is over the threshold.
+// when a process's miss fraction is over the threshold or a part has no row
+// for some slot.
 #include <gtest/gtest.h>
 
 #include "node/realtime_summary.hpp"
@@ -42,6 +43,23 @@ TEST(RealtimeSummary, DegradedWhenAProcessMissesMoreThanTheThreshold) {
   EXPECT_EQ(verdict.reason,
             "sensor missed 50.00 % of its deadlines; channel missed 2.00 % of its deadlines "
             "(run.max_deadline_miss_fraction 1.00 %)");
+}
+
+TEST(RealtimeSummary, DegradedWhenAPartHasNoRowsForSomeSlots) {
+  const std::vector<NodeStats> fine = {process("sensor", {{"deadline_miss_fraction", 0.0}})};
+  // Parts with every row: not degraded.
+  EXPECT_FALSE(judgeRealtime(fine, 0.01, {{"sensor", {}}, {"controller", {}}}).degraded);
+  // A controller that joined at slot 89 and was down again for 200..299.
+  const RealtimeVerdict absent = judgeRealtime(fine, 0.01, {{"sensor", {}}, {"controller", {{0, 88}, {200, 299}}}});
+  EXPECT_TRUE(absent.degraded);
+  EXPECT_EQ(absent.reason, "controller has no rows for 189 slots (0..88, 200..299: it joined late)");
+  // Both reasons, misses first.
+  const std::vector<NodeStats> missing = {process("channel", {{"deadline_miss_fraction", 0.02}})};
+  const RealtimeVerdict both = judgeRealtime(missing, 0.01, {{"actuator", {{4000, 4000}}}});
+  EXPECT_TRUE(both.degraded);
+  EXPECT_EQ(both.reason,
+            "channel missed 2.00 % of its deadlines (run.max_deadline_miss_fraction 1.00 %); "
+            "actuator has no rows for 1 slots (4000..4000)");
 }
 
 }  // namespace
