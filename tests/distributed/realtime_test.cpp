@@ -7,6 +7,7 @@
 // controller holds the vehicle until its estimate is trusted, with an
 // obstacle near. Wall-clock figures are only bounded loosely (the tests share 2 cores
 // with each other); the measured ones are in docs/distributed.md.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -165,6 +166,13 @@ TEST_P(RealtimeRestart, ARestartedProcessTakesOverAndItsGapIsReported) {
   EXPECT_EQ(metrics["dds"]["slots_merged"].as<long>(), 500);
   EXPECT_EQ(metrics["dds"]["processes"][victim + ".2"]["exit_code"].as<int>(), 0);
   EXPECT_EQ(metrics["dds"]["processes"][victim]["exit_code"].as<int>(), -1) << "the killed one left no report";
+  // The run went without it for those slots: degraded, naming the part and its gap.
+  EXPECT_TRUE(metrics["realtime"]["degraded"].as<bool>());
+  const std::string named = fmt::format("{} has no rows for {} slots ({}..{})", part,
+                                        gaps[0][1].as<long>() - gaps[0][0].as<long>() + 1, gaps[0][0].as<long>(),
+                                        gaps[0][1].as<long>());
+  EXPECT_NE(metrics["realtime"]["degraded_reason"].as<std::string>().find(named), std::string::npos)
+      << metrics["realtime"]["degraded_reason"];
 }
 
 INSTANTIATE_TEST_SUITE_P(Realtime, RealtimeRestart, ::testing::Values("channel", "controller", "actuator"));
