@@ -36,7 +36,8 @@ class TelemetryPublisher {
   void publish(Telemetry telemetry) {
     if (!writer_) return;
     const Slot k = telemetry.record.slot;
-    telemetry.deadline_misses = node_.realtime() ? node_.figures().missedSlots(node_.firstSlot(), k + 1) : 0;
+    // Lock-step keeps no deadlines: no count, not a count of 0.
+    if (node_.realtime()) telemetry.deadline_misses = node_.figures().missedSlots(node_.firstSlot(), k + 1);
     bool sent = false;
     try {
       sent = writer_->write(toMsg(telemetry, stamper_.next(k), node_.config().ts_s));

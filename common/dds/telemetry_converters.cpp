@@ -1,5 +1,6 @@
 #include "common/dds/telemetry_converters.hpp"
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -28,6 +29,13 @@ ugv_msgs::TelemetryPose toMsg(const Pose& p) {
 }
 Pose fromMsg(const ugv_msgs::TelemetryPose& msg) { return Pose{msg.x(), msg.y(), msg.theta()}; }
 
+// A deadline count on the wire: -1 when there is none (lock-step keeps no
+// deadlines), as an age's -1 is no packet yet; never a 0 that was not counted.
+long long countToMsg(const std::optional<long>& count) { return count.value_or(-1); }
+std::optional<long> countFromMsg(long long count) {
+  return count >= 0 ? std::optional<long>(static_cast<long>(count)) : std::nullopt;
+}
+
 template <typename Msg, typename T>
 void putAll(std::vector<Msg>& out, const std::vector<T>& in, std::uint32_t bound, const char* what) {
   checkBound(in.size(), bound, what);
@@ -55,7 +63,7 @@ ugv_msgs::PlantTelemetry toMsg(const PlantTelemetry& t, const ugv_msgs::PacketHe
   msg.applied(toMsg(t.record.applied));
   msg.input_missing(t.record.input_missing);
   putAll(msg.obstacles(), t.obstacles, ugv_msgs::MAX_OBSTACLES, "PlantTelemetry.obstacles");
-  msg.deadline_misses(t.deadline_misses.value_or(0));
+  msg.deadline_misses(countToMsg(t.deadline_misses));
   return msg;
 }
 
@@ -68,7 +76,7 @@ PlantTelemetry fromMsg(const ugv_msgs::PlantTelemetry& msg) {
   t.record.applied = fromMsg(msg.applied());
   t.record.input_missing = msg.input_missing();
   t.obstacles = takeAll<Obstacle>(msg.obstacles());
-  t.deadline_misses = msg.deadline_misses();
+  t.deadline_misses = countFromMsg(msg.deadline_misses());
   return t;
 }
 
@@ -93,7 +101,7 @@ ugv_msgs::ControllerTelemetry toMsg(const ControllerTelemetry& t, const ugv_msgs
   msg.fallback(t.record.fallback);
   msg.route(t.record.route);
   msg.compute_ms(t.record.compute_ms);
-  msg.deadline_misses(t.deadline_misses.value_or(0));
+  msg.deadline_misses(countToMsg(t.deadline_misses));
   return msg;
 }
 
@@ -114,7 +122,7 @@ ControllerTelemetry fromMsg(const ugv_msgs::ControllerTelemetry& msg) {
   t.record.fallback = msg.fallback();
   t.record.route = msg.route();
   t.record.compute_ms = msg.compute_ms();
-  t.deadline_misses = msg.deadline_misses();
+  t.deadline_misses = countFromMsg(msg.deadline_misses());
   return t;
 }
 
@@ -128,7 +136,7 @@ ugv_msgs::LinkTelemetry toMsg(const LinkTelemetry& t, const ugv_msgs::PacketHead
   msg.delay(t.record.delay);
   msg.delivered(t.record.delivered);
   msg.rejected(t.record.rejected);
-  msg.deadline_misses(t.deadline_misses.value_or(0));
+  msg.deadline_misses(countToMsg(t.deadline_misses));
   return msg;
 }
 
@@ -136,7 +144,7 @@ LinkTelemetry fromMsg(const ugv_msgs::LinkTelemetry& msg) {
   return LinkTelemetry{msg.sensor_to_controller(),
                        LinkRecord{msg.header().generation_slot(), msg.dropped(), msg.delay(), msg.delivered(),
                                   msg.rejected()},
-                       msg.deadline_misses()};
+                       countFromMsg(msg.deadline_misses())};
 }
 
 ugv_msgs::ActuatorTelemetry toMsg(const ActuatorTelemetry& t, const ugv_msgs::PacketHeader& header, double ts_s) {
@@ -148,7 +156,7 @@ ugv_msgs::ActuatorTelemetry toMsg(const ActuatorTelemetry& t, const ugv_msgs::Pa
   msg.aoi_c2a(t.record.control_age.value_or(-1));
   msg.buffer_exhausted(t.record.buffer_exhausted);
   msg.sequences_delivered(t.record.sequences_delivered);
-  msg.deadline_misses(t.deadline_misses.value_or(0));
+  msg.deadline_misses(countToMsg(t.deadline_misses));
   return msg;
 }
 
@@ -159,7 +167,7 @@ ActuatorTelemetry fromMsg(const ugv_msgs::ActuatorTelemetry& msg) {
   if (msg.aoi_c2a() >= 0) t.record.control_age = msg.aoi_c2a();
   t.record.buffer_exhausted = msg.buffer_exhausted();
   t.record.sequences_delivered = msg.sequences_delivered();
-  t.deadline_misses = msg.deadline_misses();
+  t.deadline_misses = countFromMsg(msg.deadline_misses());
   return t;
 }
 

@@ -96,7 +96,7 @@ TEST(TelemetryConverters, ControllerRoundTripsExactlyAndKeepsAbsentValuesAbsent)
   const ControllerTelemetry bare_back = fromMsg(toMsg(bare, stamper.next(0), 0.01));
   EXPECT_FALSE(bare_back.covariance.has_value());
   EXPECT_FALSE(bare_back.record.sensor_age.has_value());
-  EXPECT_EQ(bare_back.deadline_misses, 0);  // unknown is sent as none missed
+  EXPECT_FALSE(bare_back.deadline_misses.has_value());  // no count (lock-step) stays none, never 0
 }
 
 TEST(TelemetryConverters, LinkAndActuatorRoundTrip) {
@@ -118,6 +118,13 @@ TEST(TelemetryConverters, LinkAndActuatorRoundTrip) {
   EXPECT_FALSE(actuator_back.record.control_age.has_value());
   EXPECT_TRUE(actuator_back.record.buffer_exhausted);
   EXPECT_EQ(actuator_back.record.sequences_delivered, 2);
+  EXPECT_EQ(actuator_back.deadline_misses, 0);  // a count of 0 is one
+
+  // Lock-step keeps no deadline count: none arrives as none.
+  const LinkTelemetry uncounted_link{true, LinkRecord{4, false, 0, 1, false}, std::nullopt};
+  EXPECT_FALSE(fromMsg(toMsg(uncounted_link, stamper.next(4), 0.01)).deadline_misses.has_value());
+  const ActuatorTelemetry uncounted_actuator{ActuatorRecord{6, Input{}, std::nullopt, false, 0}, std::nullopt};
+  EXPECT_FALSE(fromMsg(toMsg(uncounted_actuator, stamper.next(6), 0.01)).deadline_misses.has_value());
 }
 
 TEST(TelemetryConverters, RefuseAnotherSlotsHeaderAndOverlongSequences) {
