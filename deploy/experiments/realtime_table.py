@@ -18,7 +18,7 @@ clearance, the path guide's windows adopted and adopted late, whether the two
 trajectory.csv files are identical), table.md (the same, and per scenario the
 median and worst), and each run's folder under lockstep/ and realtime/.
 Exit status: 0 when every run finished, 1 when one failed (its row says
-which), 2 on bad arguments.
+which), 2 on bad arguments. Binaries come from ${UGV_BUILD_DIR:-<repo>/build}.
 """
 import argparse
 import filecmp
@@ -33,6 +33,9 @@ import common  # noqa: E402
 from campaign_store import metric  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
+BUILD = Path(os.environ.get("UGV_BUILD_DIR", REPO / "build"))
+# The per-process deadline-miss fraction issue 28 asks for at most.
+MISS_TARGET = 0.001
 
 
 def seed_range(text):
@@ -58,14 +61,14 @@ def pair(scenario, seed, args):
     realtime = args.out / "realtime" / ("%s_seed%d" % (scenario, seed))
     for folder in (lockstep, realtime):
         folder.parent.mkdir(parents=True, exist_ok=True)
-    sim_rc = run([str(REPO / "build" / "ugv_sim"), "--config", str(config), "--seed", str(seed), "--out", str(lockstep),
+    sim_rc = run([str(BUILD / "ugv_sim"), "--config", str(config), "--seed", str(seed), "--out", str(lockstep),
                   "--log-level", "warn"] + sets, str(lockstep) + ".log")
     if args.layout == "loopback":
         rt_rc = run([str(REPO / "deploy" / "run_scenario.sh"), str(config), "--mode", "realtime", "--domain",
                      str(args.domain), "--seed", str(seed), "--out", str(realtime)] + sets, str(realtime) + ".log")
     else:
         kept = Path(str(realtime) + ".netns")
-        env = dict(os.environ, UGV_BUILD_DIR=str(REPO / "build"), UGV_NETNS_SEED=str(seed),
+        env = dict(os.environ, UGV_BUILD_DIR=str(BUILD), UGV_NETNS_SEED=str(seed),
                    UGV_NETNS_SCENARIO=str(config), UGV_NETNS_KEEP_DIR=str(kept))
         with open(str(realtime) + ".log", "w") as f:
             # Its exit is its own check's (2.5 x ugv_sim's error, 5 % misses);
@@ -99,14 +102,17 @@ def pair(scenario, seed, args):
 def summary(rows, scenario):
     done = [r for r in rows if r["scenario"] == scenario and "error_ratio" in r]
     if not done:
-        return [scenario, "—", "—", "—", "—", "—", "—", "0 of %d" % sum(r["scenario"] == scenario for r in rows)]
+        return [scenario, "—", "—", "—", "—", "—", "—", "—", "0 of %d" % sum(r["scenario"] == scenario for r in rows)]
     return [scenario,
             common.median_worst([r["lockstep_error_cm"] for r in done], 2),
             common.median_worst([r["realtime_error_cm"] for r in done], 2),
             common.median_worst([r["error_ratio"] for r in done], 3),
-            "%.2f %%" % (100 * max(r["worst_deadline_miss_fraction"] for r in done)),
+            "%s %%, at most %.1f %% on %d of %d" % (
+                common.median_worst([100 * r["worst_deadline_miss_fraction"] for r in done], 2),
+                100 * MISS_TARGET, sum(r["worst_deadline_miss_fraction"] <= MISS_TARGET for r in done), len(done)),
             sum(r["collisions"] for r in done),
             "%.3f" % min(r["min_true_clearance_m"] for r in done),
+            "%d of %d" % (sum(r["windows_adopted_late"] for r in done), sum(r["windows_adopted"] for r in done)),
             "%d of %d" % (sum(r["identical_to_ugv_sim"] for r in done), len(done))]
 
 
@@ -122,8 +128,8 @@ def main():
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="a key for both runs of every pair (repeatable)")
     args = parser.parse_args()
-    if not (REPO / "build" / "ugv_sim").exists():
-        parser.error("build/ugv_sim not found: build first (deploy/setup.sh)")
+    if not (BUILD / "ugv_sim").exists():
+        parser.error("%s/ugv_sim not found: build first (deploy/setup.sh), or set UGV_BUILD_DIR" % BUILD)
     if args.layout == "netns" and args.set:
         parser.error("--set: the netns layout runs the scenario as it is")
     if args.layout == "netns" and os.geteuid() != 0:
@@ -145,8 +151,8 @@ def main():
                "windows_adopted", "windows_adopted_late", "identical_to_ugv_sim"]
     table_rows = [{c: r.get(c, "") for c in columns} for r in rows]
     header = ["scenario", "lock-step error, cm", "real-time error, cm", "real time / lock-step",
-              "worst deadline misses (a process)", "collisions", "least true clearance, m",
-              "real time identical to ugv_sim"]
+              "deadline misses, the worst process of a run", "collisions", "least true clearance, m",
+              "windows adopted late", "real time identical to ugv_sim"]
     seeds = "%d-%d" % (args.seeds[0], args.seeds[-1])
     where = "on loopback" if args.layout == "loopback" else "vehicle / ground station, 2 ms and 5 % loss each way"
     common.write_tables(args.out, table_rows, "Guided MPC, real time %s, against lock-step (seeds %s)" % (where, seeds),

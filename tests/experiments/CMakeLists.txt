@@ -47,3 +47,13 @@ add_test(NAME experiments.campaign_runs
 set_tests_properties(experiments.campaign_runs PROPERTIES
                      ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
                      PROCESSORS 2 TIMEOUT 300 LABELS "full;experiments")
+
+# realtime_table.py (the README's real-time table) on one short pair: its
+# row is what the two runs' files say, its summary that row, bad arguments
+# exit 2 (check_realtime_table.py, about 15 s; a real-time run: serial).
+add_test(NAME experiments.realtime_table
+         COMMAND ${UGV_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_realtime_table.py
+                 ${PROJECT_BINARY_DIR}/experiments/realtime_table)
+set_tests_properties(experiments.realtime_table PROPERTIES
+                     ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR}
+                     RUN_SERIAL TRUE TIMEOUT 180 LABELS "full;experiments;serial")

@@ -1,0 +1,75 @@
+#!/usr/bin/python3
+"""CTest driver for deploy/experiments/realtime_table.py on one short pair
+(the circle's first 3 s, seed 9301, loopback): the script's table.csv row
+must be what the two runs' own files say (both mean errors, their ratio, the
+worst process's miss fraction, the windows, whether trajectory.csv is
+identical), its table.md must summarise that row, and bad arguments must
+exit 2 naming the flag.
+
+  check_realtime_table.py OUT
+
+Prints one line per check; exits 1 if any failed.
+"""
+import csv
+import filecmp
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import yaml
+
+REPO = Path(__file__).resolve().parents[2]
+SCRIPT = REPO / "deploy" / "experiments" / "realtime_table.py"
+failures = []
+
+
+def expect(ok, what):
+    print("%s  %s" % ("ok  " if ok else "FAIL", what), flush=True)
+    if not ok:
+        failures.append(what)
+
+
+def main():
+    out = Path(sys.argv[1])
+    shutil.rmtree(out, ignore_errors=True)
+    # The last domain, away from the gtest ones (20..219) and the shell tests'
+    # (220..231); the test runs serially besides.
+    domain = "232"
+    done = subprocess.run([sys.executable, str(SCRIPT), "--scenarios", "circle", "--seeds", "9301", "--set",
+                           "duration_s=3", "--domain", domain, "--out", str(out)], capture_output=True, text=True)
+    expect(done.returncode == 0, "the script exits 0 (got %d: %s)" % (done.returncode, done.stderr.strip()[-300:]))
+    rows = list(csv.DictReader(open(out / "table.csv")))
+    expect(len(rows) == 1, "table.csv has the one pair")
+    row = rows[0]
+    ls = yaml.safe_load(open(out / "lockstep" / "circle_seed9301" / "metrics.yaml"))
+    rt = yaml.safe_load(open(out / "realtime" / "circle_seed9301" / "metrics.yaml"))
+    expect(rt["realtime"] is not None and ls.get("realtime") is None, "one run in real time, one in lock-step")
+    ls_cm = 100 * ls["tracking"]["mean_position_error_m"]
+    rt_cm = 100 * rt["tracking"]["mean_position_error_m"]
+    expect(abs(float(row["lockstep_error_cm"]) - ls_cm) < 1e-9, "the lock-step error is ugv_sim's")
+    expect(abs(float(row["realtime_error_cm"]) - rt_cm) < 1e-9, "the real-time error is the merged run's")
+    expect(abs(float(row["error_ratio"]) - rt_cm / ls_cm) < 1e-9, "the ratio is theirs")
+    misses = rt["realtime"]["deadline_miss_fraction"]
+    expect(float(row["worst_deadline_miss_fraction"]) == max(misses.values()) and
+           misses[row["worst_process"]] == max(misses.values()), "the worst process and its miss fraction")
+    guide = rt["controller"]["path_guide"]
+    expect(int(row["windows_adopted"]) == guide["windows_adopted"] and
+           int(row["windows_adopted_late"]) == guide["windows_adopted_late"], "the windows adopted, and late")
+    identical = filecmp.cmp(out / "lockstep" / "circle_seed9301" / "trajectory.csv",
+                            out / "realtime" / "circle_seed9301" / "trajectory.csv", shallow=False)
+    expect(row["identical_to_ugv_sim"] == str(identical), "identical_to_ugv_sim is the files' comparison")
+    table = (out / "table.md").read_text()
+    summary = [line for line in table.splitlines() if line.startswith("| circle |")]
+    expect(len(summary) == 1 and ("%.2f (%.2f)" % (rt_cm, rt_cm)) in summary[0] and
+           ("of %d" % guide["windows_adopted"]) in summary[0], "table.md summarises the pair")
+
+    for bad, flag in ((["--seeds", "9-3"], "--seeds"), (["--scenarios", "square"], "--scenarios"),
+                      (["--layout", "sky"], "--layout")):
+        refused = subprocess.run([sys.executable, str(SCRIPT)] + bad + ["--out", str(out / "bad")],
+                                 capture_output=True, text=True)
+        expect(refused.returncode == 2 and flag in refused.stderr, "%s is refused with exit 2" % " ".join(bad))
+    sys.exit(1 if failures else 0)
+
+
+main()
