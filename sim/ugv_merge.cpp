@@ -158,7 +158,7 @@ void emitRanges(YAML::Emitter& out, const SlotRanges& ranges) {
 }
 
 std::string ddsSection(const std::vector<NodeStats>& stats, const std::string& run_id, bool complete,
-                       std::size_t slots, const Parts& parts) {
+                       std::size_t slots, const Parts& parts, const std::vector<PartAbsence>& absences) {
   long rejected = 0;
   bool contested = false;
   bool secure = !stats.empty();
@@ -172,14 +172,13 @@ std::string ddsSection(const std::vector<NodeStats>& stats, const std::string& r
   out << YAML::Key << "run_id" << YAML::Value << YAML::DoubleQuoted << run_id;
   out << YAML::Key << "complete" << YAML::Value << complete;
   out << YAML::Key << "slots_merged" << YAML::Value << slots;
-  // Slots a part lacks up to the last slot any part holds, and the slots at
-  // which a restarted process (incarnation > 1) wrote its first row.
-  const Slot seen = parts.seen();
+  // Slots a part lacks up to the last slot any part holds (`absences`), and
+  // the slots at which a restarted process (incarnation > 1) wrote its first row.
   out << YAML::Key << "gaps" << YAML::Value << YAML::BeginMap;
-  parts.forEach([&](const char* name, const auto& history) {
-    out << YAML::Key << name << YAML::Value;
-    emitRanges(out, history.gaps(seen));
-  });
+  for (const PartAbsence& absence : absences) {
+    out << YAML::Key << absence.part << YAML::Value;
+    emitRanges(out, absence.slots);
+  }
   out << YAML::EndMap;
   out << YAML::Key << "restarts" << YAML::Value << YAML::BeginMap;
   parts.forEach([&](const char* name, const auto& history) {
@@ -319,6 +318,7 @@ int merge(ScenarioArgs args, const std::string& run_dir) {
   }
   recorder.finish();
   RunMetrics metrics = computeMetrics(rows, config);
+  // Each part's gaps, once: for the dds: section, the verdict and the warnings.
   std::vector<PartAbsence> absences;
   parts.forEach([&](const char* name, const auto& history) { absences.push_back({name, history.gaps(parts.seen())}); });
   const RealtimeVerdict verdict = judgeRealtime(stats, config.run.max_deadline_miss_fraction, absences);
@@ -332,7 +332,7 @@ int merge(ScenarioArgs args, const std::string& run_dir) {
     if (verdict.degraded) spdlog::warn("degraded real-time run: {}", verdict.reason);
   }
   outputs.writeMetrics(metricsYaml(metrics, config) +
-                       ddsSection(stats, run_id, complete, static_cast<std::size_t>(slots), parts) +
+                       ddsSection(stats, run_id, complete, static_cast<std::size_t>(slots), parts, absences) +
                        (realtime ? realtimeSection(stats, controller, verdict) : ""));
   for (const PartAbsence& absence : absences) {
     for (const auto& [first, last] : absence.slots) spdlog::warn("{}: no rows for slots {}..{}", absence.part, first, last);
