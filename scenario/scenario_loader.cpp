@@ -144,6 +144,7 @@ void readPathGuide(const YamlSection& s, PathGuideOptions& path) {
   path.rollout_stride_slots =
       static_cast<int>(s.integer("rollout_stride_slots", path.rollout_stride_slots, 1, 100));
   path.rollout_fine_grid = s.boolean("rollout_fine_grid", path.rollout_fine_grid);
+  path.interval_slots_in_windows_only = s.boolean("interval_slots_in_windows_only", path.interval_slots_in_windows_only);
   path.planner.latency_slots =
       static_cast<int>(s.integer("latency_slots", path.planner.latency_slots, 0, 100000));
   if (s.has("max_interval_slots")) {

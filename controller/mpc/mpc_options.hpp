@@ -94,9 +94,14 @@ std::vector<int> shootingGridFrom(const std::vector<int>& pattern, int horizon_s
 /// The default intervals for a horizon: shootingGridFrom({5, 5, 10, 20}).
 std::vector<int> defaultShootingGrid(int horizon_slots);
 
-/// The intervals the planner solves over: guidance.path.interval_slots
-/// while the path guide is on and sets them, else problem.interval_slots
-/// (defaultShootingGrid when empty).
+/// The MPC's own intervals: problem.interval_slots (defaultShootingGrid
+/// when empty).
+std::vector<int> ownShootingGrid(const MpcOptions& options);
+
+/// The intervals the planner solves over while the path guide guides:
+/// guidance.path.interval_slots while the guide is on and sets them, else
+/// ownShootingGrid. With guidance.path.interval_slots_in_windows_only, only
+/// the slots with a window in force use them.
 std::vector<int> plannedShootingGrid(const MpcOptions& options);
 
 }  // namespace ugv

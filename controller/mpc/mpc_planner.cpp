@@ -29,23 +29,33 @@ std::vector<int> shootingGridFrom(const std::vector<int>& pattern, int horizon_s
 
 std::vector<int> defaultShootingGrid(int horizon_slots) { return shootingGridFrom({5, 5, 10, 20}, horizon_slots); }
 
+std::vector<int> ownShootingGrid(const MpcOptions& options) {
+  return options.problem.interval_slots.empty() ? defaultShootingGrid(options.problem.horizon_slots)
+                                                : options.problem.interval_slots;
+}
+
 std::vector<int> plannedShootingGrid(const MpcOptions& options) {
-  const std::vector<int> grid = options.problem.interval_slots.empty()
-                                    ? defaultShootingGrid(options.problem.horizon_slots)
-                                    : options.problem.interval_slots;
   const PathGuideOptions& path = options.guidance.path;
-  if (!path.enabled || path.interval_slots.empty()) return grid;
+  if (!path.enabled || path.interval_slots.empty()) return ownShootingGrid(options);
   return shootingGridFrom(path.interval_slots, options.problem.horizon_slots);
 }
 
 MpcPlanner::MpcPlanner(const MpcOptions& options, const ReferenceTrajectory& reference)
     : options_(options),
       reference_(reference),
-      grid_(plannedShootingGrid(options)),
+      own_grid_(options.guidance.path.interval_slots_in_windows_only ? ownShootingGrid(options)
+                                                                     : plannedShootingGrid(options)),
+      guided_grid_(plannedShootingGrid(options)),
       route_(options.guidance.route, reference, options.problem.safety_radius, options.limits),
       detour_(options.guidance.detour, options.problem.safety_radius),
       path_(options.guidance.path, reference, options.problem.ts_s, options.problem.safety_radius, options.limits) {
-  node_offsets_.push_back(0);
+  useGrid(own_grid_);
+}
+
+void MpcPlanner::useGrid(const std::vector<int>& grid) {
+  if (grid == grid_) return;
+  grid_ = grid;
+  node_offsets_ = {0};
   for (int m : grid_) node_offsets_.push_back(node_offsets_.back() + m);
 }
 
@@ -53,18 +63,21 @@ MpcProblemData MpcPlanner::buildProblem(Slot k, const Pose& estimate, const std:
   const MpcProblemOptions& problem = options_.problem;
   MpcProblemData data;
   data.ts_s = problem.ts_s;
-  data.interval_slots = grid_;
   data.initial = Pose{estimate.x, estimate.y, wrapAngle(estimate.theta)};
   data.weights = problem.weights;
   data.limits = options_.limits;
   data.previous_input = last_slot_inputs_.empty() ? Input{} : last_slot_inputs_.front();
-  referenceAtNodes(reference_, k, problem.ts_s, node_offsets_, data.initial.theta, data.reference_states,
-                   data.reference_inputs);
   // Stage 1: route first (when to be where), then the detour guide (the way
   // round what still blocks the route's targets), then the path guide (the
   // unicycle's own way, where it has one). The path guide looks at the route
-  // of the slot before, so that its rollout starts where this slot does.
+  // of the slot before, so that its rollout starts where this slot does; it
+  // is brought up to this slot first, as whether a window is in force picks
+  // the grid.
   path_.update(k, data.initial, obstacles_now, route_.active(), [this] { return guideRollout(); });
+  useGrid(path_.active() ? guided_grid_ : own_grid_);
+  data.interval_slots = grid_;
+  referenceAtNodes(reference_, k, problem.ts_s, node_offsets_, data.initial.theta, data.reference_states,
+                   data.reference_inputs);
   const ShapingContext shaping{k, problem.ts_s, data.initial, obstacles_now, node_offsets_};
   route_.shape(shaping, data.reference_states);
   detour_.shape(shaping, data.reference_states);
@@ -81,11 +94,9 @@ PathGuide::RolloutFn MpcPlanner::guideRollout() const {
   shadow->options_.guidance.path.enabled = false;
   shadow->path_ = PathGuide(shadow->options_.guidance.path, reference_, options_.problem.ts_s,
                             options_.problem.safety_radius, options_.limits);
-  if (!path.rollout_fine_grid) {
-    shadow->grid_ = plannedShootingGrid(shadow->options_);
-    shadow->node_offsets_ = {0};
-    for (int m : shadow->grid_) shadow->node_offsets_.push_back(shadow->node_offsets_.back() + m);
-  }
+  // Without a guide of its own the shadow keeps to own_grid_.
+  shadow->own_grid_ = path.rollout_fine_grid ? guided_grid_ : ownShootingGrid(options_);
+  shadow->useGrid(shadow->own_grid_);
   return [shadow, stride = path.rollout_stride_slots](Slot k, const Pose& start,
                                                       const std::vector<Obstacle>& obstacles_now, int slots,
                                                       const PathGuide::EnoughFn& enough) {

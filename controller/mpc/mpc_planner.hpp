@@ -101,7 +101,12 @@ class MpcPlanner {
 
   MpcOptions options_;
   ReferenceTrajectory reference_;
-  std::vector<int> grid_;                ///< M_i in use
+  /// Makes `grid` the M_i in use (and node_offsets_ its nodes').
+  void useGrid(const std::vector<int>& grid);
+
+  std::vector<int> own_grid_;            ///< M_i without a path window in force
+  std::vector<int> guided_grid_;         ///< M_i with one (plannedShootingGrid)
+  std::vector<int> grid_;                ///< M_i in use this slot
   std::vector<int> node_offsets_;        ///< slots from k to node i (K+1)
   RoutePlanner route_;
   DetourGuide detour_;

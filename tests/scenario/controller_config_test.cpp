@@ -94,15 +94,17 @@ TEST(ControllerConfig, PathGuideKeysAreReadAndChecked) {
   EXPECT_EQ(defaults.window.relative_tolerance, PathWindowOptions().relative_tolerance);  // no scenario sets it
   EXPECT_EQ(defaults.window.constraint_stride_slots, PathWindowOptions().constraint_stride_slots);
   EXPECT_TRUE(defaults.feed_forward);
+  EXPECT_TRUE(defaults.interval_slots_in_windows_only);
   EXPECT_EQ(defaults.interval_slots, (std::vector<int>{5, 5, 5, 5, 10}));  // the scenario's; the code's is empty
   const PathGuideOptions set =
       load({"controller.mpc.path.enabled=false", "controller.mpc.path.lead_s=0.8",
-            "controller.mpc.path.feed_forward=false",
+            "controller.mpc.path.feed_forward=false", "controller.mpc.path.interval_slots_in_windows_only=false",
             "controller.mpc.path.block_slots=4", "controller.mpc.path.near_m=0.3",
             "controller.mpc.path.relative_tolerance=1e-9", "controller.mpc.path.constraint_stride_slots=1"})
           .controller.mpc.guidance.path;
   EXPECT_FALSE(set.enabled);
   EXPECT_FALSE(set.feed_forward);
+  EXPECT_FALSE(set.interval_slots_in_windows_only);
   EXPECT_EQ(set.lead_s, 0.8);
   EXPECT_EQ(set.window.block_slots, 4);
   EXPECT_EQ(set.window.near_m, 0.3);
@@ -110,6 +112,8 @@ TEST(ControllerConfig, PathGuideKeysAreReadAndChecked) {
   EXPECT_EQ(set.window.constraint_stride_slots, 1);
   EXPECT_EQ(rejectedKey({"controller.mpc.path.constraint_stride_slots=0"}),
             "controller.mpc.path.constraint_stride_slots");
+  EXPECT_EQ(rejectedKey({"controller.mpc.path.interval_slots_in_windows_only=sometimes"}),
+            "controller.mpc.path.interval_slots_in_windows_only");
   EXPECT_EQ(rejectedKey({"controller.mpc.path.relative_tolerance=0"}), "controller.mpc.path.relative_tolerance");
   EXPECT_EQ(rejectedKey({"controller.mpc.path.block_slots=0"}), "controller.mpc.path.block_slots");
   EXPECT_EQ(load({"controller.mpc.path.interval_slots=8"}).controller.mpc.guidance.path.interval_slots,

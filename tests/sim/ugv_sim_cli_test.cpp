@@ -45,12 +45,12 @@ TEST(UgvSimCli, PredictionsHoldTheMpcNodesOfEveryPlannedSlot) {
   std::string line;
   ASSERT_TRUE(std::getline(in, line));
   EXPECT_EQ(line, "slot,node,x,y");
-  // circle.yaml: while the path guide is on, its shooting intervals are
-  // path.interval_slots [5, 5, 5, 5, 10] repeated to the 100-slot horizon,
-  // [5 x 4, 10 x 8], so 12 intervals and 13 nodes per slot; node 0 is the
-  // estimate the decision started from: near the start pose (5, 0), within
-  // 0.3 m plus what the robot can have driven by then (1 m/s).
-  constexpr int kNodes = 13;
+  // circle.yaml: no path window is in force in the first 0.5 s (the first
+  // look is adopted 1 s after it), so the MPC solves over its own grid, the
+  // default [5, 5, 10, 20 x 4]: 7 intervals and 8 nodes per slot; node 0 is
+  // the estimate the decision started from: near the start pose (5, 0),
+  // within 0.3 m plus what the robot can have driven by then (1 m/s).
+  constexpr int kNodes = 8;
   int rows = 0;
   while (std::getline(in, line)) {
     int slot = -1, node = -1;

@@ -115,6 +115,11 @@ struct PathGuideOptions {
   /// and 4.6 times the solve per slot of the MPC's grid (eight, guide off,
   /// median 1.83 and 2.68 against 0.58 ms).
   std::vector<int> interval_slots;
+  /// Solve over interval_slots only in the slots with a window in force
+  /// (from its adoption to its end), and over controller.mpc.interval_slots
+  /// elsewhere, where there is no path for the finer grid to follow.
+  /// false: interval_slots in every slot while the guide is on.
+  bool interval_slots_in_windows_only = true;
   /// The rollout's MPC plans every this many slots and applies its plan's
   /// inputs open loop in between (the rollout is noise-free, so between
   /// plans the robot goes where the plan predicts). 1 plans every slot.

@@ -68,15 +68,49 @@ TEST(MpcPlanner, AGridPatternRepeatsItsLastIntervalAndEndsAtTheHorizon) {
   EXPECT_THROW(shootingGridFrom({5, 0}, 100), std::invalid_argument);  // would never reach the horizon
 }
 
-TEST(MpcPlanner, TheGuidesFinerGridHoldsOnlyWhileTheGuideIsOn) {
+TEST(MpcPlanner, TheGuidesFinerGridHoldsInEverySlotWhileTheGuideIsOnWhenAskedTo) {
   const ReferenceTrajectory circle({ReferenceKind::kCircle, 5.0, 50.0, {}});
   MpcOptions options;
   options.guidance.path.interval_slots = {5, 5, 5, 5, 10};
+  options.guidance.path.interval_slots_in_windows_only = false;
   MpcPlanner guided(options, circle);
   EXPECT_EQ(guided.plan(0, Pose{5.0, 0.0, kPi / 2}, {}).node_states.size(), 13u);  // 5 x 4, 10 x 8
-  options.guidance.path.enabled = false;  // as the controller process sets it in real time
+  options.guidance.path.enabled = false;
   MpcPlanner unguided(options, circle);
   EXPECT_EQ(unguided.plan(0, Pose{5.0, 0.0, kPi / 2}, {}).node_states.size(), 8u);  // the default 7
+}
+
+// Closed loop with a perfect model round the circle, with a disc on the
+// reference 2.4 s ahead: the route planner takes a way round it, the path
+// guide plans a window, and the MPC solves over the guide's grid exactly
+// from the slot that adopts the window until the window ends.
+TEST(MpcPlanner, TheGuidesFinerGridHoldsOnlyWhileAWindowIsInForce) {
+  const ReferenceTrajectory circle({ReferenceKind::kCircle, 5.0, 50.0, {}});
+  MpcOptions options;
+  options.guidance.path.interval_slots = {5, 5, 5, 5, 10};
+  ASSERT_TRUE(options.guidance.path.interval_slots_in_windows_only);  // the default
+  MpcPlanner planner(options, circle);
+  const std::vector<Obstacle> disc{Obstacle{0, 5.0 * std::cos(0.3), 5.0 * std::sin(0.3), 0.0, 0.0, 0.15}};
+  Pose s{5.0, 0.0, kPi / 2};
+  Slot adopted = -1, back_on_own_grid = -1;
+  for (Slot k = 0; k < 600 && back_on_own_grid < 0; ++k) {
+    const MpcPlan plan = planner.plan(k, s, disc);
+    if (plan.guide_events & kGuideAdopted) adopted = k;
+    const size_t nodes = plan.node_states.size();
+    if (adopted < 0) {
+      ASSERT_EQ(nodes, 8u) << "slot " << k << ": no window yet, so the MPC's own 7 intervals";
+    } else if (nodes == 8u) {
+      back_on_own_grid = k;
+      EXPECT_GT(k, adopted + 100) << "a window lasts longer than the horizon";
+    } else {
+      ASSERT_EQ(nodes, 13u) << "slot " << k << ": the window adopted at slot " << adopted << " is in force";
+      ASSERT_FALSE(plan.path_window.empty() && k < adopted + 100) << "slot " << k;
+    }
+    s = stepUnicycle(s, plan.slot_inputs[0], options.problem.ts_s);
+  }
+  ASSERT_GE(adopted, 0) << "no window was adopted";
+  EXPECT_GT(back_on_own_grid, adopted) << "the window never ended";
+  EXPECT_EQ(planner.guideCounts().adopted, 1);
 }
 
 // Closed loop with a perfect model from the paper's point-stabilisation start:
