@@ -99,7 +99,8 @@ struct PathGuideOptions {
   /// only. Leaving the path's own input steps out of the MPC's rate term as
   /// well was no better there: 8.60 (8.86) / 14.58 (14.77).
   bool feed_forward = true;
-  /// While the guide is on, the MPC's shooting intervals from the
+  /// While the guide is on (and, by default, a window is in force: see
+  /// interval_slots_in_windows_only), the MPC's shooting intervals from the
   /// horizon's start, the last one repeated to the horizon's end
   /// (shootingGridFrom); empty keeps controller.mpc.interval_slots. The
   /// circle and the eight set [5, 5, 5, 5, 10]: over the paper's 100 slots
@@ -117,8 +118,12 @@ struct PathGuideOptions {
   std::vector<int> interval_slots;
   /// Solve over interval_slots only in the slots with a window in force
   /// (from its adoption to its end), and over controller.mpc.interval_slots
-  /// elsewhere, where there is no path for the finer grid to follow.
-  /// false: interval_slots in every slot while the guide is on.
+  /// elsewhere, where there is no path for the finer grid to follow: the
+  /// finer grid costs 2.8 times the solve (circle seed 9101). Seeds 21-28,
+  /// median (worst) mean error, circle / eight: 8.46 (8.61) / 14.48
+  /// (14.77) cm against 8.45 (8.59) / 14.44 (14.79) with it in every slot;
+  /// seeds 29-36: 8.53 (8.71) / 14.40 (14.57) against 8.59 (8.72) / 14.43
+  /// (14.59). false: interval_slots in every slot while the guide is on.
   bool interval_slots_in_windows_only = true;
   /// The rollout's MPC plans every this many slots and applies its plan's
   /// inputs open loop in between (the rollout is noise-free, so between
