@@ -138,10 +138,11 @@ if(TARGET ugv_node)
   add_test(NAME foxglove.live_realtime COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/live_test.sh)
   add_test(NAME foxglove.live_realtime_secure COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/live_test.sh --secure)
   # Bad clients (hostile_clients.js) against ugv_monitor --foxglove during a lock-step run.
-  # Serial: it asserts that the ten clients that read get every message, which
-  # a host starved by other tests beside it can deny them (one node process
-  # reads eleven sockets of 24 MB each): in one CI run with tests beside it
-  # all ten fell behind the 256 KiB limit together and lost 442 messages.
+  # Serial: it asserts that the ten clients that read get every message but
+  # those the monitor counted dropped for them, which a host starved by other
+  # tests beside it makes many (one node process reads eleven sockets of 24
+  # MB each): in one CI run with tests beside it all ten fell behind the 256
+  # KiB limit together and lost 442 messages; serial, a stall once cost 132.
   add_test(NAME foxglove.hostile_clients COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/hostile_test.sh)
   set_tests_properties(foxglove.hostile_clients PROPERTIES
                        ENVIRONMENT UGV_BUILD_DIR=${PROJECT_BINARY_DIR} RUN_SERIAL TRUE LABELS "full;serial" TIMEOUT 300)

@@ -14,7 +14,7 @@
 // sent it creates OUT.ready. It runs until SIGTERM or until every
 // connection is closed, then writes to
 // OUT (JSON) the status errors the bad clients got and the messages each of
-// the ten received, per channel. hostile_test.sh judges it with the monitor's own counts.
+// the ten received, per channel, with its port. hostile_test.sh judges it with the monitor's own counts.
 // Usage: hostile_clients.js URL OUT
 "use strict";
 const fs = require("fs");
@@ -96,10 +96,13 @@ churn.on("advertise", (channels) => {
 // Ten clients at once.
 for (let i = 0; i < 10; ++i) {
   // channels: per channel id, how many messages at each log time (ns)
-  const counts = { messages: 0, bytes: 0, channels: {} };
+  // port: the client's own, by which the monitor's log names it
+  const counts = { messages: 0, bytes: 0, channels: {}, port: 0 };
   result.ten.push(counts);
   const channelOf = new Map();  // subscription id -> channel id
-  const client = new FoxgloveClient({ ws: raw([SUB]) });
+  const ws = raw([SUB]);
+  ws.on("open", () => { counts.port = ws._socket.localPort; });
+  const client = new FoxgloveClient({ ws });
   client.on("advertise", (channels) => {
     channels.forEach((c) => channelOf.set(client.subscribe(c.id), c.id));
     ready();
