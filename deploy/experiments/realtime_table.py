@@ -15,10 +15,12 @@ and a ground station in network namespaces, 2 ms and 5 % loss each way
 Writes to --out: table.csv (a row per run pair: both mean errors and their
 ratio, the worst process's deadline-miss fraction, collisions, least true
 clearance, the path guide's windows adopted and adopted late, whether the two
-trajectory.csv files are identical), table.md (the same, and per scenario the
-median and worst), and each run's folder under lockstep/ and realtime/.
-Exit status: 0 when every run finished, 1 when one failed (its row says
-which), 2 on bad arguments. Binaries come from ${UGV_BUILD_DIR:-<repo>/build}.
+trajectory.csv files are identical, whether the real-time run was degraded),
+table.md (the same, and per scenario the median and worst), and each run's
+folder under lockstep/ and realtime/. A degraded real-time run (more misses
+than run.max_deadline_miss_fraction, or a process absent for some slots) is
+measured and counted like any other. Exit status: 0 when every run finished,
+degraded or not, 1 when one failed (its row says which), 2 on bad arguments. Binaries come from ${UGV_BUILD_DIR:-<repo>/build}.
 """
 import argparse
 import filecmp
@@ -36,6 +38,8 @@ REPO = Path(__file__).resolve().parents[2]
 BUILD = Path(os.environ.get("UGV_BUILD_DIR", REPO / "build"))
 # The per-process deadline-miss fraction issue 28 asks for at most.
 MISS_TARGET = 0.001
+# deploy/run_scenario.sh's exit for a real-time run it merged but judged degraded.
+DEGRADED = 6
 
 
 def seed_range(text):
@@ -80,7 +84,10 @@ def pair(scenario, seed, args):
             shutil.rmtree(realtime, ignore_errors=True)
             shutil.move(str(kept / "merged"), str(realtime))
     row = {"scenario": scenario, "seed": seed, "ugv_sim_exit": sim_rc, "realtime_exit": rt_rc}
-    if sim_rc != 0 or rt_rc != 0:
+    # A degraded run (too many misses, or a part absent for some slots) is
+    # still a measured run, and the table counts it: leaving it out would
+    # leave out the runs the host treated worst.
+    if sim_rc != 0 or rt_rc not in (0, DEGRADED):
         return row
     ls, rt = common.read_metrics(lockstep), common.read_metrics(realtime)
     misses = metric(rt, "realtime.deadline_miss_fraction")
@@ -94,6 +101,7 @@ def pair(scenario, seed, args):
         "windows_adopted": metric(rt, "controller.path_guide.windows_adopted"),
         "windows_adopted_late": metric(rt, "controller.path_guide.windows_adopted_late"),
         "identical_to_ugv_sim": filecmp.cmp(lockstep / "trajectory.csv", realtime / "trajectory.csv", shallow=False),
+        "degraded": bool(metric(rt, "realtime.degraded")),
     })
     row["error_ratio"] = row["realtime_error_cm"] / row["lockstep_error_cm"]
     return row
@@ -102,7 +110,8 @@ def pair(scenario, seed, args):
 def summary(rows, scenario):
     done = [r for r in rows if r["scenario"] == scenario and "error_ratio" in r]
     if not done:
-        return [scenario, "—", "—", "—", "—", "—", "—", "—", "0 of %d" % sum(r["scenario"] == scenario for r in rows)]
+        return [scenario, "—", "—", "—", "—", "—", "—", "—", "0 of %d" % sum(r["scenario"] == scenario for r in rows),
+                "—"]
     return [scenario,
             common.median_worst([r["lockstep_error_cm"] for r in done], 2),
             common.median_worst([r["realtime_error_cm"] for r in done], 2),
@@ -113,7 +122,8 @@ def summary(rows, scenario):
             sum(r["collisions"] for r in done),
             "%.3f" % min(r["min_true_clearance_m"] for r in done),
             "%d of %d" % (sum(r["windows_adopted_late"] for r in done), sum(r["windows_adopted"] for r in done)),
-            "%d of %d" % (sum(r["identical_to_ugv_sim"] for r in done), len(done))]
+            "%d of %d" % (sum(r["identical_to_ugv_sim"] for r in done), len(done)),
+            "%d of %d" % (sum(r["degraded"] for r in done), len(done))]
 
 
 def main():
@@ -148,11 +158,11 @@ def main():
                                              % (r["ugv_sim_exit"], r["realtime_exit"])), flush=True)
     columns = ["scenario", "seed", "ugv_sim_exit", "realtime_exit", "lockstep_error_cm", "realtime_error_cm",
                "error_ratio", "worst_deadline_miss_fraction", "worst_process", "collisions", "min_true_clearance_m",
-               "windows_adopted", "windows_adopted_late", "identical_to_ugv_sim"]
+               "windows_adopted", "windows_adopted_late", "identical_to_ugv_sim", "degraded"]
     table_rows = [{c: r.get(c, "") for c in columns} for r in rows]
     header = ["scenario", "lock-step error, cm", "real-time error, cm", "real time / lock-step",
               "deadline misses, the worst process of a run", "collisions", "least true clearance, m",
-              "windows adopted late", "real time identical to ugv_sim"]
+              "windows adopted late", "real time identical to ugv_sim", "real time degraded"]
     seeds = "%d-%d" % (args.seeds[0], args.seeds[-1])
     where = "on loopback" if args.layout == "loopback" else "vehicle / ground station, 2 ms and 5 % loss each way"
     common.write_tables(args.out, table_rows, "Guided MPC, real time %s, against lock-step (seeds %s)" % (where, seeds),

@@ -3,7 +3,8 @@
 (the circle's first 3 s, seed 9301, loopback): the script's table.csv row
 must be what the two runs' own files say (both mean errors, their ratio, the
 worst process's miss fraction, the windows, whether trajectory.csv is
-identical), its table.md must summarise that row, and bad arguments must
+identical, whether the real-time run was degraded: kept and marked, not
+dropped), its table.md must summarise that row, and bad arguments must
 exit 2 naming the flag.
 
   check_realtime_table.py OUT
@@ -38,10 +39,16 @@ def main():
     domain = "232"
     done = subprocess.run([sys.executable, str(SCRIPT), "--scenarios", "circle", "--seeds", "9301", "--set",
                            "duration_s=3", "--domain", domain, "--out", str(out)], capture_output=True, text=True)
-    expect(done.returncode == 0, "the script exits 0 (got %d: %s)" % (done.returncode, done.stderr.strip()[-300:]))
+    expect(done.returncode == 0, "the script exits 0 (got %d: %s)" % (done.returncode,
+                                                                     (done.stdout + done.stderr).strip()[-300:]))
     rows = list(csv.DictReader(open(out / "table.csv")))
     expect(len(rows) == 1, "table.csv has the one pair")
     row = rows[0]
+    if not row["error_ratio"]:
+        # Nothing to compare: say why, rather than fail on an empty field.
+        expect(False, "the pair was measured (ugv_sim exit %s, real time exit %s)"
+               % (row["ugv_sim_exit"], row["realtime_exit"]))
+        sys.exit(1)
     ls = yaml.safe_load(open(out / "lockstep" / "circle_seed9301" / "metrics.yaml"))
     rt = yaml.safe_load(open(out / "realtime" / "circle_seed9301" / "metrics.yaml"))
     expect(rt["realtime"] is not None and ls.get("realtime") is None, "one run in real time, one in lock-step")
@@ -59,6 +66,12 @@ def main():
     identical = filecmp.cmp(out / "lockstep" / "circle_seed9301" / "trajectory.csv",
                             out / "realtime" / "circle_seed9301" / "trajectory.csv", shallow=False)
     expect(row["identical_to_ugv_sim"] == str(identical), "identical_to_ugv_sim is the files' comparison")
+    # 300 slots: one host stall of 30 ms misses 1 % and degrades the run,
+    # which the table must keep and mark, not drop.
+    expect(row["degraded"] == str(bool(rt["realtime"]["degraded"])) and
+           (row["realtime_exit"] == "6") == bool(rt["realtime"]["degraded"]),
+           "degraded is the merged run's verdict (%s), and its exit says so (%s)"
+           % (rt["realtime"]["degraded"], row["realtime_exit"]))
     table = (out / "table.md").read_text()
     summary = [line for line in table.splitlines() if line.startswith("| circle |")]
     expect(len(summary) == 1 and ("%.2f (%.2f)" % (rt_cm, rt_cm)) in summary[0] and
