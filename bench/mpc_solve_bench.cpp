@@ -58,12 +58,13 @@ int main(int argc, char** argv) {
   const ugv::RunMetrics m = ugv::computeMetrics(rows, config);
   const ugv::Percentiles cpu = ugv::percentiles(slot_cpu_ms);
   const ugv::MpcOptions& mpc = config.controller.mpc;
-  const bool windows_only = mpc.guidance.path.enabled && mpc.guidance.path.interval_slots_in_windows_only;
-  std::printf("scenario %s, %ld slots, horizon %d slots in %zu intervals%s\n", config.name.c_str(), m.slots,
-              mpc.problem.horizon_slots, ugv::plannedShootingGrid(mpc).size(),
-              windows_only ? (" with a path window in force, " + std::to_string(ugv::ownShootingGrid(mpc).size()) +
-                              " elsewhere").c_str()
-                           : "");
+  const std::vector<int> guided = ugv::plannedShootingGrid(mpc), own = ugv::ownShootingGrid(mpc);
+  std::string grids = std::to_string(guided.size()) + " intervals";
+  if (guided != own && mpc.guidance.path.interval_slots_in_windows_only) {
+    grids += " with a path window in force, " + std::to_string(own.size()) + " elsewhere";
+  }
+  std::printf("scenario %s, %ld slots, horizon %d slots in %s\n", config.name.c_str(), m.slots,
+              mpc.problem.horizon_slots, grids.c_str());
   std::printf("solve ms: median %.3f  mean %.3f  p95 %.3f  p99 %.3f  max %.3f\n", m.solve_ms.median,
               m.solve_ms.mean, m.solve_ms.p95, m.solve_ms.p99, m.solve_ms.max);
   // The solve proper: each slot's compute time less what it waited for a

@@ -3,8 +3,8 @@
 # loopback through deploy/run_scenario.sh, the path guide on (its planner
 # thread beside the slot loop, windows adopted at their due slot, 100 slots
 # after the look), against ugv_sim's guided run of the same seed, with the
-# circle's own configuration: the guide's finer grid and the condensed
-# solve, which fits the slot's plan deadline (kPlanDeadline,
+# circle's own configuration: the guide's finer grid while a window is in
+# force (the MPC's own grid elsewhere) and the condensed solve, which fits the slot's plan deadline (kPlanDeadline,
 # node/slot_clock.hpp; a capped plan would make the run unclean). Its first
 # window is adopted about 3 s in; a look takes well under the 1 s it has
 # (at most about 0.4 s on a quiet 2-core host). check_realtime_run.py fails

@@ -22,6 +22,8 @@ import yaml
 
 REPO = Path(__file__).resolve().parents[2]
 SCRIPT = REPO / "deploy" / "experiments" / "realtime_table.py"
+sys.path.insert(0, str(SCRIPT.parent))
+from realtime_table import DEGRADED  # noqa: E402  (run_scenario.sh's exit for a degraded run)
 failures = []
 
 
@@ -69,7 +71,7 @@ def main():
     # 300 slots: one host stall of 30 ms misses 1 % and degrades the run,
     # which the table must keep and mark, not drop.
     expect(row["degraded"] == str(bool(rt["realtime"]["degraded"])) and
-           (row["realtime_exit"] == "6") == bool(rt["realtime"]["degraded"]),
+           (row["realtime_exit"] == str(DEGRADED)) == bool(rt["realtime"]["degraded"]),
            "degraded is the merged run's verdict (%s), and its exit says so (%s)"
            % (rt["realtime"]["degraded"], row["realtime_exit"]))
     table = (out / "table.md").read_text()
