@@ -25,8 +25,11 @@ packages=(
   python3 python3-matplotlib python3-numpy python3-pil python3-scipy python3-yaml
   python3-dask python3-distributed
   iproute2 nftables iptables libnetfilter-queue-dev
+  rt-tests
   nlohmann-json3-dev libwebsocketpp-dev libasio-dev zlib1g-dev libzstd-dev
 )
+# rt-tests: cyclictest, the host probe beside real-time runs
+# (deploy/experiments/host_probe.py).
 # Node.js and npm run the official Foxglove clients of the tests; a machine
 # with its own Node (>= 18) keeps it.
 command -v node > /dev/null && command -v npm > /dev/null || packages+=(nodejs npm)

@@ -87,6 +87,8 @@ class Node {
   static constexpr std::int32_t kLockstepHistory = 20000;
   /// Real time only, after start().
   const SlotClock& clock() const { return *clock_; }
+  /// Real time: whether start() has learnt the run's epoch (clock() holds).
+  bool hasClock() const { return clock_.has_value(); }
   /// The first slot to run: 0, or in real time the next slot of a run under
   /// way (more than kMaxLateSlots past the epoch).
   Slot firstSlot() const { return first_slot_; }

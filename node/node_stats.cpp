@@ -41,6 +41,8 @@ void writeNodeStats(const std::string& directory, const NodeStats& stats) {
     out << YAML::Key << "realtime" << YAML::Value << YAML::BeginMap;
     for (const auto& [name, value] : stats.figures) out << YAML::Key << name << YAML::Value << value;
     out << YAML::EndMap;
+    out << YAML::Key << "epoch_ns" << YAML::Value << stats.epoch_ns;
+    out << YAML::Key << "missed_slots" << YAML::Value << YAML::Flow << stats.missed_slots;
   }
   out << YAML::EndMap;
   const std::string path = directory + "/" + incarnationFile(statsFileName(stats.role), stats.incarnation);
@@ -72,6 +74,8 @@ NodeStats readNodeStats(const std::string& path) {
     }
     if (const YAML::Node figures = root["realtime"]) {
       for (const auto& figure : figures) stats.figures[figure.first.as<std::string>()] = figure.second.as<double>();
+      stats.epoch_ns = root["epoch_ns"].as<std::int64_t>();
+      stats.missed_slots = root["missed_slots"].as<std::vector<long>>();
     }
     return stats;
   } catch (const YAML::Exception& e) {

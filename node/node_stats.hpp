@@ -8,8 +8,10 @@
 // metrics.yaml.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "node/rejections.hpp"
 
@@ -36,6 +38,13 @@ struct NodeStats {
   bool role_contested = false;
   /// Real-time figures (slot_clock.hpp: RealtimeFigures::summary); empty in lock-step.
   std::map<std::string, double> figures;
+  /// Real time: the run's epoch (system-clock ns of slot 0's start), so
+  /// that a slot can be laid beside what else the host recorded; 0 in
+  /// lock-step.
+  std::int64_t epoch_ns = 0;
+  /// Real time: the slots of this incarnation that missed a deadline, in
+  /// order (RealtimeFigures::missedSlotList).
+  std::vector<long> missed_slots;
 };
 
 /// "<role>.stats.yaml" (incarnation 1).

@@ -50,6 +50,10 @@ long RealtimeFigures::missedSlots(Slot first, Slot end) const {
   return std::distance(missed_slots_.lower_bound(first), missed_slots_.lower_bound(end));
 }
 
+std::vector<Slot> RealtimeFigures::missedSlotList(Slot first, Slot end) const {
+  return {missed_slots_.lower_bound(first), missed_slots_.lower_bound(end)};
+}
+
 std::map<std::string, double> RealtimeFigures::summary(Slot first, Slot end) const {
   std::map<std::string, double> out;
   const long missed = missedSlots(first, end);

@@ -109,8 +109,11 @@ class RealtimeFigures {
   void setLinkBudget(const std::string& path, double need_ms, double allowed_ms) {
     link_budget_ms_[path] = {need_ms, allowed_ms};
   }
-  /// Slots of [first, end) that missed a deadline.
+  /// How many slots of [first, end) missed a deadline.
   long missedSlots(Slot first, Slot end) const;
+  /// The slots of [first, end) that missed a deadline, in order (what a
+  /// miss is laid beside: the host's stalls, deploy/experiments/host_probe.py).
+  std::vector<Slot> missedSlotList(Slot first, Slot end) const;
   /// Over the slots [first, end): "deadline_misses" (slots),
   /// "deadline_miss_fraction" (of end - first, so at most 1),
   /// "<deadline>_deadline_misses" per deadline; per hop

@@ -237,6 +237,15 @@ std::string realtimeSection(const std::vector<NodeStats>& stats, const std::vect
     }
     out << YAML::EndMap;
   }
+  // Which slots missed, and when slot 0 began, so that a miss can be laid
+  // beside what the host recorded then (deploy/experiments/host_probe.py).
+  const auto with_epoch = std::find_if(stats.begin(), stats.end(), [](const NodeStats& s) { return s.epoch_ns != 0; });
+  out << YAML::Key << "epoch_ns" << YAML::Value << (with_epoch == stats.end() ? 0 : with_epoch->epoch_ns);
+  out << YAML::Key << "missed_slots" << YAML::Value << YAML::BeginMap;
+  for (const NodeStats& s : stats) {
+    if (!s.figures.empty()) out << YAML::Key << processName(s) << YAML::Value << YAML::Flow << s.missed_slots;
+  }
+  out << YAML::EndMap;
   out << YAML::Key << "link_budget_ms" << YAML::Value << YAML::BeginMap;
   for (const char* path : {"sensor_to_controller", "controller_to_actuator", "actuator_to_plant"}) {
     const std::string need = std::string("link_budget_") + path + "_ms";

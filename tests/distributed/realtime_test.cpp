@@ -74,6 +74,15 @@ TEST(Realtime, ShortCircleFinishesAndMerges) {
   // end. Idle, it is 0; the bound only catches a broken schedule, allowing
   // for the other tests competing for the 2 cores.
   EXPECT_LT(realtime["deadline_miss_fraction"]["sensor"].as<double>(), 0.2);
+  // Each process's missed slots, as many as it counted, and the epoch they
+  // are laid out from (the one every process logged at start).
+  for (const std::string& role : test::kRoles) {
+    EXPECT_EQ(realtime["missed_slots"][role].as<std::vector<long>>().size(),
+              realtime["deadline_misses"][role].as<std::size_t>()) << role;
+  }
+  const std::string sensor_log = test::readText(dir + "/sensor.log");
+  EXPECT_NE(sensor_log.find("from epoch " + std::to_string(realtime["epoch_ns"].as<std::int64_t>()) + " ns"),
+            std::string::npos);
   for (const char* hop : {"sensor_to_channel", "channel_to_controller", "controller_to_channel",
                           "channel_to_actuator", "actuator_to_plant"}) {
     EXPECT_GT(realtime["hop_latency_ms"][hop]["samples"].as<long>(), 250) << hop;

@@ -31,6 +31,13 @@ foreach(name tracking_bound summary unicycle_path tune_methods)
                        TIMEOUT 180 LABELS "full;experiments")
 endforeach()
 
+# host_probe.py: cyclictest's spikes as stalls, which misses a stall
+# explains on a hand-laid run, and the probe for 3 s (check_host_probe.py,
+# about 5 s; root, for SCHED_FIFO 99).
+add_test(NAME experiments.host_probe
+         COMMAND ${UGV_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_host_probe.py)
+set_tests_properties(experiments.host_probe PROPERTIES TIMEOUT 60 LABELS "quick;experiments")
+
 # campaign.py: bad campaign files exit 2 naming the key, before Dask starts
 # (check_campaign_file.py, about 3 s); and on
 # real short PID / LQR runs, SIGINT and resume on the local cluster, a

@@ -4,7 +4,8 @@
 must be what the two runs' own files say (both mean errors, their ratio, the
 worst process's miss fraction, the windows, whether trajectory.csv is
 identical, whether the real-time run was degraded: kept and marked, not
-dropped), its table.md must summarise that row, and bad arguments must
+dropped, and the host probe's columns, recomputed from host_stalls.csv),
+its table.md must summarise that row, and bad arguments must
 exit 2 naming the flag.
 
   check_realtime_table.py OUT
@@ -31,6 +32,33 @@ def expect(ok, what):
     print("%s  %s" % ("ok  " if ok else "FAIL", what), flush=True)
     if not ok:
         failures.append(what)
+
+
+def host_figures(row, rt, folder):
+    """The host columns, recomputed here from host_stalls.csv and the merged
+    metrics: a miss of slot k is explained by a stall overlapping
+    [epoch + k Ts - 1 ms, epoch + (k + 1) Ts + 1 ms]."""
+    with open(folder / "host_stalls.csv", newline="") as f:
+        stalls = [(int(r["start_ns"]), int(r["end_ns"])) for r in csv.DictReader(f)]
+    config = yaml.safe_load(open(folder / "config.yaml"))
+    epoch, slots, ts = rt["realtime"]["epoch_ns"], rt["run"]["slots"], config["ts_ms"] * 10 ** 6
+    end = epoch + slots * ts
+    during = [(a, b) for a, b in stalls if b > epoch and a < end]
+    expect(int(row["host_stalls"]) == len(during), "host_stalls is the stalls of the run's span (%s of %d recorded)"
+           % (row["host_stalls"], len(stalls)))
+
+    def touched(k):
+        lo, hi = epoch + k * ts - 10 ** 6, epoch + (k + 1) * ts + 10 ** 6
+        return any(a < hi and b > lo for a, b in during)
+
+    worst = max(sum(not touched(k) for k in missed) / slots for missed in rt["realtime"]["missed_slots"].values())
+    expect(abs(float(row["worst_unexplained_miss_fraction"]) - worst) < 1e-12,
+           "the worst unexplained miss fraction (%s, recomputed %g)" % (row["worst_unexplained_miss_fraction"], worst))
+    share = sum(touched(k) for k in range(slots)) / slots
+    expect(abs(float(row["slots_touched_by_stalls"]) - share) < 1e-12, "the share of slots a stall touched")
+    misses = sum(len(m) for m in rt["realtime"]["missed_slots"].values())
+    expect(misses == sum(rt["realtime"]["deadline_misses"].values()),
+           "every process's missed slots are listed (%d)" % misses)
 
 
 def main():
@@ -78,6 +106,8 @@ def main():
     summary = [line for line in table.splitlines() if line.startswith("| circle |")]
     expect(len(summary) == 1 and ("%.2f (%.2f)" % (rt_cm, rt_cm)) in summary[0] and
            ("of %d" % guide["windows_adopted"]) in summary[0], "table.md summarises the pair")
+
+    host_figures(row, rt, out / "realtime" / "circle_seed9301")
 
     for bad, flag in ((["--seeds", "9-3"], "--seeds"), (["--scenarios", "square"], "--scenarios"),
                       (["--layout", "sky"], "--layout")):

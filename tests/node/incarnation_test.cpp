@@ -45,6 +45,35 @@ TEST(Incarnation, EachClaimGetsTheNextNumberAndOtherRunsAreRefused) {
   EXPECT_EQ(found[1].incarnation, 2);
 }
 
+// The real-time stats keep the epoch to the nanosecond (a double would round
+// 1.8e18 ns to 256 ns) and the missed slots in order.
+TEST(NodeStats, RealTimeStatsKeepTheEpochAndTheMissedSlots) {
+  const std::string dir = test::freshDir("node_stats_realtime");
+  NodeStats written;
+  written.role = "channel";
+  written.run_id = "00000000000000aa";
+  written.figures = {{"deadline_misses", 3.0}, {"deadline_miss_fraction", 0.0006}};
+  written.epoch_ns = 1798183200558411967;
+  written.missed_slots = {351, 352, 4836};
+  writeNodeStats(dir, written);
+  const NodeStats read = readNodeStats(dir + "/channel.stats.yaml");
+  EXPECT_EQ(read.epoch_ns, 1798183200558411967);
+  EXPECT_EQ(read.missed_slots, (std::vector<long>{351, 352, 4836}));
+  EXPECT_EQ(read.figures, written.figures);
+}
+
+TEST(NodeStats, LockStepStatsHaveNoRealTimeFields) {
+  const std::string dir = test::freshDir("node_stats_lockstep");
+  NodeStats written;
+  written.role = "sensor";
+  written.run_id = "00000000000000aa";
+  writeNodeStats(dir, written);
+  EXPECT_EQ(test::readText(dir + "/sensor.stats.yaml").find("epoch_ns"), std::string::npos);
+  const NodeStats read = readNodeStats(dir + "/sensor.stats.yaml");
+  EXPECT_EQ(read.epoch_ns, 0);
+  EXPECT_TRUE(read.missed_slots.empty());
+}
+
 TEST(CsvWriter, NeverOverwritesAnExistingFile) {
   const std::string path = test::freshDir("csv_exclusive") + "/part.csv";
   {

@@ -56,6 +56,15 @@ TEST(RealtimeFigures, AMissedSlotCountsOnceWhateverMissedInIt) {
   // A slot missed but not finished (the process stopped in it) is not one
   // of the slots run.
   EXPECT_EQ(figures.missedSlots(10, 15), 5);
+  EXPECT_EQ(figures.missedSlotList(10, 15), (std::vector<Slot>{10, 11, 12, 13, 14}));
+}
+
+TEST(RealtimeFigures, ListsTheMissedSlotsOfTheSlotsRunInOrder) {
+  RealtimeFigures figures;
+  for (Slot k : {42, 7, 19, 7, 3}) figures.countMiss(k, "control");
+  EXPECT_EQ(figures.missedSlotList(0, 100), (std::vector<Slot>{3, 7, 19, 42}));
+  EXPECT_EQ(figures.missedSlotList(5, 42), (std::vector<Slot>{7, 19}));
+  EXPECT_TRUE(figures.missedSlotList(43, 100).empty());
 }
 
 TEST(RealtimeFigures, CountsWhatTheNetworkDidPerHop) {
