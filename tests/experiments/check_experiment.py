@@ -16,6 +16,7 @@ import sys
 from pathlib import Path
 
 from PIL import Image
+from checks import expect, finish  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 EXPERIMENTS = REPO / "deploy" / "experiments"
@@ -30,13 +31,6 @@ EXPECTED = {
     "channel_sweep": (15, 15, ["per.png", "errors.png"] + ["snr5_50ms/" + p for p in RUN_PLOTS]),
     "margin_sweep": (12, 12, ["margin.png"]),
 }
-failures = []
-
-
-def expect(ok, what):
-    print("%s  %s" % ("ok  " if ok else "FAIL", what), flush=True)
-    if not ok:
-        failures.append(what)
 
 
 def check_images(out, names):
@@ -157,9 +151,7 @@ def main():
             rows_expected, md_rows_expected, plots = EXPECTED[experiment]
             behaviour(experiment, check_tables(out, rows_expected, md_rows_expected), out)
             check_images(out, plots)
-    if failures:
-        print("%d check(s) failed:\n  %s" % (len(failures), "\n  ".join(failures)))
-        sys.exit(1)
+    finish()
 
 
 if __name__ == "__main__":

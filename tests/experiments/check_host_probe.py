@@ -19,14 +19,8 @@ SCRIPT = REPO / "deploy" / "experiments" / "host_probe.py"
 sys.path.insert(0, str(SCRIPT.parent))
 import host_probe  # noqa: E402
 from host_probe import Stall  # noqa: E402
+from checks import expect, finish  # noqa: E402
 
-failures = []
-
-
-def expect(ok, what):
-    print("%s  %s" % ("ok  " if ok else "FAIL", what), flush=True)
-    if not ok:
-        failures.append(what)
 
 
 def parsing():
@@ -95,8 +89,7 @@ def main():
     parsing()
     explaining()
     probing()
-    print("%d checks failed" % len(failures) if failures else "all checks passed")
-    sys.exit(1 if failures else 0)
+    finish()
 
 
 if __name__ == "__main__":

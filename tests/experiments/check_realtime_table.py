@@ -25,13 +25,7 @@ REPO = Path(__file__).resolve().parents[2]
 SCRIPT = REPO / "deploy" / "experiments" / "realtime_table.py"
 sys.path.insert(0, str(SCRIPT.parent))
 from realtime_table import DEGRADED  # noqa: E402  (run_scenario.sh's exit for a degraded run)
-failures = []
-
-
-def expect(ok, what):
-    print("%s  %s" % ("ok  " if ok else "FAIL", what), flush=True)
-    if not ok:
-        failures.append(what)
+from checks import expect, finish  # noqa: E402
 
 
 def host_figures(row, rt, folder):
@@ -114,7 +108,7 @@ def main():
         refused = subprocess.run([sys.executable, str(SCRIPT)] + bad + ["--out", str(out / "bad")],
                                  capture_output=True, text=True)
         expect(refused.returncode == 2 and flag in refused.stderr, "%s is refused with exit 2" % " ".join(bad))
-    sys.exit(1 if failures else 0)
+    finish()
 
 
 main()

@@ -16,6 +16,7 @@ from pathlib import Path
 
 import yaml
 from PIL import Image
+from checks import expect, finish  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 SCRIPT = REPO / "deploy" / "experiments" / "tracking_bound.py"
@@ -26,13 +27,6 @@ BUILD = Path(os.environ.get("UGV_BUILD_DIR", REPO / "build"))
 #   build/ugv_sim --config deploy/scenarios/eight.yaml --seed 1 --out /tmp/e
 #   deploy/experiments/tracking_bound.py /tmp/e --grid-m 0.003125 --step-s 0.2
 CONVERGED_EIGHT_BOUND_M = 0.1307
-failures = []
-
-
-def expect(ok, what):
-    print("%s  %s" % ("ok  " if ok else "FAIL", what), flush=True)
-    if not ok:
-        failures.append(what)
 
 
 def run(command):
@@ -216,9 +210,7 @@ def run_checks(doc, checks):
     out.mkdir(parents=True, exist_ok=True)
     for check in checks:
         check(out)
-    if failures:
-        print("%d check(s) failed:\n  %s" % (len(failures), "\n  ".join(failures)))
-        sys.exit(1)
+    finish()
 
 
 def main():
