@@ -60,17 +60,17 @@ RoutePlanner::RoutePlanner(const RoutePlannerOptions& options, const ReferenceTr
                            double safety_radius, const InputLimits& limits)
     : options_(options), reference_(reference), safety_radius_(safety_radius), max_speed_(limits.max_speed) {
   // Sized (and their pages touched) here, so that the first plan, in the
-  // middle of a run, does not pay for it.
+  // middle of a run, does not pay for it (a copy sizes its own: Grids).
   if (options_.enabled) sizeGrids();
 }
 
 void RoutePlanner::sizeGrids() {
   const size_t cells = static_cast<size_t>(options_.gridSide(max_speed_)) * options_.gridSide(max_speed_);
-  layers_.resize(options_.steps() + 1);
-  for (std::vector<float>& layer : layers_) layer.resize(cells);
-  // within_[0] stays empty: within 0 cells is the previous layer itself.
-  within_.resize(wholeCells(options_.reachCells(max_speed_)) + 1);
-  for (size_t w = 1; w < within_.size(); ++w) within_[w].resize(cells);
+  grids_.layers.resize(options_.steps() + 1);
+  for (std::vector<float>& layer : grids_.layers) layer.resize(cells);
+  // within[0] stays empty: within 0 cells is the previous layer itself.
+  grids_.within.resize(wholeCells(options_.reachCells(max_speed_)) + 1);
+  for (size_t w = 1; w < grids_.within.size(); ++w) grids_.within[w].resize(cells);
 }
 
 const std::optional<Route>& RoutePlanner::update(Slot k, double t_s, const Pose& robot,
@@ -163,13 +163,14 @@ Route RoutePlanner::plan(double t_s, const Pose& robot, const std::vector<Obstac
   // Every step's layer is kept, so the way back is found by looking for the
   // cheapest predecessor instead of storing it, which keeps the relaxation a
   // plain vectorisable minimum.
-  std::vector<std::vector<float>>& layers = layers_;  // sized by the constructor
+  sizeGrids();  // by the constructor, but not in a copy
+  std::vector<std::vector<float>>& layers = grids_.layers;
   for (std::vector<float>& layer : layers) std::fill(layer.begin(), layer.end(), inf);
   layers[0][index(centre, centre)] = 0.0f;
   // within[w][i][j] (w >= 1): the least cost within w cells of (i, j) along
   // row i; within 0 cells it is the previous layer itself. Every cell read is
   // written first in the same step.
-  std::vector<std::vector<float>>& within = within_;
+  std::vector<std::vector<float>>& within = grids_.within;
   // Half-width of the move disc in the row a cells away, a = -pad .. pad.
   std::vector<int> row_half_width;
   for (int a = -pad; a <= pad; ++a) {

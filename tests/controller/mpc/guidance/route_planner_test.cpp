@@ -2,7 +2,7 @@
 // needed at all, that it keeps clear of every predicted obstacle disc, that
 // it takes the way a moving obstacle leaves open, the blending of node
 // targets, and bit-for-bit reproducibility, also of a planner whose grids
-// held an earlier plan.
+// held an earlier plan and of a copy, which has none.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -179,6 +179,41 @@ TEST(RoutePlanner, APlannerThatPlannedBeforePlansAsAFreshOne) {
   for (size_t n = 0; n < ru->points.size(); ++n) {
     EXPECT_EQ(ru->points[n].x, rf->points[n].x);
     EXPECT_EQ(ru->points[n].y, rf->points[n].y);
+  }
+}
+
+// The path guide's snapshot copies the planner on the slot loop; the copy
+// carries the route but not the grids (RoutePlanner::Grids), and sizes its
+// own at its first plan. It must go on exactly as the original: the same
+// route until the replan, then the same replanned route, bit for bit; so
+// must a planner assigned from another.
+TEST(RoutePlanner, ACopyCarriesTheRouteAndReplansAsTheOriginal) {
+  RoutePlanner original({}, kEight, kSafetyRadius, InputLimits{});
+  const double t0 = 2.0;
+  const std::vector<Obstacle> obstacles{predictObstacle(kStaticObstacle1, t0), predictObstacle(kMovingObstacle4, t0)};
+  ASSERT_TRUE(original.update(200, t0, kEight.poseAt(t0), obstacles).has_value());
+  RoutePlanner copy(original);
+  RoutePlanner assigned({}, kCircle, kSafetyRadius, InputLimits{});
+  assigned = original;
+  for (const RoutePlanner* p : {&copy, &assigned}) {
+    EXPECT_TRUE(p->active());
+    const Pose a = p->routeTarget(t0 + 1.0, kEight.poseAt(t0 + 1.0));
+    const Pose b = original.routeTarget(t0 + 1.0, kEight.poseAt(t0 + 1.0));
+    EXPECT_EQ(a.x, b.x);
+    EXPECT_EQ(a.y, b.y);
+  }
+  const double t = 2.1;  // slot 210: each replans
+  const std::vector<Obstacle> later{predictObstacle(kStaticObstacle1, t), predictObstacle(kMovingObstacle4, t)};
+  const auto& ro = original.update(210, t, kEight.poseAt(t), later);
+  for (RoutePlanner* p : {&copy, &assigned}) {
+    const auto& rc = p->update(210, t, kEight.poseAt(t), later);
+    ASSERT_TRUE(ro && rc);
+    EXPECT_EQ(p->replans(), original.replans());
+    ASSERT_EQ(rc->points.size(), ro->points.size());
+    for (size_t n = 0; n < ro->points.size(); ++n) {
+      EXPECT_EQ(rc->points[n].x, ro->points[n].x);
+      EXPECT_EQ(rc->points[n].y, ro->points[n].y);
+    }
   }
 }
 
