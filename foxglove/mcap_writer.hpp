@@ -25,6 +25,8 @@
 #include <string>
 #include <vector>
 
+struct ZSTD_CCtx_s;  // zstd.h's ZSTD_CCtx
+
 namespace ugv {
 
 class McapWriter {
@@ -78,8 +80,13 @@ class McapWriter {
   std::vector<std::string> schema_records_;
   std::vector<std::string> channel_records_;
 
-  // The chunk being filled.
+  // The chunk being filled, and what compresses it (kept between chunks).
   std::string chunk_records_;
+  struct ZstdFreer {
+    void operator()(ZSTD_CCtx_s* context) const;
+  };
+  std::unique_ptr<ZSTD_CCtx_s, ZstdFreer> zstd_;
+  std::string compressed_;
   std::uint64_t chunk_start_ = 0, chunk_end_ = 0;
   std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_index_;  ///< time, offset
 

@@ -82,8 +82,8 @@ def pair(scenario, seed, args):
         rt_rc, probe_error = 1, str(e)
     row = {"scenario": scenario, "seed": seed, "ugv_sim_exit": sim_rc, "realtime_exit": rt_rc}
     if probe_error:
+        # A run without the probe's record is not one of this table's.
         print("host probe: %s" % probe_error, file=sys.stderr)
-        row["realtime_exit"] = "host probe failed"
         return row
     # A degraded run (too many misses, or a part absent for some slots) is
     # still a measured run, and the table counts it: leaving it out would

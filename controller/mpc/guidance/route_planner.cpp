@@ -59,18 +59,33 @@ Pose Route::at(double t) const {
 RoutePlanner::RoutePlanner(const RoutePlannerOptions& options, const ReferenceTrajectory& reference,
                            double safety_radius, const InputLimits& limits)
     : options_(options), reference_(reference), safety_radius_(safety_radius), max_speed_(limits.max_speed) {
-  // Sized (and their pages touched) here, so that the first plan, in the
-  // middle of a run, does not pay for it (a copy sizes its own: Grids).
-  if (options_.enabled) sizeGrids();
+  // The constructing thread's grids are sized (and their pages touched)
+  // here, so that the first plan, in the middle of a run, does not pay for it.
+  if (options_.enabled) grids();
 }
 
-void RoutePlanner::sizeGrids() {
+/// The dynamic programme's working memory (a megabyte and more at the
+/// defaults), not the planner's state: plan() writes every cell before it
+/// reads it. So it is the thread's, not the planner's. A copy of the
+/// planner (the path guide's snapshot, taken on the slot loop, and the
+/// rollout's copies of it on the planner thread) then copies no grids:
+/// the first snapshot of a run used to copy and fault in the route's grids
+/// on the slot loop, 3.3 ms, and missed a real-time slot; grids of each
+/// copy's own, sized at its first plan, cost the rollout's many copies
+/// 0.37 s a guided run in page faults instead.
+struct RoutePlanner::Grids {
+  std::vector<std::vector<float>> layers, within;
+};
+
+RoutePlanner::Grids& RoutePlanner::grids() const {
+  thread_local Grids grids;
   const size_t cells = static_cast<size_t>(options_.gridSide(max_speed_)) * options_.gridSide(max_speed_);
-  grids_.layers.resize(options_.steps() + 1);
-  for (std::vector<float>& layer : grids_.layers) layer.resize(cells);
+  grids.layers.resize(options_.steps() + 1);
+  for (std::vector<float>& layer : grids.layers) layer.resize(cells);
   // within[0] stays empty: within 0 cells is the previous layer itself.
-  grids_.within.resize(wholeCells(options_.reachCells(max_speed_)) + 1);
-  for (size_t w = 1; w < grids_.within.size(); ++w) grids_.within[w].resize(cells);
+  grids.within.resize(wholeCells(options_.reachCells(max_speed_)) + 1);
+  for (size_t w = 1; w < grids.within.size(); ++w) grids.within[w].resize(cells);
+  return grids;
 }
 
 const std::optional<Route>& RoutePlanner::update(Slot k, double t_s, const Pose& robot,
@@ -163,14 +178,14 @@ Route RoutePlanner::plan(double t_s, const Pose& robot, const std::vector<Obstac
   // Every step's layer is kept, so the way back is found by looking for the
   // cheapest predecessor instead of storing it, which keeps the relaxation a
   // plain vectorisable minimum.
-  sizeGrids();  // by the constructor, but not in a copy
-  std::vector<std::vector<float>>& layers = grids_.layers;
+  Grids& grids = this->grids();
+  std::vector<std::vector<float>>& layers = grids.layers;
   for (std::vector<float>& layer : layers) std::fill(layer.begin(), layer.end(), inf);
   layers[0][index(centre, centre)] = 0.0f;
   // within[w][i][j] (w >= 1): the least cost within w cells of (i, j) along
   // row i; within 0 cells it is the previous layer itself. Every cell read is
   // written first in the same step.
-  std::vector<std::vector<float>>& within = grids_.within;
+  std::vector<std::vector<float>>& within = grids.within;
   // Half-width of the move disc in the row a cells away, a = -pad .. pad.
   std::vector<int> row_half_width;
   for (int a = -pad; a <= pad; ++a) {

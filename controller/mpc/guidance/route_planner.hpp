@@ -142,9 +142,13 @@ class RoutePlanner final : public TargetShaper {
   double keepOutRadius(const Obstacle& o) const;
   bool needed(double t_s, const Pose& robot, const std::vector<Obstacle>& obstacles_now) const;
   Route plan(double t_s, const Pose& robot, const std::vector<Obstacle>& obstacles_now);
-  /// Sizes grids_ for the options, unless they are (the constructor, and
-  /// a copy's first plan).
-  void sizeGrids();
+  /// plan()'s cost grids, the calling thread's (one set a thread, kept
+  /// between plans and shared by every planner on it: allocating them
+  /// afresh, about 1.4 MB, and faulting their pages in cost more than the
+  /// search itself), sized for the options unless they are. Scratch only:
+  /// every plan overwrites what it reads. Why not the planner's: the .cpp.
+  struct Grids;
+  Grids& grids() const;
 
   RoutePlannerOptions options_;
   ReferenceTrajectory reference_;
@@ -153,26 +157,6 @@ class RoutePlanner final : public TargetShaper {
   std::optional<Route> route_;
   Slot planned_at_ = 0;
   long replans_ = 0;
-  /// plan()'s cost grids, kept between plans: allocating them afresh (about
-  /// 1.4 MB) and faulting their pages in cost more than the search itself.
-  /// Scratch only; every plan overwrites what it reads.
-  /// The dynamic programme's working memory (a megabyte and more), not its
-  /// state: plan() writes every cell before it reads it. So a copy of the
-  /// planner (the path guide's snapshot, taken on the slot loop) starts
-  /// with none, and sizes its own at its first plan, on the thread that
-  /// plans; the slot loop neither copies it nor faults its pages in (the
-  /// first snapshot of a run took 3.3 ms doing that, and missed a
-  /// real-time slot).
-  struct Grids {
-    Grids() = default;
-    Grids(const Grids&) {}
-    Grids& operator=(const Grids&) { return *this; }
-    Grids(Grids&&) = default;
-    Grids& operator=(Grids&&) = default;
-    ~Grids() = default;
-    std::vector<std::vector<float>> layers, within;
-  };
-  Grids grids_;
 };
 
 }  // namespace ugv
