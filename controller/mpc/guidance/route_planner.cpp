@@ -70,9 +70,8 @@ RoutePlanner::RoutePlanner(const RoutePlannerOptions& options, const ReferenceTr
 /// planner (the path guide's snapshot, taken on the slot loop, and the
 /// rollout's copies of it on the planner thread) then copies no grids:
 /// the first snapshot of a run used to copy and fault in the route's grids
-/// on the slot loop, 3.3 ms, and missed a real-time slot; grids of each
-/// copy's own, sized at its first plan, cost the rollout's many copies
-/// 0.37 s a guided run in page faults instead.
+/// on the slot loop, 3.3 ms, and missed a real-time slot. One set a thread
+/// also spares the rollout's copies an allocation each.
 struct RoutePlanner::Grids {
   std::vector<std::vector<float>> layers, within;
 };
