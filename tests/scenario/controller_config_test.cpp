@@ -90,7 +90,7 @@ TEST(ControllerConfig, MpcBasicPlansWithoutGuidance) {
 TEST(ControllerConfig, PathGuideKeysAreReadAndChecked) {
   const PathGuideOptions defaults = load({}).controller.mpc.guidance.path;
   EXPECT_TRUE(defaults.enabled);
-  EXPECT_EQ(defaults.window.block_slots, 10);
+  EXPECT_EQ(defaults.window.block_slots, PathWindowOptions().block_slots);  // no scenario sets it
   EXPECT_EQ(defaults.window.relative_tolerance, PathWindowOptions().relative_tolerance);  // no scenario sets it
   EXPECT_EQ(defaults.window.constraint_stride_slots, PathWindowOptions().constraint_stride_slots);
   EXPECT_TRUE(defaults.feed_forward);

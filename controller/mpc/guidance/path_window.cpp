@@ -256,14 +256,21 @@ PathWindowResult solvePathWindow(const PathWindowProblem& problem, const PathWin
   }
   const auto finite = [&z] { return std::all_of(z.begin(), z.end(), [](double v) { return std::isfinite(v); }); };
   Counted counted{&window};
+  // NLopt hands back the cheapest point it evaluated within these
+  // tolerances (or, if none was, the least infeasible one). At 1e-9, below
+  // what SLSQP's iterates reach here (about 1e-8 on the end state), a start
+  // that was itself feasible came back unchanged after 170 evaluations
+  // (path_window_test's detour in 15-slot blocks); a tenth of the tolerance
+  // the result is judged by keeps every point NLopt can hand back within it.
+  const double constraint_tolerance = options.feasibility_tolerance / 10.0;
   for (int round = 0; round < options.constraint_rounds; ++round) {
     nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(n));
     opt.set_lower_bounds(lower);
     opt.set_upper_bounds(upper);
     opt.set_min_objective(objective, &counted);
-    opt.add_equality_mconstraint(endConstraints, &counted, std::vector<double>(3, 1e-9));
+    opt.add_equality_mconstraint(endConstraints, &counted, std::vector<double>(3, constraint_tolerance));
     if (window.pairs() > 0) {
-      opt.add_inequality_mconstraint(clearanceConstraints, &counted, std::vector<double>(window.pairs(), 1e-9));
+      opt.add_inequality_mconstraint(clearanceConstraints, &counted, std::vector<double>(window.pairs(), constraint_tolerance));
     }
     opt.set_ftol_rel(options.relative_tolerance);
     opt.set_maxeval(options.max_evaluations);

@@ -31,13 +31,22 @@ namespace ugv {
 
 struct PathWindowOptions {
   /// Slots each input is held: the problem has 2 ceil(steps / block_slots)
-  /// variables, and SLSQP's work grows with their cube. With 5 slots and
-  /// near_m = 0.5 (unicycle_path.py's), a window's plan in the path guide
-  /// took 3-12 s instead of tenths (circle seed 21). 20 slots cut the
-  /// planner's time 3-5 times (seeds 21-40: slowest look 0.6 s against
-  /// 4.7), but cost tracking: seeds 1-20, circle / eight, median 8.52 /
-  /// 14.51 cm against 8.45 / 14.46 (with relative_tolerance 1e-6).
-  int block_slots = 10;
+  /// variables, and SLSQP's work per iteration grows with their square
+  /// times its rows (every variable's two bounds among them): NLopt's own
+  /// code is 96 % of a window's solve, the cost and constraint callbacks 4 %.
+  /// With 5 slots and near_m = 0.5 (unicycle_path.py's), a window's plan took
+  /// 3-12 s instead of tenths (circle seed 21). 15 slots (the default) solve
+  /// a window in about a third of the time of 10 and score alike: seeds
+  /// 21-36, paired mean change +0.014 cm (circle) and +0.004 cm (eight),
+  /// lock-step waits for the planner 0.27 / 0.2 s a run against 0.8 / 0.56;
+  /// then, untuned, seeds 1-20 median (worst) 8.46 (8.80) / 14.47 (14.85) cm
+  /// against 8.45 (8.85) / 14.48 (14.85), seeds 9301-9310 8.42 (8.70) /
+  /// 14.50 (14.64) against 8.39 (8.69) / 14.53 (14.64). 20 slots cost the
+  /// eight: seeds 21-28, 14.52 (14.78) against 14.48 (14.77). Neither a
+  /// two-stage solve (20, then 10 from its result: SLSQP restarts its
+  /// Hessian and took as many evaluations again) nor 10-slot blocks only
+  /// near the discs (most of a window is within 0.3 m of one) saved much.
+  int block_slots = 15;
   /// Constraints are posted at every constraint_stride_slots-th step (and
   /// the last), on discs widened by how far the path between two such steps
   /// can bow in (1.3 mm at 5 slots, 1 m/s, 140 deg/s and a 0.54 m disc); a
