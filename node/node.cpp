@@ -406,8 +406,7 @@ int nodeMain(int argc, char** argv, const NodeSpec& spec) {
     if (node->realtime()) {
       stats.figures = node->figures().summary(node->firstSlot(), node->slotsDone());
       if (node->hasClock()) stats.epoch_ns = node->clock().epochNs();
-      const std::vector<Slot> missed_slots = node->figures().missedSlotList(node->firstSlot(), node->slotsDone());
-      stats.missed_slots.assign(missed_slots.begin(), missed_slots.end());
+      stats.missed_slots = node->figures().missedSlotList(node->firstSlot(), node->slotsDone());
       const double missed = stats.figures.at("deadline_miss_fraction");
       if (missed > config.run.max_deadline_miss_fraction) {
         spdlog::warn("degraded real-time run: missed {:.2f} % of the deadlines (run.max_deadline_miss_fraction {:.2f} %)",

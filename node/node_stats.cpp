@@ -75,7 +75,7 @@ NodeStats readNodeStats(const std::string& path) {
     if (const YAML::Node figures = root["realtime"]) {
       for (const auto& figure : figures) stats.figures[figure.first.as<std::string>()] = figure.second.as<double>();
       stats.epoch_ns = root["epoch_ns"].as<std::int64_t>();
-      stats.missed_slots = root["missed_slots"].as<std::vector<long>>();
+      stats.missed_slots = root["missed_slots"].as<std::vector<Slot>>();
     }
     return stats;
   } catch (const YAML::Exception& e) {

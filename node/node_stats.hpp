@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "common/types.hpp"
 #include "node/rejections.hpp"
 
 namespace ugv {
@@ -44,7 +45,7 @@ struct NodeStats {
   std::int64_t epoch_ns = 0;
   /// Real time: the slots of this incarnation that missed a deadline, in
   /// order (RealtimeFigures::missedSlotList).
-  std::vector<long> missed_slots;
+  std::vector<Slot> missed_slots;
 };
 
 /// "<role>.stats.yaml" (incarnation 1).

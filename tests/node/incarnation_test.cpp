@@ -58,7 +58,7 @@ TEST(NodeStats, RealTimeStatsKeepTheEpochAndTheMissedSlots) {
   writeNodeStats(dir, written);
   const NodeStats read = readNodeStats(dir + "/channel.stats.yaml");
   EXPECT_EQ(read.epoch_ns, 1798183200558411967);
-  EXPECT_EQ(read.missed_slots, (std::vector<long>{351, 352, 4836}));
+  EXPECT_EQ(read.missed_slots, (std::vector<Slot>{351, 352, 4836}));
   EXPECT_EQ(read.figures, written.figures);
 }
 
