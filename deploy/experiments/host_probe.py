@@ -45,6 +45,9 @@ DEFAULT_THRESHOLD_MS = 1.0
 # One stall: `cpu` was unavailable from start_ns to end_ns (system clock).
 Stall = namedtuple("Stall", "cpu start_ns end_ns")
 _SPIKE = re.compile(r"T:\s*(\d+)\s+Spike:\s*(\d+):\s*TS:\s*(\d+)")
+# A thread's summary, printed when cyclictest ends, with the wake-ups it
+# measured (C:).
+_THREAD_SUMMARY = re.compile(r"^T:\s*\d+\s+\(\s*\d+\)\s+P:\s*\d+\s+I:\s*\d+\s+C:\s*(\d+)", re.MULTILINE)
 
 
 class ProbeError(Exception):
@@ -53,6 +56,13 @@ class ProbeError(Exception):
 
 def stall_ms(stall):
     return (stall.end_ns - stall.start_ns) * 1e-6
+
+
+def measured_wakeups(text):
+    """The wake-ups cyclictest says its threads measured (the summary lines
+    it prints when it ends), or 0 if it printed none. "spikes = N" is no
+    sign: cyclictest leaves it out when no wake-up passed the threshold."""
+    return sum(int(count) for count in _THREAD_SUMMARY.findall(text))
 
 
 def parse_cyclictest(text):
@@ -96,9 +106,11 @@ class HostProbe:
         self._output.seek(0)
         text = self._output.read()
         self._output.close()
-        # cyclictest prints "spikes = N" when it ends as asked; without it
-        # (no root, bad options) it measured nothing.
-        if early or code != 0 or "spikes =" not in text:
+        # cyclictest prints each thread's summary when it ends as asked;
+        # without one (no root, bad options) it measured nothing. A host that
+        # never stalled past the threshold leaves no spike line, and that is
+        # a measurement too.
+        if early or code != 0 or measured_wakeups(text) == 0:
             raise ProbeError("cyclictest failed (exit %s): %s" % (code, text.strip()[-300:]))
         self.stalls = parse_cyclictest(text)
         return False

@@ -3,7 +3,8 @@
 lines become stalls (hand-read from a captured sample); which misses a stall
 explains, and how many slots stalls touch, on a hand-laid run of 10 ms
 slots; the probe itself, run for 3 s, records what cyclictest reported and
-the standalone command prints its summary; bad arguments exit 2.
+the standalone command prints its summary; a probe that sees no stall past
+its threshold succeeds with none; bad arguments exit 2.
 
   check_host_probe.py
 
@@ -12,6 +13,7 @@ Prints one line per check; exits 1 if any failed.
 import os
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[2]
@@ -34,6 +36,15 @@ def parsing():
                       Stall(1, 1798183423365235000, 1798183423367699000)],
            "spike lines are stalls from due to actual wake-up, in ns, in time order")
     expect(abs(host_probe.stall_ms(stalls[0]) - 3.077) < 1e-9, "a stall's length is the spike's latency")
+    # As cyclictest 2.4 ends a run in which no wake-up passed the threshold:
+    # the threads' summaries, no spike line and no "spikes =" line.
+    quiet = ("# /dev/cpu_dma_latency set to 0us\n"
+             "T: 0 ( 1610) P:99 I:1000 C:   5930 Min:      7 Act:   31 Avg:   31 Max:     715\n"
+             "T: 1 ( 1611) P:99 I:1500 C:   3952 Min:     12 Act:   40 Avg:   33 Max:     476\n")
+    expect(host_probe.parse_cyclictest(quiet) == [] and host_probe.measured_wakeups(quiet) == 9882,
+           "a run with no stall: no stalls, and the wake-ups the threads measured")
+    expect(host_probe.measured_wakeups("# /dev/cpu_dma_latency set to 0us\n") == 0,
+           "no thread summary: nothing was measured")
 
 
 def explaining():
@@ -80,6 +91,11 @@ def probing():
            "the standalone probe prints its summary (%s)" % (done.stdout + done.stderr).strip()[-300:])
     count = int(next(line for line in lines if ">=   0.0 ms:" in line).split(":")[1].split()[0]) if lines else 0
     expect(count > 1000, "with a threshold below any wake-up's latency it records most wake-ups (%d in 3 s)" % count)
+    # A threshold no wake-up reaches on a running host (10 s): no stall, and
+    # no error (cyclictest then prints no spike count at all).
+    with host_probe.HostProbe(threshold_ms=10000) as probe:
+        time.sleep(1)
+    expect(probe.stalls == [], "a probe that saw no stall past its threshold records none and succeeds")
     for bad in (["--seconds", "0"], ["--threshold-ms", "-1"], ["--ts-ms", "x"]):
         done = subprocess.run([sys.executable, str(SCRIPT)] + bad, capture_output=True, text=True)
         expect(done.returncode == 2 and bad[0] in done.stderr, "%s exits 2 naming the flag" % " ".join(bad))

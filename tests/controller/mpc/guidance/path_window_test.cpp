@@ -116,6 +116,24 @@ TEST(PathWindow, GoesRoundADiscOnItsStartingSideAndCostsLess) {
   EXPECT_NEAR(r.states.back().theta, p.end.theta, 1e-5);
 }
 
+TEST(PathWindow, AFeasibleStartItsBlocksHoldExactlyIsImprovedOn) {
+  // The detour's start turns every 75 slots, so blocks of 5, 15 or 25 slots
+  // hold it exactly: the solve starts at a feasible point. NLopt hands back
+  // the cheapest point within its constraint tolerance, and with one below
+  // what SLSQP's iterates reach it handed back that start unchanged.
+  const PathWindowProblem p = detourRoundADisc(0.2);
+  for (const int block_slots : {5, 15, 25}) {
+    PathWindowOptions whole_blocks;
+    whole_blocks.block_slots = block_slots;
+    const PathWindowResult r = solvePathWindow(p, whole_blocks);
+    ASSERT_TRUE(r.feasible) << block_slots << ": " << r.worst_violation;
+    EXPECT_NEAR(r.initial_cost_m, summedDistance(rollOut(p.start, p.initial, kTs), p.reference),
+                p.steps() * whole_blocks.smoothing_m)
+        << block_slots;  // the start is the detour itself
+    EXPECT_LT(r.cost_m, 0.8 * r.initial_cost_m) << block_slots;
+  }
+}
+
 TEST(PathWindow, ConstraintsEveryFewSlotsKeepEverySlotClearAtLittleCost) {
   // Constraints posted every `stride` slots on a widened disc: every slot
   // still clears the disc (the widening covers the bow between samples, and
