@@ -42,7 +42,8 @@ struct PathWindowOptions {
   /// then, untuned, seeds 1-20 median (worst) 8.46 (8.80) / 14.47 (14.85) cm
   /// against 8.45 (8.85) / 14.48 (14.85), seeds 9301-9310 8.42 (8.70) /
   /// 14.50 (14.64) against 8.39 (8.69) / 14.53 (14.64). 20 slots cost the
-  /// eight: seeds 21-28, 14.52 (14.78) against 14.48 (14.77). Neither a
+  /// eight: seeds 21-28, 14.52 (14.78) against 14.48 (14.77) (NLopt's
+  /// constraint tolerance then 1e-9, solvePathWindow). Neither a
   /// two-stage solve (20, then 10 from its result: SLSQP restarts its
   /// Hessian and took as many evaluations again) nor 10-slot blocks only
   /// near the discs (most of a window is within 0.3 m of one) saved much.
